@@ -1,0 +1,97 @@
+"""The ``epiplan`` command line.
+
+Each sub-command lives in a small ``register(subparsers)`` function that adds its parser and sets
+``handler``; packages other than ``del_core`` contribute sub-commands through the
+``epiplan.commands`` entry-point group (``del_core`` never imports them).
+
+Exit status: 0 success (for queries: the formula holds), 1 the queried formula does not hold,
+2 bad input (a clear one-line message on stderr, never a traceback).
+
+>>> main(["--version"])  # doctest: +ELLIPSIS
+epiplan ...
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Callable, Sequence
+from importlib import metadata
+
+from del_core.errors import EpiplanError
+
+__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_FALSE", "EXIT_BAD_INPUT"]
+
+EXIT_OK = 0
+EXIT_FALSE = 1
+EXIT_BAD_INPUT = 2
+
+Registrar = Callable[["argparse._SubParsersAction[argparse.ArgumentParser]"], None]
+
+
+def _version() -> str:
+    try:
+        return metadata.version("epiplan")
+    except metadata.PackageNotFoundError:
+        from del_core import __version__
+
+        return __version__
+
+
+def _builtin_registrars() -> list[Registrar]:
+    from del_core import commands
+
+    return list(commands.REGISTRARS)
+
+
+def _plugin_registrars() -> list[Registrar]:
+    found: list[Registrar] = []
+    for entry in sorted(metadata.entry_points(group="epiplan.commands"), key=lambda e: e.name):
+        try:
+            found.append(entry.load())
+        except ImportError as exc:  # a broken optional plug-in must not break the core commands
+            logging.getLogger(__name__).warning("cannot load epiplan command %r: %s", entry.name, exc)
+    return found
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full argument parser, with built-in and plug-in sub-commands."""
+    parser = argparse.ArgumentParser(
+        prog="epiplan",
+        description="Dynamic epistemic logic and epistemic planning for heterogeneous robot teams.",
+    )
+    parser.add_argument("--version", action="version", version=f"epiplan {_version()}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for register in _builtin_registrars() + _plugin_registrars():
+        register(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(list(argv) if argv is not None else None)
+    except SystemExit as exc:  # argparse: --help, --version (0) or usage errors (2)
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_BAD_INPUT
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s")
+    handler = getattr(args, "handler", None)
+    if handler is None:
+        parser.print_help()
+        return EXIT_BAD_INPUT
+    try:
+        return int(handler(args))
+    except EpiplanError as exc:
+        print(f"epiplan {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as exc:
+        print(f"epiplan {args.command}: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

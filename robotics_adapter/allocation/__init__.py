@@ -1,0 +1,3 @@
+"""Epistemic task allocation and gossip (genetic algorithm, exact solver, evaluator)."""
+
+__all__: list[str] = []
