@@ -31,7 +31,7 @@ def _cmd_parse(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def register_parse(subparsers: "argparse._SubParsersAction[argparse.ArgumentParser]") -> None:
+def register_parse(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = subparsers.add_parser("parse", help="parse a formula and print its canonical form")
     p.add_argument("formula", help="formula text, e.g. 'K[a] (p -> q)'")
     p.add_argument("--unicode", action="store_true", help="print with logical symbols")

@@ -9,6 +9,7 @@ from __future__ import annotations
 __all__ = [
     "EpiplanError",
     "FormulaSyntaxError",
+    "InvalidFormulaError",
     "ModelError",
     "ModelFileError",
     "UnknownAgentError",
@@ -52,6 +53,10 @@ class FormulaSyntaxError(EpiplanError, ValueError):
         if self.snippet:
             text += "\n" + self.snippet
         return text
+
+
+class InvalidFormulaError(EpiplanError, ValueError):
+    """A formula built in Python holds something the language cannot write (e.g. a bad atom name)."""
 
 
 class ModelError(EpiplanError, ValueError):

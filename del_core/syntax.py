@@ -1,0 +1,600 @@
+"""The abstract syntax of epistemic formulas: immutable, hashable, structurally equal nodes.
+
+Nodes are frozen slotted dataclasses with tuple-valued fields. Each node computes its hash once, at
+construction, from its children's stored hashes, and equality and printing walk iteratively, so a
+formula 100,000 levels deep is as safe as a small one. Constructors never simplify: what you build is
+what you get. Syntax knows nothing about models.
+
+>>> p, q = Atom("p"), Atom("q")
+>>> f = Knows("a", p & ~q)
+>>> f == Knows("a", And(p, Not(q))), hash(f) == hash(Knows("a", And(p, Not(q))))
+(True, True)
+>>> sorted(agents_of(f)), size(f), modal_depth(f)
+(['a'], 5, 1)
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field, fields
+from typing import Any, TypeVar
+
+from del_core.errors import InvalidFormulaError
+
+__all__ = [
+    "Formula",
+    "Top",
+    "Bottom",
+    "Atom",
+    "Not",
+    "And",
+    "Or",
+    "Implies",
+    "Iff",
+    "Knows",
+    "Believes",
+    "Possible",
+    "BelievesPossible",
+    "KnowsWhether",
+    "Everybody",
+    "Common",
+    "Distributed",
+    "CommonBelief",
+    "Announce",
+    "AnnounceDual",
+    "ActionBox",
+    "ActionDiamond",
+    "AgentOperator",
+    "GroupOperator",
+    "BinaryOperator",
+    "TOP",
+    "BOTTOM",
+    "atom",
+    "conjunction",
+    "disjunction",
+    "walk",
+    "fold",
+    "subformulas",
+    "atoms_of",
+    "agents_of",
+    "actions_of",
+    "size",
+    "modal_depth",
+    "substitute",
+]
+
+Arg = str | int
+T = TypeVar("T")
+
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_OPERATOR_FORM = re.compile(r"[KB]_[A-Za-z_]")
+KEYWORDS = frozenset({"true", "false", "not", "and", "or"})
+
+
+def _check_name(name: object, what: str) -> None:
+    if not isinstance(name, str) or not _IDENTIFIER.match(name):
+        raise InvalidFormulaError(f"{what} must be an identifier [A-Za-z_][A-Za-z0-9_]*, got {name!r}")
+
+
+def _check_atom(name: object, args: object) -> None:
+    _check_name(name, "an atom name")
+    assert isinstance(name, str)
+    if name in KEYWORDS or _OPERATOR_FORM.match(name):
+        raise InvalidFormulaError(f"{name!r} is an operator word and cannot name an atom")
+    if not isinstance(args, tuple):
+        raise InvalidFormulaError(f"atom arguments must be a tuple, got {type(args).__name__}")
+    for arg in args:
+        if isinstance(arg, bool) or not isinstance(arg, int | str):
+            raise InvalidFormulaError(f"atom argument {arg!r} must be an identifier or an integer")
+        if isinstance(arg, str):
+            _check_name(arg, "an atom argument")
+
+
+class Formula:
+    """Base of every formula node.
+
+    Python operators build formulas: ``f & g``, ``f | g``, ``~f``, ``f >> g`` (implication).
+    """
+
+    __slots__ = ("_hash",)
+    _hash: int
+
+    # -- structure ------------------------------------------------------------------------------
+    def children(self) -> tuple[Formula, ...]:
+        """The direct sub-formulas, left to right."""
+        return ()
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        """A node like this one with other direct sub-formulas (same order as :meth:`children`)."""
+        if children:
+            raise ValueError(f"{type(self).__name__} has no sub-formulas")
+        return self
+
+    def _label(self) -> tuple[Any, ...]:
+        """The node's non-formula data (agent, group, atom name...), used by equality and hashing."""
+        return ()
+
+    def _validate(self) -> None:
+        """Reject data the language cannot write (bad names); never simplifies."""
+        for child in self.children():
+            if not isinstance(child, Formula):
+                raise InvalidFormulaError(f"{type(self).__name__} needs formulas, got {type(child).__name__}")
+
+    def __post_init__(self) -> None:
+        self._validate()
+        child_hashes = tuple(c._hash for c in self.children())
+        object.__setattr__(self, "_hash", hash((type(self).__name__, self._label(), child_hashes)))
+
+    # -- value semantics ------------------------------------------------------------------------
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if not isinstance(other, Formula):
+            return NotImplemented
+        stack: list[tuple[Formula, Formula]] = [(self, other)]
+        while stack:
+            a, b = stack.pop()
+            if a is b:
+                continue
+            if type(a) is not type(b) or a._hash != b._hash or a._label() != b._label():
+                return False
+            stack.extend(zip(a.children(), b.children(), strict=True))
+        return True
+
+    def __ne__(self, other: object) -> bool:
+        result = self.__eq__(other)
+        return result if result is NotImplemented else not result
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), tuple(getattr(self, f.name) for f in fields(self)))  # type: ignore[arg-type]
+
+    def __str__(self) -> str:
+        from del_core.printing import to_text
+
+        return to_text(self)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}<{self}>"
+
+    # -- operator sugar -------------------------------------------------------------------------
+    def __and__(self, other: Formula) -> And:
+        return And(self, other)
+
+    def __or__(self, other: Formula) -> Or:
+        return Or(self, other)
+
+    def __invert__(self) -> Not:
+        return Not(self)
+
+    def __rshift__(self, other: Formula) -> Implies:
+        return Implies(self, other)
+
+
+_node = dataclass(frozen=True, slots=True, eq=False, repr=False)
+
+
+@_node
+class Top(Formula):
+    """The constant ``true``."""
+
+
+@_node
+class Bottom(Formula):
+    """The constant ``false``."""
+
+
+@_node
+class Atom(Formula):
+    """A ground atom: a proposition ``p`` or a predicate ``status(ugv1, exploring)``.
+
+    >>> str(Atom("track", ("ugv2", 2)))
+    'track(ugv2, 2)'
+    """
+
+    name: str
+    args: tuple[Arg, ...] = field(default=())
+
+    def _validate(self) -> None:
+        _check_atom(self.name, self.args)
+
+    def _label(self) -> tuple[Any, ...]:
+        return (self.name, self.args)
+
+
+@_node
+class Not(Formula):
+    """Negation ``~f``."""
+
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.operand,)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        (operand,) = children
+        return Not(operand)
+
+
+class BinaryOperator(Formula):
+    """Base of the binary connectives (``left``, ``right``)."""
+
+    __slots__ = ()
+    left: Formula
+    right: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.left, self.right)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        left, right = children
+        return type(self)(left, right)  # type: ignore[call-arg]
+
+
+@_node
+class And(BinaryOperator):
+    """Conjunction ``f & g``."""
+
+    left: Formula
+    right: Formula
+
+
+@_node
+class Or(BinaryOperator):
+    """Disjunction ``f | g``."""
+
+    left: Formula
+    right: Formula
+
+
+@_node
+class Implies(BinaryOperator):
+    """Implication ``f -> g``."""
+
+    left: Formula
+    right: Formula
+
+
+@_node
+class Iff(BinaryOperator):
+    """Equivalence ``f <-> g``."""
+
+    left: Formula
+    right: Formula
+
+
+class AgentOperator(Formula):
+    """Base of the one-agent modalities (``agent``, ``operand``)."""
+
+    __slots__ = ()
+    agent: str
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.operand,)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        (operand,) = children
+        return type(self)(self.agent, operand)  # type: ignore[call-arg]
+
+    def _validate(self) -> None:
+        _check_name(self.agent, "an agent name")
+        Formula._validate(self)
+
+    def _label(self) -> tuple[Any, ...]:
+        return (self.agent,)
+
+
+@_node
+class Knows(AgentOperator):
+    """``K[a] f``: f holds in every world agent a considers possible."""
+
+    agent: str
+    operand: Formula
+
+
+@_node
+class Believes(AgentOperator):
+    """``B[a] f``: f holds in the most plausible worlds agent a considers possible."""
+
+    agent: str
+    operand: Formula
+
+
+@_node
+class Possible(AgentOperator):
+    """``M[a] f``, the dual of knowledge: ``~K[a] ~f``."""
+
+    agent: str
+    operand: Formula
+
+
+@_node
+class BelievesPossible(AgentOperator):
+    """``Bd[a] f``, the dual of belief: ``~B[a] ~f``."""
+
+    agent: str
+    operand: Formula
+
+
+@_node
+class KnowsWhether(AgentOperator):
+    """``Kw[a] f``: ``K[a] f | K[a] ~f``."""
+
+    agent: str
+    operand: Formula
+
+
+class GroupOperator(Formula):
+    """Base of the group modalities (``group``: a tuple of agents as written, ``operand``)."""
+
+    __slots__ = ()
+    group: tuple[str, ...]
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.operand,)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        (operand,) = children
+        return type(self)(self.group, operand)  # type: ignore[call-arg]
+
+    def _validate(self) -> None:
+        if not isinstance(self.group, tuple) or not self.group:
+            raise InvalidFormulaError(f"a group must be a non-empty tuple of agents, got {self.group!r}")
+        for agent in self.group:
+            _check_name(agent, "an agent name")
+        Formula._validate(self)
+
+    def _label(self) -> tuple[Any, ...]:
+        return (self.group,)
+
+
+@_node
+class Everybody(GroupOperator):
+    """``E[a,b] f``: every agent of the group knows f."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@_node
+class Common(GroupOperator):
+    """``C[a,b] f``: f is common knowledge in the group."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@_node
+class Distributed(GroupOperator):
+    """``D[a,b] f``: f is distributed knowledge (intersection of the group's relations)."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@_node
+class CommonBelief(GroupOperator):
+    """``CB[a,b] f``: f is common belief in the group."""
+
+    group: tuple[str, ...]
+    operand: Formula
+
+
+@_node
+class Announce(Formula):
+    """``[!announced] operand``: after every truthful public announcement of ``announced``, operand."""
+
+    announced: Formula
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.announced, self.operand)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        announced, operand = children
+        return Announce(announced, operand)
+
+
+@_node
+class AnnounceDual(Formula):
+    """``<!announced> operand``: announced is true and, after announcing it, operand."""
+
+    announced: Formula
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.announced, self.operand)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        announced, operand = children
+        return AnnounceDual(announced, operand)
+
+
+@_node
+class ActionBox(Formula):
+    """``[act] f`` or ``[act:e] f``: after every execution of the named action (event), f."""
+
+    action: str
+    event: str | None
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.operand,)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        (operand,) = children
+        return ActionBox(self.action, self.event, operand)
+
+    def _validate(self) -> None:
+        _check_name(self.action, "an action name")
+        if self.event is not None:
+            _check_name(self.event, "an event name")
+        Formula._validate(self)
+
+    def _label(self) -> tuple[Any, ...]:
+        return (self.action, self.event)
+
+
+@_node
+class ActionDiamond(Formula):
+    """``<act> f`` or ``<act:e> f``: some execution of the named action (event) is possible and then f."""
+
+    action: str
+    event: str | None
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.operand,)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        (operand,) = children
+        return ActionDiamond(self.action, self.event, operand)
+
+    def _validate(self) -> None:
+        _check_name(self.action, "an action name")
+        if self.event is not None:
+            _check_name(self.event, "an event name")
+        Formula._validate(self)
+
+    def _label(self) -> tuple[Any, ...]:
+        return (self.action, self.event)
+
+
+TOP = Top()
+BOTTOM = Bottom()
+
+
+def atom(text: str) -> Atom:
+    """An atom from its text, read with the grammar's atom rule.
+
+    >>> atom("status(ugv1,exploring)") == Atom("status", ("ugv1", "exploring"))
+    True
+    """
+    from del_core.parsing import parse_atom
+
+    return parse_atom(text)
+
+
+def conjunction(formulas: list[Formula] | tuple[Formula, ...]) -> Formula:
+    """``f1 & f2 & ...`` grouped to the left; ``true`` for no formulas."""
+    result: Formula | None = None
+    for f in formulas:
+        result = f if result is None else And(result, f)
+    return TOP if result is None else result
+
+
+def disjunction(formulas: list[Formula] | tuple[Formula, ...]) -> Formula:
+    """``f1 | f2 | ...`` grouped to the left; ``false`` for no formulas."""
+    result: Formula | None = None
+    for f in formulas:
+        result = f if result is None else Or(result, f)
+    return BOTTOM if result is None else result
+
+
+# -- iterative traversals -------------------------------------------------------------------------
+
+
+def walk(formula: Formula) -> Iterator[Formula]:
+    """Every distinct sub-formula once, children before parents (post-order), iteratively.
+
+    >>> [str(f) for f in walk(Atom("p") & Atom("p"))]
+    ['p', 'p & p']
+    """
+    seen: set[Formula] = set()
+    stack: list[tuple[Formula, bool]] = [(formula, False)]
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            if node not in seen:
+                seen.add(node)
+                yield node
+            continue
+        if node in seen:
+            continue
+        stack.append((node, True))
+        for child in reversed(node.children()):
+            if child not in seen:
+                stack.append((child, False))
+
+
+def fold(formula: Formula, combine: Callable[[Formula, tuple[T, ...]], T]) -> T:
+    """Bottom-up evaluation: ``combine(node, results_of_children)`` once per distinct sub-formula."""
+    results: dict[Formula, T] = {}
+    for node in walk(formula):
+        results[node] = combine(node, tuple(results[c] for c in node.children()))
+    return results[formula]
+
+
+def subformulas(formula: Formula) -> list[Formula]:
+    """The distinct sub-formulas, children before parents."""
+    return list(walk(formula))
+
+
+def atoms_of(formula: Formula) -> frozenset[Atom]:
+    """The atoms occurring in ``formula``."""
+    return frozenset(f for f in walk(formula) if isinstance(f, Atom))
+
+
+def agents_of(formula: Formula) -> frozenset[str]:
+    """The agents named by the modalities of ``formula``."""
+    found: set[str] = set()
+    for f in walk(formula):
+        if isinstance(f, AgentOperator):
+            found.add(f.agent)
+        elif isinstance(f, GroupOperator):
+            found.update(f.group)
+    return frozenset(found)
+
+
+def actions_of(formula: Formula) -> frozenset[str]:
+    """The action names used by ``[act]`` and ``<act>`` modalities."""
+    return frozenset(f.action for f in walk(formula) if isinstance(f, ActionBox | ActionDiamond))
+
+
+def size(formula: Formula) -> int:
+    """The number of nodes of the formula tree (shared sub-trees counted every time they occur).
+
+    >>> size(Atom("p") & Atom("p"))
+    3
+    """
+    return fold(formula, lambda _node, kids: 1 + sum(kids))
+
+
+_MODAL = (AgentOperator, GroupOperator, Announce, AnnounceDual, ActionBox, ActionDiamond)
+
+
+def modal_depth(formula: Formula) -> int:
+    """Nesting depth of modalities (epistemic and dynamic); ``[!f] g`` counts ``max(md f, md g) + 1``.
+
+    >>> modal_depth(Knows("a", Believes("b", Atom("p")) & Atom("q")))
+    2
+    """
+
+    def depth(node: Formula, kids: tuple[int, ...]) -> int:
+        inner = max(kids, default=0)
+        return inner + 1 if isinstance(node, _MODAL) else inner
+
+    return fold(formula, depth)
+
+
+def substitute(formula: Formula, mapping: Mapping[Atom, Formula]) -> Formula:
+    """Replace atoms simultaneously: ``substitute(p & q, {p: q, q: p})`` is ``q & p``.
+
+    >>> p, q = Atom("p"), Atom("q")
+    >>> str(substitute(Knows("a", p) & q, {p: q, q: p}))
+    'K[a] q & p'
+    """
+
+    def rebuild(node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        if isinstance(node, Atom):
+            return mapping.get(node, node)
+        if all(k is c for k, c in zip(kids, node.children(), strict=True)):
+            return node
+        return node.with_children(kids)
+
+    return fold(formula, rebuild)
