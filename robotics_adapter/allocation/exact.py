@@ -1,0 +1,140 @@
+"""Exact allocation by enumeration, for small instances (tests and the benchmark's optimality gap).
+
+The enumeration covers every plan that can be optimal when travel times obey the triangle inequality
+(the default straight-line time does, and so do shortest-path distances): removing a robot from a task,
+or a step from a plan, never delays anything, because every time is a non-decreasing function of the
+earlier ones. So it is enough to enumerate
+
+* for each task, a *minimal* covering set of robots (no robot can be dropped; an uncoverable task stays
+  unassigned and is penalised like everywhere else);
+* for each disconnected robot, no gossip or one gossip (gossiper, particle); a gossiped robot must have
+  steps of its own, every robot with steps must be reachable from ``v0`` through the gossips;
+* every order of each robot's steps.
+
+All candidates are scored by the same vectorised evaluator as the GA, in batches; ties keep the first.
+
+>>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
+>>> p = AllocationProblem(
+...     [Robot("a", ["ground"], position=(0, 0)), Robot("b", ["ground"], position=(10, 0))],
+...     [Task("t1", (1, 0), {"ground": 1}), Task("t2", (9, 0), {"ground": 1})])
+>>> a = solve_exact(p)
+>>> a.cost, a.steps()["a"], a.steps()["b"]
+(2.0, (PerformTask(task='t1'),), (PerformTask(task='t2'),))
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Iterator
+
+import numpy as np
+
+from del_core.errors import ConfigError
+from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
+from robotics_adapter.allocation.objective import simulate
+from robotics_adapter.allocation.problem import AllocationProblem
+from robotics_adapter.allocation.result import Allocation, build_allocation
+
+__all__ = ["solve_exact"]
+
+_BATCH = 8192
+
+
+def _minimal_covers(compiled: Compiled, task: int) -> list[tuple[int, ...]]:
+    need = compiled.requires[task]
+    useful = [i for i in range(compiled.n) if compiled.capabilities[i][need > 0].any()]
+
+    def covers(robots: tuple[int, ...]) -> bool:
+        return bool(np.all(compiled.capabilities[list(robots)].sum(axis=0) >= need)) if robots else False
+
+    found = [
+        s
+        for size in range(1, len(useful) + 1)
+        for s in itertools.combinations(useful, size)
+        if covers(s) and not any(covers(tuple(r for r in s if r != x)) for x in s)
+    ]
+    return found or [()]
+
+
+def _gossip_options(compiled: Compiled, j: int) -> list[tuple[int, int] | None]:
+    columns = compiled.gossip_columns(j)
+    return [None] + [(g, c) for g in range(compiled.n) if g != j for c in columns]
+
+
+def _reachable(compiled: Compiled, gossip: dict[int, tuple[int, int]], robot: int) -> bool:
+    seen = set()
+    while not compiled.connected[robot]:
+        if robot in seen or robot not in gossip:
+            return False
+        seen.add(robot)
+        robot = gossip[robot][0]
+    return True
+
+
+def _step_sets(compiled: Compiled) -> Iterator[list[list[int]]]:
+    """Each robot's (unordered) steps, for every relevant assignment and gossip pattern."""
+    n = compiled.n
+    covers = [_minimal_covers(compiled, t) for t in range(compiled.m)]
+    disconnected = [j for j in range(n) if not compiled.connected[j]]
+    options = [_gossip_options(compiled, j) for j in disconnected]
+    for assignment in itertools.product(*covers):
+        tasks = [[t for t, cover in enumerate(assignment) if i in cover] for i in range(n)]
+        for pattern in itertools.product(*options):
+            gossip = {j: o for j, o in zip(disconnected, pattern, strict=True) if o is not None}
+            steps = [list(tasks[i]) for i in range(n)]
+            for _, (g, column) in gossip.items():
+                steps[g].append(column)
+            if any(not steps[j] for j in gossip):
+                continue
+            if all(_reachable(compiled, gossip, i) for i in range(n) if steps[i]):
+                yield steps
+
+
+def _orders(steps: list[list[int]], depth: int) -> np.ndarray:
+    """Every combination of per-robot orders, as genes ``(N, n, depth)``."""
+    per_robot = [
+        np.array(list(itertools.permutations(s)), dtype=np.int64).reshape(math.factorial(len(s)), len(s)) for s in steps
+    ]
+    grids = np.meshgrid(*[np.arange(len(p)) for p in per_robot], indexing="ij")
+    index = [g.ravel() for g in grids]
+    genes = np.full((index[0].size, len(steps), depth), -1, dtype=np.int64)
+    for i, perms in enumerate(per_robot):
+        genes[:, i, : perms.shape[1]] = perms[index[i]]
+    return genes
+
+
+def solve_exact(problem: AllocationProblem, *, max_candidates: int = 2_000_000) -> Allocation:
+    """The optimal allocation (same objective as :func:`allocate`) by exhaustive enumeration.
+
+    Raises :class:`del_core.errors.ConfigError` when more than ``max_candidates`` plans would be scored.
+    """
+    compiled = compile_problem(problem)
+    sets = list(_step_sets(compiled))
+    total = sum(math.prod(math.factorial(len(s)) for s in steps) for steps in sets)
+    if total > max_candidates:
+        raise ConfigError(f"instance too large for the exact solver: {total} candidate plans > {max_candidates}")
+    depth = max(1, max((len(s) for steps in sets for s in steps), default=1))
+    best_cost, best_genes = math.inf, np.full((compiled.n, depth), -1, dtype=np.int64)
+    batch: list[np.ndarray] = []
+    pending = 0
+
+    def flush() -> None:
+        nonlocal best_cost, best_genes, pending
+        genes = np.concatenate(batch)
+        returns = np.full(genes.shape[:2], problem.return_to_base) & (genes >= 0).any(axis=2)
+        costs = simulate(compiled, genes, returns).cost
+        k = int(np.argmin(costs))
+        if costs[k] < best_cost:
+            best_cost, best_genes = float(costs[k]), genes[k]
+        batch.clear()
+        pending = 0
+
+    for steps in sets:
+        batch.append(_orders(steps, depth))
+        pending += len(batch[-1])
+        if pending >= _BATCH:
+            flush()
+    if batch:
+        flush()
+    return build_allocation(problem, plans_of(compiled, best_genes), method="exact", stopped_by="enumeration")

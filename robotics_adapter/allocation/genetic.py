@@ -1,0 +1,210 @@
+"""The genetic-algorithm allocator: warm start, roulette selection, one-point crossover, point mutation.
+
+Chromosome. The paper's binary decision matrix ``y[i, e, c]`` (robot ``i`` does column ``c`` at epoch
+``e``; columns are the tasks plus one gossip column per disconnected robot and particle; depth ``T`` = the
+number of columns), laid out as one row: robot-major, then epoch, then column. Decoding (:func:`decode`)
+reads a robot's steps epoch by epoch (columns within an epoch in index order) and keeps only a column's
+first occurrence, so a later duplicate bit is a latent copy that changes nothing until the earlier one
+goes.
+
+Operators. Point mutation flips one bit: with probability ``remove_rate`` a set bit (dropping a step, or
+exposing a latent copy), otherwise a uniformly drawn (robot, epoch, allowed column) bit, which adds the
+step or, when the robot already does it later, moves it earlier. A robot's allowed columns are the tasks
+it has a required capability for and gossips to other robots. One-point crossover swaps the tails of two
+parents' rows after a uniform cut. Roulette-wheel selection draws parents with probability proportional
+to fitness ``exp(-beta * (cost - best) / best)``, ``best`` being the population's lowest cost: an
+individual ``1/beta`` (relative) worse than the best has ``1/e`` of its weight, one carrying a constraint
+penalty has weight ~0. The ``elite`` best individuals pass unchanged, so the best cost never rises above
+the Algorithm 1 warm start.
+
+Stopping. After ``generations`` generations, after ``stall`` generations without improvement, or when the
+wall-clock ``budget_s`` is spent (anytime: the best so far is returned). The random stream does not
+depend on time, so a run that ends by the generation or stall limit is reproducible from its seed; only a
+run the budget cut short can differ (``Allocation.stopped_by == "budget"``).
+
+>>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
+>>> p = AllocationProblem(
+...     [Robot("uav", ["aerial"], position=(0, 0)), Robot("ugv", ["ground"], position=(6, 0))],
+...     [Task("door", (3, 0), {"aerial": 1, "ground": 1}, duration=1)])
+>>> a = allocate(p, seed=1)
+>>> a.cost, a.feasible, a.steps()["ugv"]
+(8.0, True, (PerformTask(task='door'),))
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from del_core.errors import ConfigError
+from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
+from robotics_adapter.allocation.objective import simulate
+from robotics_adapter.allocation.problem import AllocationProblem
+from robotics_adapter.allocation.result import Allocation, build_allocation
+from robotics_adapter.allocation.warmstart import warm_start
+
+__all__ = ["GAConfig", "as_generator", "allocate", "decode"]
+
+
+def as_generator(seed: int | np.random.Generator | np.random.SeedSequence | None) -> np.random.Generator:
+    """Normalise a seed: ``None`` (fresh entropy), an int, a ``SeedSequence`` or a ``Generator`` (used as is).
+
+    >>> int(as_generator(3).integers(100)) == int(as_generator(3).integers(100))
+    True
+    """
+    if isinstance(seed, np.random.Generator):
+        return seed
+    if seed is None or isinstance(seed, int | np.integer | np.random.SeedSequence):
+        return np.random.default_rng(seed)
+    raise ConfigError(f"seed must be None, an int, a SeedSequence or a numpy Generator, got {seed!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class GAConfig:
+    """Genetic-algorithm settings (defaults tuned for up to ~8 robots and ~10 tasks in ~0.1 s).
+
+    Examples
+    --------
+    >>> GAConfig(population=20).elite
+    2
+    """
+
+    population: int = 48
+    generations: int = 300
+    stall: int = 60
+    elite: int = 2
+    crossover_rate: float = 0.9
+    mutation_rate: float = 1.0
+    remove_rate: float = 0.5
+    beta: float = 5.0
+    threshold: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.population < 2 or not 0 <= self.elite < self.population:
+            raise ConfigError("GA population must be >= 2 and elite in [0, population)")
+        if self.generations < 0 or self.stall < 1:
+            raise ConfigError("GA generations must be >= 0 and stall >= 1")
+        rates = (self.crossover_rate, self.mutation_rate, self.remove_rate, self.threshold)
+        if not all(0.0 <= r <= 1.0 for r in rates) or self.beta <= 0:
+            raise ConfigError("GA rates and threshold must lie in [0, 1] and beta must be positive")
+
+
+def decode(bits: np.ndarray) -> np.ndarray:
+    """Binary chromosomes ``(P, n, T, C)`` -> each robot's ordered distinct columns ``(P, n, C)``, ``-1`` padded.
+
+    >>> bits = np.zeros((1, 1, 3, 3), dtype=bool)
+    >>> bits[0, 0, 0, 2] = bits[0, 0, 1, 0] = bits[0, 0, 2, 2] = True
+    >>> decode(bits)
+    array([[[ 2,  0, -1]]])
+    """
+    depth, columns = bits.shape[-2:]
+    first = np.where(bits.any(axis=-2), bits.argmax(axis=-2), depth)  # (P, n, C) first epoch of each column
+    order = np.argsort(first * columns + np.arange(columns), axis=-1, kind="stable")
+    present = np.take_along_axis(first, order, axis=-1) < depth
+    return np.where(present, order, -1)
+
+
+def _costs(compiled: Compiled, bits: np.ndarray) -> np.ndarray:
+    genes = decode(bits)
+    returns = np.full(genes.shape[:2], compiled.problem.return_to_base) & (genes >= 0).any(axis=2)
+    return simulate(compiled, genes, returns).cost
+
+
+def _roulette(rng: np.random.Generator, costs: np.ndarray, beta: float, count: int) -> np.ndarray:
+    best = costs.min()
+    fitness = np.exp(-beta * (costs - best) / max(best, 1e-12))
+    wheel = np.cumsum(fitness)
+    return np.minimum(np.searchsorted(wheel, rng.random(count) * wheel[-1], side="right"), len(costs) - 1)
+
+
+def _offspring(rng: np.random.Generator, compiled: Compiled, parents: np.ndarray, config: GAConfig) -> np.ndarray:
+    count, n, depth, columns = parents.shape
+    length = n * depth * columns
+    rows = parents.reshape(count, length).copy()
+    half = count // 2
+    a, b = rows[:half].copy(), rows[half : 2 * half].copy()
+    cut = rng.integers(1, max(2, length), size=half)
+    swap = (np.arange(length) >= cut[:, None]) & (rng.random(half) < config.crossover_rate)[:, None]
+    rows[:half], rows[half : 2 * half] = np.where(swap, b, a), np.where(swap, a, b)
+    # Point mutation: one bit per child, a set one with probability remove_rate.
+    robot = rng.integers(n, size=count)
+    allowed = compiled.alleles[robot, 1 + (rng.random(count) * (compiled.n_alleles[robot] - 1)).astype(np.int64)]
+    position = (robot * depth + rng.integers(depth, size=count)) * columns + np.maximum(allowed, 0)
+    ones = np.count_nonzero(rows, axis=1)
+    set_bits = np.flatnonzero(rows)  # row-major: row r's set bits start at offset[r]
+    offset = np.cumsum(ones) - ones
+    pick = offset + (rng.random(count) * ones).astype(np.int64)
+    nth_one = set_bits[np.minimum(pick, max(set_bits.size - 1, 0))] % length if set_bits.size else pick
+    remove = (rng.random(count) < config.remove_rate) & (ones > 0)
+    position = np.where(remove, nth_one, position)
+    flip = (rng.random(count) < config.mutation_rate) & (remove | (allowed >= 0))
+    k = np.flatnonzero(flip)
+    rows[k, position[k]] ^= True
+    return rows.reshape(parents.shape)
+
+
+def allocate(
+    problem: AllocationProblem,
+    *,
+    seed: int | np.random.Generator | np.random.SeedSequence | None = None,
+    budget_s: float | None = None,
+    config: GAConfig | None = None,
+) -> Allocation:
+    """Allocate tasks and gossip steps with the genetic algorithm (see the module docstring).
+
+    Parameters
+    ----------
+    problem : AllocationProblem
+    seed : int, Generator, SeedSequence or None
+        Every random choice comes from ``as_generator(seed)``; the same seed gives the same allocation
+        unless the budget stops the run.
+    budget_s : float, optional
+        Wall-clock limit in seconds, checked once per generation; the best allocation so far is returned.
+    config : GAConfig, optional
+
+    Returns
+    -------
+    Allocation
+        Infeasible (with reasons) only when no robot team could do every task or the search found no
+        feasible plan.
+    """
+    clock_start = time.perf_counter()
+    config = config or GAConfig()
+    if budget_s is not None and not budget_s > 0:
+        raise ConfigError(f"budget_s must be positive, got {budget_s!r}")
+    rng = as_generator(seed)
+    compiled = compile_problem(problem)
+    population = warm_start(compiled, rng, config.population, config.threshold)
+    costs = _costs(compiled, population)
+    best = int(np.argmin(costs))
+    best_genes, best_cost = population[best].copy(), float(costs[best])
+    warm_cost, stalled, stopped_by, generation = best_cost, 0, "generations", 0
+    children = config.population - config.elite
+    while generation < config.generations:
+        if stalled >= config.stall:
+            stopped_by = "stall"
+            break
+        if budget_s is not None and time.perf_counter() - clock_start >= budget_s:
+            stopped_by = "budget"
+            break
+        elite = np.argsort(costs, kind="stable")[: config.elite]
+        parents = population[_roulette(rng, costs, config.beta, children)]
+        offspring = _offspring(rng, compiled, parents, config)
+        population = np.concatenate([population[elite], offspring])
+        costs = np.concatenate([costs[elite], _costs(compiled, offspring)])
+        generation += 1
+        best = int(np.argmin(costs))
+        if costs[best] < best_cost:
+            best_genes, best_cost, stalled = population[best].copy(), float(costs[best]), 0
+        else:
+            stalled += 1
+    return build_allocation(
+        problem,
+        plans_of(compiled, decode(best_genes[None])[0]),
+        method="ga",
+        warm_start_cost=warm_cost,
+        generations=generation,
+        stopped_by=stopped_by,
+    )

@@ -1,0 +1,156 @@
+"""Arrival times, makespans and the penalised objective, vectorised over a population of plans.
+
+The objective is the paper's ``val = sum_i makespan(b_i) + V``: the sum over robots of the time each one
+finishes its last step (0 for a robot with nothing to do) plus ``penalty`` per violated constraint.
+
+Timing rules. A robot starts at its ``free_at`` from its known position; a disconnected robot starts when
+it is gossiped (not before its ``free_at``) from the particle where it is met. A robot's next step starts
+when its previous one ends. A task starts when the last of its assigned robots arrives; every assigned
+robot stays until it ends. A gossip step travels through the target's particles ``0, 1, ..., b`` and ends on
+arrival at particle ``b``. ``ReturnToBase`` travels to the base.
+
+Violations (each adds ``penalty``): a robot-capability a task lacks (counting every required capability an
+assigned robot has, as in the paper's integer program); a step that can never start (its robot is never
+informed, or robots wait for one another in a cycle); a robot gossiped again after its first gossip step
+(the first in robot order, then plan order, is the one that informs it).
+
+>>> from robotics_adapter.allocation.problem import AllocationProblem, PerformTask, Robot, Task
+>>> p = AllocationProblem(
+...     [Robot("uav", ["aerial"], position=(0, 0)), Robot("ugv", ["ground"], position=(0, 6))],
+...     [Task("door", (0, 3), {"aerial": 1, "ground": 1}, duration=2)])
+>>> evaluate(p, {"uav": [PerformTask("door")], "ugv": [PerformTask("door")]})
+10.0
+>>> evaluate(p, {"uav": [PerformTask("door")]})  # the UGV is missing: one violation
+1000005.0
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_to_genes
+from robotics_adapter.allocation.problem import AllocationProblem, Step
+
+__all__ = ["Simulation", "simulate", "evaluate"]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Simulation:
+    """What :func:`simulate` computes for ``P`` individuals (times are ``nan`` for steps never started)."""
+
+    cost: np.ndarray  # (P,)
+    violations: np.ndarray  # (P,) int
+    makespan: np.ndarray  # (P, n)
+    shortfall: np.ndarray  # (P, m, K) int: missing robots per task and capability
+    duplicate_gossip: np.ndarray  # (P, n, T) bool: gossip steps that inform nobody
+    arrival: np.ndarray  # (P, n, T)
+    start: np.ndarray  # (P, n, T)
+    returned: np.ndarray  # (P, n) bool: the return-to-base step was made
+
+
+def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, detail: bool = False) -> Simulation:
+    """Schedule genes ``(P, n, T)`` (each row: distinct columns in order, then ``-1``) with return flags ``(P, n)``.
+
+    The schedule is built in rounds: each round every robot whose next step can start (its robot informed;
+    for a task, every assigned robot has reached it in its own order) resolves it. Steps left when no
+    round makes progress can never start. ``detail`` also records every step's arrival and start (else
+    those arrays are ``nan``). Individuals and robots are flattened to one axis for speed.
+    """
+    c = compiled
+    pop, n, t = genes.shape
+    m, size = c.m, pop * n
+    assigned = np.zeros((pop, n, m + 1), dtype=bool)  # the extra slot catches idle and gossip genes
+    ap, ai, ae = np.nonzero(genes >= 0)
+    assigned[ap, ai, np.minimum(genes[ap, ai, ae], m)] = True
+    assigned = assigned[:, :, :m]
+    have = np.einsum("pim,ik->pmk", assigned.astype(np.int64), c.capabilities.astype(np.int64))
+    shortfall = np.clip(c.requires[None] - have, 0, None)
+    need = np.full((pop, m + 1), -1, dtype=np.int64)  # the extra slot stands for "not at a task"
+    need[:, :m] = assigned.sum(axis=1)
+    need = need.ravel()
+
+    target = np.where(genes >= m, c.target[np.maximum(genes, 0)], -1).ravel()
+    gossips = np.flatnonzero(target >= 0)
+    first = np.full(pop * n, target.size)  # per (individual, target robot): flat index of its informing step
+    np.minimum.at(first, gossips // (n * t) * n + target[gossips], gossips)
+    informs = np.zeros(pop * n * t, dtype=bool)
+    informs[first[first < target.size]] = True
+    duplicate = ((target >= 0) & ~informs).reshape(pop, n, t)
+
+    flat = genes.ravel()
+    lengths = (genes >= 0).sum(axis=2).ravel()
+    robot = np.tile(np.arange(n), pop)
+    member = np.repeat(np.arange(pop), n)
+    row_start = np.arange(size) * t
+    locations = n + c.n_columns
+    travel = c.travel.ravel()
+    travel_row = robot * (locations * c.n_columns)
+    ptr = np.zeros(size, dtype=np.int64)
+    informed = np.tile(c.connected, pop)
+    clock = np.tile(c.free_at, pop)
+    loc = robot.copy()
+    last_end = np.zeros(size)
+    arrival_at = np.full(size * t, np.nan)
+    start_at = np.full(size * t, np.nan)
+    while True:
+        pending = ptr < lengths
+        at = row_start + np.minimum(ptr, t - 1)
+        cur = np.where(pending, flat[at], -1)
+        active = pending & informed
+        on_task = active & (cur < m)
+        key = member * (m + 1) + np.where(on_task, cur, m)
+        present = np.bincount(key, minlength=pop * (m + 1))
+        ready = active & (~on_task | (present[key] == need[key]))
+        if not ready.any():
+            break
+        col = np.where(ready, cur, 0)
+        arrive = clock + travel[travel_row + loc * c.n_columns + col]
+        joint = ready & on_task
+        latest = np.full(pop * (m + 1), -np.inf)
+        np.maximum.at(latest, key[joint], arrive[joint])
+        start = np.where(on_task, latest[key], arrive)
+        end = start + c.duration[col]
+        if detail:
+            done = at[ready]
+            arrival_at[done], start_at[done] = arrive[ready], start[ready]
+        tell = np.flatnonzero(ready & informs[at])
+        clock = np.where(ready, end, clock)
+        last_end = np.where(ready, end, last_end)
+        loc = np.where(ready, n + col, loc)
+        ptr = ptr + ready
+        if tell.size:
+            j = c.target[cur[tell]]
+            told = member[tell] * n + j
+            informed[told] = True
+            clock[told] = np.maximum(c.free_at[j], arrive[tell])
+            loc[told] = n + cur[tell]
+
+    finished = (ptr >= lengths) & informed
+    back = returns.ravel() & finished
+    makespan = np.where(back, clock + c.to_base[robot, loc], last_end).reshape(pop, n)
+    stuck = (lengths - ptr).reshape(pop, n).sum(axis=1) + (returns.ravel() & ~finished).reshape(pop, n).sum(axis=1)
+    violations = shortfall.sum(axis=(1, 2)) + stuck + duplicate.sum(axis=(1, 2))
+    cost = makespan.sum(axis=1) + c.problem.penalty * violations
+    return Simulation(
+        cost,
+        violations,
+        makespan,
+        shortfall,
+        duplicate,
+        arrival_at.reshape(pop, n, t),
+        start_at.reshape(pop, n, t),
+        back.reshape(pop, n),
+    )
+
+
+def evaluate(problem: AllocationProblem, plans: Mapping[str, Sequence[Step]]) -> float:
+    """The penalised objective of explicit plans (robot id -> ordered steps; absent robots do nothing).
+
+    Raises :class:`del_core.errors.ConfigError` for plans that name unknown robots, tasks or particles.
+    """
+    compiled = compile_problem(problem)
+    genes, returns = plans_to_genes(compiled, plans)
+    return float(simulate(compiled, genes, returns).cost[0])
