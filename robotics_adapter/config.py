@@ -1,0 +1,375 @@
+"""Scenario configuration: dataclasses holding the paper's defaults, and loading them from TOML.
+
+Every section of a scenario file maps onto one frozen dataclass; a missing key keeps its default,
+an unknown key or a badly typed value raises :class:`~del_core.errors.ConfigError` naming the key.
+
+>>> scenario = Scenario()
+>>> scenario.world.width_m, scenario.robot_types["uav"].speed_mps, scenario.comms.range_m
+(50.0, 6.0, 10.0)
+>>> scenario_from_dict({"world": {"cell": 1}})
+Traceback (most recent call last):
+...
+del_core.errors.ConfigError: key 'world.cell': unknown key (expected one of: base_radius_m, base_xy_m, \
+cell_m, height_m, obstacle_radius_m, obstacles_max, obstacles_min, width_m)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from del_core.errors import ConfigError
+
+__all__ = [
+    "WorldConfig",
+    "RobotType",
+    "SensingConfig",
+    "MappingConfig",
+    "CommsConfig",
+    "TaskConfig",
+    "FaultConfig",
+    "MotionConfig",
+    "Scenario",
+    "load_scenario",
+    "scenario_from_dict",
+    "default_robot_types",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class WorldConfig:
+    """The operating area, its random convex obstacles (unknown to the robots) and the base."""
+
+    width_m: float = 50.0
+    height_m: float = 50.0
+    cell_m: float = 0.5
+    obstacles_min: int = 5
+    obstacles_max: int = 15
+    obstacle_radius_m: tuple[float, float] = (2.0, 5.0)
+    base_xy_m: tuple[float, float] = (5.0, 5.0)
+    base_radius_m: float = 3.0
+
+    def validate(self) -> None:
+        _positive("world.width_m", self.width_m)
+        _positive("world.height_m", self.height_m)
+        _positive("world.cell_m", self.cell_m)
+        if not 0 <= self.obstacles_min <= self.obstacles_max:
+            raise ConfigError("key 'world.obstacles_min': must satisfy 0 <= obstacles_min <= obstacles_max")
+        _interval("world.obstacle_radius_m", self.obstacle_radius_m)
+        x, y = self.base_xy_m
+        if not (0 < x < self.width_m and 0 < y < self.height_m):
+            raise ConfigError("key 'world.base_xy_m': the base must lie inside the world")
+        _positive("world.base_radius_m", self.base_radius_m)
+
+
+@dataclass(frozen=True, slots=True)
+class RobotType:
+    """A vehicle type: top speed, capability set and Voronoi weight ``psi`` (smaller = larger cell)."""
+
+    speed_mps: float
+    capabilities: tuple[str, ...]
+    coverage_weight: float = 1.0
+
+    def validate(self, name: str) -> None:
+        _positive(f"robot_types.{name}.speed_mps", self.speed_mps)
+        if not self.capabilities:
+            raise ConfigError(f"key 'robot_types.{name}.capabilities': needs at least one capability")
+        _positive(f"robot_types.{name}.coverage_weight", self.coverage_weight)
+
+
+def default_robot_types() -> dict[str, RobotType]:
+    """The paper's two vehicle types: UAV (6 m/s, aerial) and UGV (2 m/s, ground).
+
+    >>> sorted(default_robot_types())
+    ['uav', 'ugv']
+    """
+    return {
+        "uav": RobotType(speed_mps=6.0, capabilities=("aerial",), coverage_weight=1.0),
+        "ugv": RobotType(speed_mps=2.0, capabilities=("ground",), coverage_weight=1.5),
+    }
+
+
+@dataclass(frozen=True, slots=True)
+class SensingConfig:
+    """The LiDAR: range, number of rays per scan, and the ray sampling step (in cells)."""
+
+    lidar_range_m: float = 5.0
+    rays: int = 90
+    sample_step_cells: float = 0.5
+
+    def validate(self) -> None:
+        _positive("sensing.lidar_range_m", self.lidar_range_m)
+        if self.rays < 4:
+            raise ConfigError("key 'sensing.rays': needs at least 4 rays")
+        _positive("sensing.sample_step_cells", self.sample_step_cells)
+
+
+@dataclass(frozen=True, slots=True)
+class MappingConfig:
+    """Inverse sensor model of the log-odds occupancy grid and the known/unknown threshold."""
+
+    p_hit: float = 0.7
+    p_miss: float = 0.3
+    p_known: float = 0.6
+    clamp_log_odds: float = 6.0
+
+    def validate(self) -> None:
+        for name in ("p_hit", "p_miss", "p_known"):
+            value = getattr(self, name)
+            if not 0 < value < 1:
+                raise ConfigError(f"key 'mapping.{name}': must lie strictly between 0 and 1")
+        if not self.p_miss < 0.5 < self.p_hit:
+            raise ConfigError("key 'mapping.p_hit': need p_miss < 0.5 < p_hit")
+        if not 0.5 < self.p_known:
+            raise ConfigError("key 'mapping.p_known': must exceed 0.5")
+        _positive("mapping.clamp_log_odds", self.clamp_log_odds)
+
+
+@dataclass(frozen=True, slots=True)
+class CommsConfig:
+    """Who can talk: within ``range_m`` (optionally only with line of sight), or everyone (``global``)."""
+
+    range_m: float = 10.0
+    line_of_sight: bool = False
+    global_: bool = False
+
+    def validate(self) -> None:
+        _positive("comms.range_m", self.range_m)
+
+
+@dataclass(frozen=True, slots=True)
+class TaskConfig:
+    """Tasks at unknown places: how many, their radius ``r_c``, durations and possible requirements."""
+
+    count: int = 2
+    radius_m: float = 1.0
+    duration_s: tuple[float, float] = (2.0, 5.0)
+    min_base_distance_m: float = 10.0
+    requirements: tuple[Mapping[str, int], ...] = (
+        {"aerial": 1, "ground": 1},
+        {"ground": 2},
+        {"ground": 1},
+    )
+
+    def validate(self) -> None:
+        if self.count < 0:
+            raise ConfigError("key 'tasks.count': must be >= 0")
+        _positive("tasks.radius_m", self.radius_m)
+        _interval("tasks.duration_s", self.duration_s)
+        if self.min_base_distance_m < 0:
+            raise ConfigError("key 'tasks.min_base_distance_m': must be >= 0")
+        if self.count and not self.requirements:
+            raise ConfigError("key 'tasks.requirements': needs at least one requirement")
+        for k, req in enumerate(self.requirements):
+            if not req or any(not isinstance(n, int) or isinstance(n, bool) or n < 1 for n in req.values()):
+                raise ConfigError(f"key 'tasks.requirements[{k}]': needs capability = count pairs, counts >= 1")
+
+
+@dataclass(frozen=True, slots=True)
+class FaultConfig:
+    """Faults at seeded random times that scale a robot's speed (0.6 and 0.2: the paper's particles)."""
+
+    count: int = 0
+    speed_factors: tuple[float, ...] = (0.6, 0.2)
+    window_s: tuple[float, float] = (5.0, 60.0)
+
+    def validate(self) -> None:
+        if not 0 <= self.count <= 2:
+            raise ConfigError("key 'faults.count': must be 0, 1 or 2")
+        if not self.speed_factors or any(not 0 <= f < 1 for f in self.speed_factors):
+            raise ConfigError("key 'faults.speed_factors': each factor must lie in [0, 1)")
+        _interval("faults.window_s", self.window_s)
+
+
+@dataclass(frozen=True, slots=True)
+class MotionConfig:
+    """Dynamics noise, obstacle inflation for A*, and the artificial potential field gains."""
+
+    noise_std_mps: float = 0.05
+    inflation_m: float = 0.5
+    apf_repulsion: float = 0.6
+    apf_influence_m: float = 1.2
+    lookahead_m: float = 1.5
+    arrival_m: float = 0.6
+
+    def validate(self) -> None:
+        if self.noise_std_mps < 0:
+            raise ConfigError("key 'motion.noise_std_mps': must be >= 0")
+        if self.inflation_m < 0:
+            raise ConfigError("key 'motion.inflation_m': must be >= 0")
+        for name in ("apf_influence_m", "lookahead_m", "arrival_m"):
+            _positive(f"motion.{name}", getattr(self, name))
+        if self.apf_repulsion < 0:
+            raise ConfigError("key 'motion.apf_repulsion': must be >= 0")
+
+
+@dataclass(frozen=True, slots=True)
+class Scenario:
+    """A whole mission: world, team (names of robot types), sensors, comms, tasks, faults, clock, seed."""
+
+    name: str = "paper-default"
+    seed: int = 0
+    dt_s: float = 0.2
+    time_limit_s: float = 300.0
+    team: tuple[str, ...] = ("uav", "ugv", "ugv")
+    world: WorldConfig = field(default_factory=WorldConfig)
+    robot_types: Mapping[str, RobotType] = field(default_factory=default_robot_types)
+    sensing: SensingConfig = field(default_factory=SensingConfig)
+    mapping: MappingConfig = field(default_factory=MappingConfig)
+    comms: CommsConfig = field(default_factory=CommsConfig)
+    tasks: TaskConfig = field(default_factory=TaskConfig)
+    faults: FaultConfig = field(default_factory=FaultConfig)
+    motion: MotionConfig = field(default_factory=MotionConfig)
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` naming the first bad key."""
+        if self.seed < 0:
+            raise ConfigError("key 'seed': must be >= 0")
+        _positive("dt_s", self.dt_s)
+        _positive("time_limit_s", self.time_limit_s)
+        if not self.team:
+            raise ConfigError("key 'team': needs at least one robot")
+        for name in self.team:
+            if name not in self.robot_types:
+                raise ConfigError(f"key 'team': unknown robot type {name!r} (known: "
+                                  f"{', '.join(sorted(self.robot_types))})")
+        for name, kind in self.robot_types.items():
+            kind.validate(name)
+        for part in (self.world, self.sensing, self.mapping, self.comms, self.tasks, self.faults, self.motion):
+            part.validate()
+        if self.faults.count > len(self.team):
+            raise ConfigError("key 'faults.count': more faults than robots")
+
+    def with_team(self, team: tuple[str, ...]) -> Scenario:
+        """A copy with another team (validated)."""
+        return dataclasses.replace(self, team=tuple(team))
+
+    def with_seed(self, seed: int) -> Scenario:
+        """A copy with another seed."""
+        return dataclasses.replace(self, seed=int(seed))
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read a scenario TOML file; errors name the file and the key.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
+    ...     _ = f.write('team = ["uav", "ugv"]\\n[comms]\\nglobal = true\\n')
+    >>> load_scenario(f.name).comms.global_
+    True
+    >>> os.unlink(f.name)
+    """
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    try:
+        scenario = scenario_from_dict(data)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+    if "name" not in data:
+        scenario = dataclasses.replace(scenario, name=path.stem)
+    return scenario
+
+
+def scenario_from_dict(data: Mapping[str, Any]) -> Scenario:
+    """Build a :class:`Scenario` from plain (TOML-shaped) data, defaults filling the gaps.
+
+    >>> scenario_from_dict({"team": ["ugv"], "tasks": {"count": 1}}).team
+    ('ugv',)
+    """
+    values = dict(data)
+    types_data = values.pop("robot_types", {})
+    if not isinstance(types_data, Mapping):
+        raise ConfigError("key 'robot_types': expected a table of robot types")
+    robot_types = default_robot_types()
+    for name, spec in types_data.items():
+        if not isinstance(spec, Mapping):
+            raise ConfigError(f"key 'robot_types.{name}': expected a table")
+        base = robot_types.get(name)
+        merged = {f.name: getattr(base, f.name) for f in dataclasses.fields(RobotType)} if base else {}
+        merged.update(spec)
+        robot_types[name] = _build(RobotType, merged, f"robot_types.{name}")
+    kwargs = _convert_fields(Scenario, values, "", skip={"robot_types"})
+    return Scenario(robot_types=robot_types, **kwargs)
+
+
+def _toml_name(name: str) -> str:
+    return name.rstrip("_")
+
+
+def _build(cls: type, data: Any, prefix: str) -> Any:
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"key {prefix!r}: expected a table")
+    return cls(**_convert_fields(cls, data, prefix))
+
+
+def _convert_fields(cls: type, data: Mapping[str, Any], prefix: str, skip: set[str] = frozenset()) -> dict:
+    hints = typing.get_type_hints(cls)
+    by_toml = {_toml_name(f.name): f for f in dataclasses.fields(cls) if f.name not in skip}
+    out: dict[str, Any] = {}
+    for key, value in data.items():
+        where = f"{prefix}.{key}" if prefix else key
+        if key not in by_toml:
+            raise ConfigError(f"key {where!r}: unknown key (expected one of: {', '.join(sorted(by_toml))})")
+        f = by_toml[key]
+        out[f.name] = _convert(hints[f.name], value, where)
+    return out
+
+
+def _convert(hint: Any, value: Any, where: str) -> Any:
+    origin = typing.get_origin(hint)
+    args = typing.get_args(hint)
+    if dataclasses.is_dataclass(hint):
+        return _build(hint, value, where)
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"key {where!r}: expected true or false, got {value!r}")
+        return value
+    if hint is int:
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise ConfigError(f"key {where!r}: expected an integer, got {value!r}")
+        return value
+    if hint is float:
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            raise ConfigError(f"key {where!r}: expected a number, got {value!r}")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"key {where!r}: expected a string, got {value!r}")
+        return value
+    if origin is tuple:
+        if not isinstance(value, list | tuple):
+            raise ConfigError(f"key {where!r}: expected an array, got {value!r}")
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_convert(args[0], v, f"{where}[{k}]") for k, v in enumerate(value))
+        if len(value) != len(args):
+            raise ConfigError(f"key {where!r}: expected {len(args)} values, got {len(value)}")
+        return tuple(_convert(a, v, f"{where}[{k}]") for k, (a, v) in enumerate(zip(args, value, strict=True)))
+    if origin in (Mapping, dict) or (isinstance(origin, type) and issubclass(origin, Mapping)):
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"key {where!r}: expected a table, got {value!r}")
+        return {str(k): _convert(args[1], v, f"{where}.{k}") for k, v in value.items()}
+    raise ConfigError(f"key {where!r}: unsupported type {hint!r}")  # pragma: no cover
+
+
+def _positive(key: str, value: float) -> None:
+    if not value > 0:
+        raise ConfigError(f"key {key!r}: must be > 0, got {value!r}")
+
+
+def _interval(key: str, pair: tuple[float, float]) -> None:
+    low, high = pair
+    if not 0 <= low <= high:
+        raise ConfigError(f"key {key!r}: need 0 <= low <= high, got {list(pair)!r}")

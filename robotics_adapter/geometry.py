@@ -1,0 +1,94 @@
+"""The grid: metres to cells and back, and sampled straight segments over a boolean grid.
+
+Cells are indexed ``(row, col) = (iy, ix)``; cell ``(iy, ix)`` covers
+``[ix*c, (ix+1)*c) x [iy*c, (iy+1)*c)`` metres for cell size ``c``.
+
+>>> grid = GridSpec(rows=4, cols=6, cell_m=0.5)
+>>> grid.to_cell((1.2, 0.3))
+(0, 2)
+>>> grid.center((0, 2))
+(1.25, 0.25)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["GridSpec", "segment_clear", "disk"]
+
+
+@dataclass(frozen=True, slots=True)
+class GridSpec:
+    """Shape and resolution of an occupancy grid."""
+
+    rows: int
+    cols: int
+    cell_m: float
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.rows, self.cols)
+
+    @property
+    def size_m(self) -> tuple[float, float]:
+        """``(width, height)`` in metres."""
+        return (self.cols * self.cell_m, self.rows * self.cell_m)
+
+    def to_cell(self, xy: tuple[float, float] | np.ndarray) -> tuple[int, int]:
+        """The cell containing a point (clipped to the grid)."""
+        ix = min(max(int(math.floor(xy[0] / self.cell_m)), 0), self.cols - 1)
+        iy = min(max(int(math.floor(xy[1] / self.cell_m)), 0), self.rows - 1)
+        return (iy, ix)
+
+    def to_cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rows and columns of many points ``(..., 2)``, clipped to the grid."""
+        ix = np.clip(np.floor(xy[..., 0] / self.cell_m).astype(np.intp), 0, self.cols - 1)
+        iy = np.clip(np.floor(xy[..., 1] / self.cell_m).astype(np.intp), 0, self.rows - 1)
+        return iy, ix
+
+    def center(self, cell: tuple[int, int]) -> tuple[float, float]:
+        """The centre of a cell in metres."""
+        return ((cell[1] + 0.5) * self.cell_m, (cell[0] + 0.5) * self.cell_m)
+
+    def centers(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Centres ``(n, 2)`` of many cells."""
+        return np.stack([(np.asarray(cols) + 0.5) * self.cell_m, (np.asarray(rows) + 0.5) * self.cell_m], axis=-1)
+
+    def inside(self, xy: np.ndarray) -> np.ndarray:
+        """Whether points ``(..., 2)`` lie inside the grid's area."""
+        w, h = self.size_m
+        return (xy[..., 0] >= 0) & (xy[..., 0] < w) & (xy[..., 1] >= 0) & (xy[..., 1] < h)
+
+
+def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, b: np.ndarray, step_cells: float = 0.25) -> bool:
+    """Whether the segment from ``a`` to ``b`` (metres) crosses no blocked cell.
+
+    The segment is sampled every ``step_cells`` cells, end points included.
+
+    >>> blocked = np.zeros((4, 4), dtype=bool); blocked[:, 2] = True
+    >>> g = GridSpec(4, 4, 1.0)
+    >>> segment_clear(blocked, g, np.array([0.5, 0.5]), np.array([1.5, 3.5]))
+    True
+    >>> segment_clear(blocked, g, np.array([0.5, 0.5]), np.array([3.5, 0.5]))
+    False
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    n = max(int(math.ceil(float(np.hypot(*(b - a))) / (grid.cell_m * step_cells))), 1)
+    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    rows, cols = grid.to_cells(a + s * (b - a))
+    return not bool(blocked[rows, cols].any())
+
+
+def disk(radius_cells: float) -> np.ndarray:
+    """A boolean disk structuring element of the given radius (in cells).
+
+    >>> disk(1).astype(int).tolist()
+    [[0, 1, 0], [1, 1, 1], [0, 1, 0]]
+    """
+    r = int(np.floor(radius_cells))
+    yy, xx = np.mgrid[-r : r + 1, -r : r + 1]
+    return (xx * xx + yy * yy) <= radius_cells * radius_cells + 1e-9

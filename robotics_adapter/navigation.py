@@ -1,0 +1,161 @@
+"""Goal following for one robot: A* on its own map, smoothing, replanning, and APF path tracking.
+
+A* runs on the map with inflated obstacles (the margin waived right around the start and the goal,
+so a robot or goal next to a wall is not walled in), and falls back to the bare obstacles when the
+margin closes every way (narrow gaps); a path is replanned when a newly known
+obstacle comes within the margin of it (one that was already there when planning, e.g. next to a
+goal by a wall, does not count).
+
+``plan`` (global: A* when the goal changes or the path becomes blocked) and ``velocity`` (local:
+the APF towards the current waypoint) are separate so their costs can be measured apart.
+
+>>> from robotics_adapter.config import MappingConfig, MotionConfig
+>>> from robotics_adapter.geometry import GridSpec
+>>> from robotics_adapter.mapping import TeamMaps
+>>> grid = GridSpec(20, 20, 0.5)
+>>> omap = TeamMaps(grid, 1, MappingConfig()).view(0)
+>>> nav = Navigator(grid, MotionConfig())
+>>> nav.set_goal((8.0, 1.0))
+>>> nav.plan(np.array([1.0, 1.0]), omap)
+'moving'
+>>> nav.velocity(np.array([1.0, 1.0]), omap, speed=2.0, dt=0.2).round(2).tolist()
+[2.0, 0.0]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robotics_adapter.config import MotionConfig
+from robotics_adapter.control import apf_velocity
+from robotics_adapter.geometry import GridSpec, segment_clear
+from robotics_adapter.mapping import OccupancyGrid
+from robotics_adapter.planning import astar, inflate, inflation_offsets, segments_clear, smooth_path
+
+__all__ = ["Navigator", "NAV_IDLE", "NAV_MOVING", "NAV_ARRIVED", "NAV_UNREACHABLE"]
+
+NAV_IDLE = "idle"
+NAV_MOVING = "moving"
+NAV_ARRIVED = "arrived"
+NAV_UNREACHABLE = "unreachable"
+
+
+class Navigator:
+    """Keeps a robot's goal, its smoothed path, and the status ``idle|moving|arrived|unreachable``.
+
+    An unreachable goal is tried again after ``retry_calls`` calls of :meth:`plan` (the map may
+    have changed meanwhile).
+    """
+
+    def __init__(self, grid: GridSpec, motion: MotionConfig, retry_calls: int = 25) -> None:
+        self.grid = grid
+        self.retry_calls = retry_calls
+        self.motion = motion
+        self.radius_cells = motion.inflation_m / grid.cell_m + 0.5
+        self._offsets = inflation_offsets(self.radius_cells)
+        self.goal: np.ndarray | None = None
+        self.status = NAV_IDLE
+        self.waypoints = np.zeros((0, 2))
+        self._cells = np.zeros((0, 2), dtype=np.intp)
+        self._next = 0
+        self._hits = 0
+        self._wait = 0
+        self.plans = 0
+
+    def set_goal(self, goal: tuple[float, float] | np.ndarray | None) -> None:
+        """Follow a new goal (metres), or hold position with ``None``; an unchanged goal keeps the path."""
+        if goal is None:
+            self.goal, self.status = None, NAV_IDLE
+            self.waypoints = np.zeros((0, 2))
+            return
+        goal = np.asarray(goal, dtype=float)
+        if self.goal is not None and self.grid.to_cell(goal) == self.grid.to_cell(self.goal):
+            self.goal = goal
+            return
+        self.goal = goal
+        self.status = NAV_MOVING
+        self.waypoints = np.zeros((0, 2))
+
+    def _margin_hits(self, occupied: np.ndarray) -> int:
+        """How many (path cell, margin offset) pairs fall on a known obstacle."""
+        cells = self._cells
+        if len(cells) == 0:
+            return 0
+        rows = np.clip(cells[:, None, 0] + self._offsets[None, :, 0], 0, self.grid.rows - 1)
+        cols = np.clip(cells[:, None, 1] + self._offsets[None, :, 1], 0, self.grid.cols - 1)
+        return int(occupied[rows, cols].sum())
+
+    def plan(self, position: np.ndarray, omap: OccupancyGrid) -> str:
+        """(Re)plan if needed and return the status."""
+        if self.status == NAV_UNREACHABLE:
+            self._wait -= 1
+            if self._wait > 0:
+                return self.status
+            self.status = NAV_MOVING
+        if self.goal is None or self.status == NAV_IDLE:
+            return self.status
+        if np.hypot(*(self.goal - position)) <= self.motion.arrival_m:
+            self.status = NAV_ARRIVED
+            return self.status
+        self.status = NAV_MOVING
+        if len(self.waypoints) and self._margin_hits(omap.occupied) <= self._hits:
+            return self.status
+        occupied = omap.occupied
+        blocked = inflate(occupied, self.radius_cells)
+        start, goal_cell = self.grid.to_cell(position), self.grid.to_cell(self.goal)
+        for cell in (start, goal_cell):  # waive the margin around both ends
+            rows = np.clip(cell[0] + self._offsets[:, 0], 0, self.grid.rows - 1)
+            cols = np.clip(cell[1] + self._offsets[:, 1], 0, self.grid.cols - 1)
+            blocked[rows, cols] = occupied[rows, cols]
+        self.plans += 1
+        if segments_clear(blocked, self.grid, position, self.goal[None])[0]:
+            self._follow(np.vstack([position, self.goal]), occupied)
+            return self.status
+        path = astar(blocked, start, goal_cell)
+        if path is None:  # a gap narrower than the margin, or a goal hugging an obstacle
+            blocked = occupied
+            path = astar(blocked, start, goal_cell)
+        if path is None:
+            self.status = NAV_UNREACHABLE
+            self._wait = self.retry_calls
+            self.waypoints = np.zeros((0, 2))
+            self._cells = np.zeros((0, 2), dtype=np.intp)
+            return self.status
+        waypoints = smooth_path(path, blocked, self.grid)
+        if len(waypoints) < 2:
+            waypoints = np.vstack([position, self.goal])
+        waypoints[-1] = self.goal
+        waypoints[0] = position
+        self._follow(waypoints, occupied)
+        return self.status
+
+    def _follow(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
+        """Take ``polyline`` (starting at the robot) as the path; remember the cells it crosses."""
+        self.waypoints = polyline[1:].copy()
+        self._next = 0
+        step = 0.5 * self.grid.cell_m
+        pieces = []
+        for a, b in zip(polyline[:-1], polyline[1:], strict=True):
+            n = max(int(np.ceil(np.hypot(*(b - a)) / step)), 1)
+            pieces.append(a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a))
+        rows, cols = self.grid.to_cells(np.vstack(pieces))
+        self._cells = np.unique(np.stack([rows, cols], axis=1), axis=0)
+        self._hits = self._margin_hits(occupied)
+
+    def velocity(self, position: np.ndarray, omap: OccupancyGrid, speed: float, dt: float) -> np.ndarray:
+        """The APF command towards the current waypoint (zero unless moving)."""
+        if self.status != NAV_MOVING or not len(self.waypoints):
+            return np.zeros(2)
+        occupied = omap.occupied
+        last = len(self.waypoints) - 1
+        while self._next < last:
+            gap = np.hypot(*(self.waypoints[self._next] - position))
+            if gap <= self.motion.arrival_m or (
+                gap <= self.motion.lookahead_m
+                and segment_clear(occupied, self.grid, position, self.waypoints[self._next + 1])
+            ):
+                self._next += 1
+            else:
+                break
+        return apf_velocity(position, self.waypoints[self._next], occupied, self.grid, speed, dt,
+                            repulsion=self.motion.apf_repulsion, influence_m=self.motion.apf_influence_m)

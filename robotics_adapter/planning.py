@@ -1,0 +1,148 @@
+"""Global planning on a robot's own map: obstacle inflation, 8-connected A*, line-of-sight smoothing.
+
+Unknown cells count as free (the robots start assuming an empty world); only known obstacles,
+inflated, block. Diagonal moves may not cut the corner of a blocked cell.
+
+>>> blocked = np.zeros((5, 5), dtype=bool); blocked[1:4, 2] = True
+>>> path = astar(blocked, (2, 0), (2, 4))
+>>> path[0], path[-1], round(path_length(path), 3)
+((2, 0), (2, 4), 6.828)
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from robotics_adapter.geometry import GridSpec, disk
+
+__all__ = ["inflate", "inflation_offsets", "astar", "path_length", "smooth_path", "segments_clear"]
+
+_SQRT2 = math.sqrt(2.0)
+
+
+def inflation_offsets(radius_cells: float) -> np.ndarray:
+    """``(k, 2)`` row/column offsets of the inflation disk.
+
+    >>> len(inflation_offsets(1.5))
+    9
+    """
+    return np.argwhere(disk(radius_cells)) - int(np.floor(radius_cells))
+
+
+def inflate(occupied: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Grow obstacles by a disk of ``radius_cells`` cells.
+
+    >>> inflate(np.eye(3, dtype=bool)[::-1] & np.eye(3, dtype=bool), 1.0).astype(int).tolist()
+    [[0, 1, 0], [1, 1, 1], [0, 1, 0]]
+    """
+    if radius_cells < 1:
+        return occupied.copy()
+    return ndimage.binary_dilation(occupied, structure=disk(radius_cells))
+
+
+def path_length(path: list[tuple[int, int]]) -> float:
+    """Length of a cell path in cells."""
+    return float(sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:], strict=False)))
+
+
+def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> list[tuple[int, int]] | None:
+    """Shortest 8-connected cell path from ``start`` to ``goal`` avoiding ``blocked`` (None if none).
+
+    Costs 1 straight and sqrt(2) diagonal, octile heuristic (consistent, so the path is optimal).
+    The start cell may be blocked (a robot inside the inflation margin can still leave it), and so
+    may the goal. The search runs on flat indices of the grid padded with a blocked border.
+    """
+    rows, cols = blocked.shape
+    width = cols + 2
+    padded = np.ones((rows + 2, width), dtype=bool)
+    padded[1:-1, 1:-1] = blocked
+    s = (start[0] + 1) * width + start[1] + 1
+    g = (goal[0] + 1) * width + goal[1] + 1
+    padded.flat[g] = False
+    blk = padded.ravel().tolist()
+    gr, gc = divmod(g, width)
+    straight = (1, -1, width, -width)
+    diagonal = ((width + 1, 1, width), (width - 1, -1, width), (-width + 1, 1, -width), (-width - 1, -1, -width))
+    n = len(blk)
+    cost = [math.inf] * n
+    came = [-1] * n
+    closed = bytearray(n)
+    cost[s] = 0.0
+    heap = [(0.0, 0.0, s)]
+    pop, push, k = heapq.heappop, heapq.heappush, _SQRT2 - 2.0
+    while heap:
+        _, _, cur = pop(heap)
+        if cur == g:
+            path = [cur]
+            while path[-1] != s:
+                path.append(came[path[-1]])
+            return [(q // width - 1, q % width - 1) for q in reversed(path)]
+        if closed[cur]:
+            continue
+        closed[cur] = 1
+        base = cost[cur]
+        for move in straight:
+            nxt = cur + move
+            if blk[nxt] or closed[nxt]:
+                continue
+            new = base + 1.0
+            if new < cost[nxt]:
+                cost[nxt] = new
+                came[nxt] = cur
+                dy = abs(nxt // width - gr)
+                dx = abs(nxt % width - gc)
+                h = dx + dy + k * (dx if dx < dy else dy)
+                push(heap, (new + h, h, nxt))
+        for move, side_a, side_b in diagonal:
+            nxt = cur + move
+            if blk[nxt] or closed[nxt] or blk[cur + side_a] or blk[cur + side_b]:
+                continue
+            new = base + _SQRT2
+            if new < cost[nxt]:
+                cost[nxt] = new
+                came[nxt] = cur
+                dy = abs(nxt // width - gr)
+                dx = abs(nxt % width - gc)
+                h = dx + dy + k * (dx if dx < dy else dy)
+                push(heap, (new + h, h, nxt))
+    return None
+
+
+def smooth_path(path: list[tuple[int, int]], blocked: np.ndarray, grid: GridSpec, horizon: int = 60) -> np.ndarray:
+    """Waypoints ``(k, 2)`` in metres: from each anchor, jump to the farthest of the next ``horizon``
+    path cells still in line of sight (all candidates are checked at once).
+
+    >>> g = GridSpec(5, 5, 1.0)
+    >>> smooth_path([(0, 0), (1, 1), (2, 2), (2, 3)], np.zeros((5, 5), dtype=bool), g).tolist()
+    [[0.5, 0.5], [3.5, 2.5]]
+    """
+    centres = grid.centers(*np.array(path).reshape(-1, 2).T)
+    out = [centres[0]]
+    i = 0
+    while i < len(path) - 1:
+        ahead = centres[i + 1 : i + 1 + horizon]
+        clear = segments_clear(blocked, grid, centres[i], ahead)
+        clear[0] = True  # neighbouring cells of a path are always joined
+        i += int(np.flatnonzero(clear)[-1]) + 1
+        out.append(centres[i])
+    return np.array(out)
+
+
+def segments_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, ends: np.ndarray,
+                   step_cells: float = 0.25) -> np.ndarray:
+    """For each end point ``(J, 2)``: whether the segment from ``a`` crosses no blocked cell.
+
+    >>> g = GridSpec(3, 3, 1.0); b = np.zeros((3, 3), dtype=bool); b[1, 1] = True
+    >>> segments_clear(b, g, np.array([0.5, 0.5]), np.array([[2.5, 0.5], [2.5, 2.5]])).tolist()
+    [True, False]
+    """
+    delta = np.asarray(ends, dtype=float) - a
+    longest = float(np.hypot(delta[:, 0], delta[:, 1]).max()) if len(delta) else 0.0
+    n = max(int(np.ceil(longest / (grid.cell_m * step_cells))), 1)
+    s = np.linspace(0.0, 1.0, n + 1)
+    rows, cols = grid.to_cells(a + s[None, :, None] * delta[:, None, :])
+    return ~blocked[rows, cols].any(axis=1)

@@ -1,0 +1,160 @@
+"""The reference controller: frontier exploration, then discovered tasks, then back to base.
+
+Made for global communication (``comms.global = true``, the paper's "ideal" setting) and still
+sound with limited range, because every choice uses only what a robot knows:
+
+* **Tasks.** Within each connected component, open tasks are staffed greedily in id order by the
+  nearest uncommitted members with the needed capabilities (members share maps, task lists and
+  these commitments, so they all compute the same assignment). A committed robot drives to its task
+  until it sees it done; it gives up after ``wait_limit_s`` at the task without the others.
+* **Exploration.** An uncommitted robot takes the frontier cell minimising the utility
+  ``h + Delta [outside own cell]`` over the weighted Voronoi partition of its map's frontier among
+  the explorers' positions (current for the component, last known for the others).
+* **Home.** With no task and no frontier left, it returns to its start position.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from robotics_adapter.controller import Command, Controller, MissionInfo, RobotView
+from robotics_adapter.coverage import frontier_goal
+from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
+from robotics_adapter.tasks import can_staff
+
+__all__ = ["ReferenceController"]
+
+
+class ReferenceController(Controller):
+    """Frontier exploration (weighted Voronoi + penalty ``delta``), greedy task staffing, return home.
+
+    Parameters
+    ----------
+    delta
+        Utility penalty (metres) for a frontier cell outside the robot's own Voronoi cell.
+    reassign_s
+        How often an exploring robot reconsiders its frontier goal.
+    wait_limit_s
+        How long a robot waits at a task for the others before giving it up for a while.
+    """
+
+    name = "reference"
+
+    def __init__(self, delta: float = 25.0, reassign_s: float = 2.0, wait_limit_s: float = 30.0) -> None:
+        self.delta = delta
+        self.reassign_s = reassign_s
+        self.wait_limit_s = wait_limit_s
+
+    def reset(self, info: MissionInfo) -> None:
+        n = len(info.team)
+        self.info = info
+        self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
+        self.commit: list[int | None] = [None] * n
+        self.arrived_at: list[float | None] = [None] * n
+        self.skip_until: list[dict[int, float]] = [{} for _ in range(n)]
+        self.goal: list[np.ndarray | None] = [None] * n
+        self.goal_time = [-np.inf] * n
+        self.dead = [np.zeros(info.grid.shape, dtype=bool) for _ in range(n)]
+        rows, cols = np.indices(info.grid.shape)
+        self._centres = info.grid.centers(rows, cols)
+
+    def decide(self, time_s: float, views: Sequence[RobotView]) -> list[Command]:
+        for view in views:
+            task = view.tasks.get(self.commit[view.id]) if self.commit[view.id] is not None else None
+            if task is not None and task.completed:
+                self._release(view.id)
+        for members in sorted({v.component for v in views}):
+            self._staff(time_s, [views[m] for m in members])
+        return [self._command(time_s, view, views) for view in views]
+
+    # -- tasks ------------------------------------------------------------------------------------
+    def _release(self, robot: int) -> None:
+        self.commit[robot] = None
+        self.arrived_at[robot] = None
+
+    def _staff(self, time_s: float, members: list[RobotView]) -> None:
+        known = members[0].tasks
+        for task in known.values():
+            if task.completed:
+                continue
+            staff = [v for v in members if self.commit[v.id] == task.id]
+            if can_staff(task.requires, [v.capabilities for v in staff]):
+                continue
+            free = [v for v in members if self.commit[v.id] is None
+                    and self.skip_until[v.id].get(task.id, -np.inf) <= time_s]
+            xy = np.asarray(task.position)
+            free.sort(key=lambda v: (float(np.hypot(*(v.position - xy))), v.id))
+            chosen: list[RobotView] = []
+            for cap, count in sorted(task.requires.items()):
+                have = sum(cap in v.capabilities for v in staff + chosen)
+                for v in free:
+                    if have >= count:
+                        break
+                    if cap in v.capabilities and v not in chosen:
+                        chosen.append(v)
+                        have += 1
+            if can_staff(task.requires, [v.capabilities for v in staff + chosen]):
+                for v in chosen:
+                    self.commit[v.id] = task.id
+                    self.arrived_at[v.id] = None
+                    self.goal[v.id] = None
+
+    # -- per robot --------------------------------------------------------------------------------
+    def _command(self, time_s: float, view: RobotView, views: Sequence[RobotView]) -> Command:
+        r = view.id
+        if self.commit[r] is not None:
+            task = view.tasks[self.commit[r]]
+            if view.nav_status == NAV_ARRIVED and self.arrived_at[r] is None:
+                self.arrived_at[r] = time_s
+            if self.arrived_at[r] is not None and time_s - self.arrived_at[r] > self.wait_limit_s:
+                self.skip_until[r][task.id] = time_s + self.wait_limit_s
+                self._release(r)
+            else:
+                return Command(goal=task.position)
+        goal = self._frontier(time_s, view, views)
+        if goal is not None:
+            return Command(goal=(float(goal[0]), float(goal[1])))
+        self.goal[r] = None
+        return Command(goal=(float(view.home[0]), float(view.home[1])))
+
+    def _frontier(self, time_s: float, view: RobotView, views: Sequence[RobotView]) -> np.ndarray | None:
+        r = view.id
+        grid = self.info.grid
+        goal = self.goal[r]
+        if goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
+            self._kill(r, goal, 2.0 if view.nav_status == NAV_ARRIVED else 1.0)
+            goal = None
+        frontier = view.map.frontiers() & ~self.dead[r]
+        if goal is not None:
+            if frontier[grid.to_cell(goal)] and time_s - self.goal_time[r] < self.reassign_s:
+                return goal
+        cells = np.argwhere(frontier)
+        if len(cells) == 0:
+            self.goal[r] = None
+            return None
+        points = grid.centers(cells[:, 0], cells[:, 1])
+        explorers, positions = self._explorers(view, views)
+        pick = frontier_goal(points, positions, self.weights[explorers], explorers.index(r), self.delta)
+        self.goal[r] = points[pick]
+        self.goal_time[r] = time_s
+        return self.goal[r]
+
+    def _explorers(self, view: RobotView, views: Sequence[RobotView]) -> tuple[list[int], np.ndarray]:
+        ids: list[int] = []
+        positions: list[np.ndarray] = []
+        for j in range(len(views)):
+            if j in view.component:
+                if j != view.id and self.commit[j] is not None:
+                    continue
+                ids.append(j)
+                positions.append(views[j].position)
+            elif j in view.teammates:
+                ids.append(j)
+                positions.append(np.asarray(view.teammates[j].position))
+        return ids, np.array(positions)
+
+    def _kill(self, robot: int, goal: np.ndarray, radius_m: float) -> None:
+        offset = self._centres - goal
+        self.dead[robot] |= np.hypot(offset[..., 0], offset[..., 1]) <= radius_m

@@ -1,0 +1,122 @@
+"""Pictures of a mission in the style of the paper's figures, and animations (GIF, or MP4 with ffmpeg).
+
+A frame shows the true obstacles, each robot's explored area shaded in its colour (the robot that
+first covered a cell), trails, robots (triangles: aerial, squares: ground), frontier cells coloured
+by their weighted Voronoi owner, tasks (grey: unknown, red: discovered, green: done) and
+communication links. Only the Agg canvas is used: no window is ever opened.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib import animation, colors
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
+from PIL import Image
+
+from del_core.errors import ConfigError
+from robotics_adapter.config import Scenario
+from robotics_adapter.simulator import Frame
+from robotics_adapter.world import World
+
+__all__ = ["draw_frame", "save_frame", "write_animation", "robot_colors"]
+
+log = logging.getLogger(__name__)
+
+
+def robot_colors(n: int) -> list[tuple[float, float, float, float]]:
+    """One distinct colour per robot (the ``tab10`` cycle)."""
+    cmap = colors.ListedColormap(list(colors.TABLEAU_COLORS.values()))
+    return [cmap(k % cmap.N) for k in range(n)]
+
+
+def draw_frame(ax: Axes, world: World, frame: Frame, scenario: Scenario) -> None:
+    """Draw one frame of a mission of ``scenario`` on ``ax``."""
+    team = scenario.team
+    task_radius_m = scenario.tasks.radius_m
+    width, height = world.grid.size_m
+    palette = robot_colors(len(team))
+    shade = np.zeros((*world.grid.shape, 4))
+    for r, colour in enumerate(palette):
+        shade[frame.covered_by == r] = (*colour[:3], 0.22)
+    ax.imshow(shade, origin="lower", extent=(0, width, 0, height), interpolation="nearest")
+    for polygon in world.obstacles:
+        ax.add_patch(Polygon(polygon, closed=True, facecolor="0.25", edgecolor="0.1", linewidth=0.5))
+    ax.add_patch(Circle(tuple(world.base_xy), world.base_radius_m, fill=False, linestyle=":", color="0.3"))
+    if len(frame.frontier_xy):
+        ax.scatter(frame.frontier_xy[:, 0], frame.frontier_xy[:, 1], s=4,
+                   c=[palette[k] for k in frame.frontier_owner], marker=".", linewidths=0)
+    for i, j in frame.links:
+        a, b = frame.positions[i], frame.positions[j]
+        ax.plot([a[0], b[0]], [a[1], b[1]], color="k", linewidth=0.6, linestyle="--", alpha=0.6)
+    for r, (trail, colour) in enumerate(zip(frame.trails, palette, strict=True)):
+        if len(trail) > 1:
+            ax.plot(trail[:, 0], trail[:, 1], color=colour, linewidth=0.8)
+        marker = "^" if "aerial" in scenario.robot_types[team[r]].capabilities else "s"
+        ax.plot(*frame.positions[r], marker=marker, color=colour, markersize=5, markeredgecolor="k",
+                markeredgewidth=0.5)
+    for k, task in enumerate(world.tasks):
+        state = "green" if frame.completed[k] else ("red" if frame.discovered[k] else "0.6")
+        ax.add_patch(Circle(task.position, task_radius_m, fill=False, color=state, linewidth=0.8))
+        ax.plot(*task.position, marker="*", color=state, markersize=7)
+    ax.set_xlim(0, width)
+    ax.set_ylim(0, height)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(f"t = {frame.time_s:.1f} s", fontsize=8)
+
+
+def _figure(size_in: float) -> tuple[Figure, Axes]:
+    fig = Figure(figsize=(size_in, size_in))
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.02, 0.02, 0.96, 0.9))
+    return fig, ax
+
+
+def save_frame(path: str | Path, world: World, frame: Frame, scenario: Scenario, size_in: float = 5.0,
+               dpi: int = 100) -> Path:
+    """Write one frame as an image (format from the suffix, e.g. ``.png``)."""
+    fig, ax = _figure(size_in)
+    draw_frame(ax, world, frame, scenario)
+    fig.savefig(path, dpi=dpi)
+    return Path(path)
+
+
+def write_animation(path: str | Path, world: World, frames: Sequence[Frame], scenario: Scenario, fps: int = 8,
+                    size_in: float = 4.0, dpi: int = 60) -> Path:
+    """Write the frames as an animated GIF (pillow) or, for ``.mp4``, a video (needs ffmpeg)."""
+    path = Path(path)
+    if not frames:
+        raise ConfigError("no frames to animate")
+    fig, ax = _figure(size_in)
+    if path.suffix.lower() == ".mp4":
+        if not animation.writers.is_available("ffmpeg"):
+            raise ConfigError(f"{path}: writing MP4 needs ffmpeg, which is not installed (use a .gif)")
+        writer = animation.FFMpegWriter(fps=fps)
+        with writer.saving(fig, str(path), dpi):
+            for frame in frames:
+                ax.clear()
+                draw_frame(ax, world, frame, scenario)
+                writer.grab_frame()
+        return path
+    if path.suffix.lower() != ".gif":
+        raise ConfigError(f"{path}: animations are written as .gif or .mp4")
+    fig.set_dpi(dpi)
+    images = []
+    for frame in frames:
+        ax.clear()
+        draw_frame(ax, world, frame, scenario)
+        fig.canvas.draw()
+        rgba = np.asarray(fig.canvas.buffer_rgba())
+        images.append(Image.fromarray(rgba[..., :3]).quantize(colors=64, method=Image.Quantize.MEDIANCUT))
+    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0,
+                   optimize=True)
+    log.info("wrote %s (%d frames)", path, len(images))
+    return path

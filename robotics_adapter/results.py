@@ -1,0 +1,120 @@
+"""The results record of a mission and its JSON form.
+
+The JSON is canonical (sorted keys, floats rounded to milliseconds or 4 digits), so the same seed
+gives the same bytes; ``wall_time_s`` is the only measured quantity and is written as ``null`` when
+``reproducible=True``.
+
+>>> r = MissionResult(seed=1, scenario="s", controller="c", team=("uav",), completed=False,
+...                   mission_time_s=2.0, time_limit_s=2.0, dt_s=0.5, steps=4, tasks=(), robots=(),
+...                   coverage=((1.0, 0.25),), wall_time_s=0.1)
+>>> r.to_json(reproducible=True).splitlines()[-1]
+'}'
+>>> '"wall_time_s": null' in r.to_json(reproducible=True)
+True
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["TaskRecord", "RobotRecord", "FaultRecord", "MissionResult"]
+
+
+@dataclass(frozen=True, slots=True)
+class TaskRecord:
+    """One task: identity, needs, and when it was discovered (by whom) and completed (None if not)."""
+
+    id: int
+    position: tuple[float, float]
+    requires: Mapping[str, int]
+    duration_s: float
+    discovered_at_s: float | None
+    discovered_by: int | None
+    completed_at_s: float | None
+
+
+@dataclass(frozen=True, slots=True)
+class FaultRecord:
+    """A fault that happened: when, and the speed factor it left."""
+
+    time_s: float
+    speed_factor: float
+
+
+@dataclass(frozen=True, slots=True)
+class RobotRecord:
+    """One robot: type, distance travelled, faults, and whether it ended at the base."""
+
+    id: int
+    type: str
+    distance_m: float
+    faults: tuple[FaultRecord, ...]
+    at_base: bool
+
+
+@dataclass(frozen=True, slots=True)
+class MissionResult:
+    """A whole mission; ``completed`` means every task done and every robot back at the base."""
+
+    seed: int
+    scenario: str
+    controller: str
+    team: tuple[str, ...]
+    completed: bool
+    mission_time_s: float
+    time_limit_s: float
+    dt_s: float
+    steps: int
+    tasks: tuple[TaskRecord, ...]
+    robots: tuple[RobotRecord, ...]
+    coverage: tuple[tuple[float, float], ...]
+    wall_time_s: float
+
+    def to_dict(self, reproducible: bool = False) -> dict[str, Any]:
+        """Plain data for JSON (times in s rounded to ms, distances to mm, coverage to 4 digits)."""
+        return {
+            "seed": self.seed,
+            "scenario": self.scenario,
+            "controller": self.controller,
+            "team": list(self.team),
+            "completed": self.completed,
+            "mission_time_s": _ms(self.mission_time_s),
+            "time_limit_s": _ms(self.time_limit_s),
+            "dt_s": _ms(self.dt_s),
+            "steps": self.steps,
+            "tasks": [
+                {
+                    "id": t.id,
+                    "position": [_ms(t.position[0]), _ms(t.position[1])],
+                    "requires": dict(sorted(t.requires.items())),
+                    "duration_s": _ms(t.duration_s),
+                    "discovered_at_s": _ms(t.discovered_at_s),
+                    "discovered_by": t.discovered_by,
+                    "completed_at_s": _ms(t.completed_at_s),
+                }
+                for t in self.tasks
+            ],
+            "robots": [
+                {
+                    "id": r.id,
+                    "type": r.type,
+                    "distance_m": _ms(r.distance_m),
+                    "faults": [{"time_s": _ms(f.time_s), "speed_factor": f.speed_factor} for f in r.faults],
+                    "at_base": r.at_base,
+                }
+                for r in self.robots
+            ],
+            "coverage": [[_ms(t), round(c, 4)] for t, c in self.coverage],
+            "wall_time_s": None if reproducible else round(self.wall_time_s, 3),
+        }
+
+    def to_json(self, reproducible: bool = False) -> str:
+        """Indented JSON with sorted keys; byte-identical for the same seed when ``reproducible``."""
+        return json.dumps(self.to_dict(reproducible), indent=2, sort_keys=True) + "\n"
+
+
+def _ms(value: float | None) -> float | None:
+    return None if value is None else round(float(value), 3)

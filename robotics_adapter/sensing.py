@@ -1,0 +1,95 @@
+"""LiDAR by vectorised ray casting with occlusion, and line-of-sight visibility of points.
+
+All robots are cast at once: rays are sampled every ``step_cells`` cells up to the range; a ray stops
+at its first occupied sample (the world's edge counts as a wall). Samples before the stop are observed
+free, the stopping cell is observed occupied.
+
+>>> import numpy as np
+>>> from robotics_adapter.geometry import GridSpec
+>>> grid = GridSpec(10, 10, 1.0)
+>>> occupied = np.zeros(grid.shape, dtype=bool); occupied[:, 7] = True
+>>> scan = cast_rays(occupied, grid, np.array([[2.5, 5.5]]), max_range=8.0, n_rays=4)
+>>> np.round(scan.ranges, 2).tolist()  # the first blocked sample: wall east, edges
+[[4.5, 4.5, 3.0, 6.0]]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robotics_adapter.geometry import GridSpec
+
+__all__ = ["Scan", "cast_rays", "visible"]
+
+
+@dataclass(frozen=True, slots=True)
+class Scan:
+    """One scan of every robot.
+
+    ``free`` and ``hit`` are flat indices ``robot * rows * cols + row * cols + col`` of the cells
+    observed free and occupied (each at most once per scan; a hit wins over a pass-through);
+    ``ranges[r, k]`` is the distance of ray ``k``'s first blocked sample (``max_range`` if none).
+    """
+
+    free: np.ndarray
+    hit: np.ndarray
+    ranges: np.ndarray
+
+
+def _ray_samples(max_range: float, grid: GridSpec, step_cells: float) -> np.ndarray:
+    step = grid.cell_m * step_cells
+    return np.arange(step, max_range + 1e-9, step)
+
+
+def cast_rays(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, max_range: float, n_rays: int,
+              step_cells: float = 0.5) -> Scan:
+    """Cast ``n_rays`` evenly spaced rays (angle 0 = +x, counter-clockwise) from each origin ``(R, 2)``."""
+    origins = np.asarray(origins, dtype=float).reshape(-1, 2)
+    angles = np.linspace(0.0, 2 * np.pi, n_rays, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    dists = _ray_samples(max_range, grid, step_cells)
+    pts = origins[:, None, None, :] + dists[None, None, :, None] * dirs[None, :, None, :]
+    inside = grid.inside(pts)
+    rows, cols = grid.to_cells(pts)
+    blocked = occupied[rows, cols] | ~inside
+    any_hit = blocked.any(axis=2)
+    first = np.where(any_hit, blocked.argmax(axis=2), len(dists))
+    samples = np.arange(len(dists))
+    flat = rows * grid.cols + cols + (np.arange(len(origins)) * grid.rows * grid.cols)[:, None, None]
+    before = samples[None, None, :] < first[:, :, None]
+    at_hit = (samples[None, None, :] == first[:, :, None]) & inside
+    own = np.arange(len(origins)) * grid.rows * grid.cols + np.ravel_multi_index(grid.to_cells(origins), grid.shape)
+    seen = np.zeros(len(origins) * grid.rows * grid.cols, dtype=np.int8)
+    seen[flat[before]] = 1
+    seen[own] = 1
+    seen[flat[at_hit]] = 2
+    free = np.flatnonzero(seen == 1)
+    hit = np.flatnonzero(seen == 2)
+    ranges = np.where(any_hit, dists[np.minimum(first, len(dists) - 1)], max_range)
+    return Scan(free=free, hit=hit, ranges=ranges)
+
+
+def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: np.ndarray, max_range: float,
+            step_cells: float = 0.5) -> np.ndarray:
+    """``(R, T)``: target ``t`` is within ``max_range`` of origin ``r`` and no occupied cell lies between.
+
+    >>> from robotics_adapter.geometry import GridSpec
+    >>> grid = GridSpec(10, 10, 1.0)
+    >>> occupied = np.zeros(grid.shape, dtype=bool); occupied[5, 3:7] = True
+    >>> visible(occupied, grid, np.array([[5.0, 2.0]]), np.array([[5.0, 8.0], [1.0, 2.0]]), 7.0).tolist()
+    [[False, True]]
+    """
+    origins = np.asarray(origins, dtype=float).reshape(-1, 2)
+    targets = np.asarray(targets, dtype=float).reshape(-1, 2)
+    if len(targets) == 0 or len(origins) == 0:
+        return np.zeros((len(origins), len(targets)), dtype=bool)
+    delta = targets[None, :, :] - origins[:, None, :]
+    dist = np.hypot(delta[..., 0], delta[..., 1])
+    n = max(int(np.ceil(max_range / (grid.cell_m * step_cells))), 1)
+    s = np.linspace(0.0, 1.0, n + 1)
+    pts = origins[:, None, None, :] + s[None, None, :, None] * delta[:, :, None, :]
+    rows, cols = grid.to_cells(pts)
+    clear = ~occupied[rows, cols].any(axis=2)
+    return (dist <= max_range) & clear

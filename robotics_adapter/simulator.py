@@ -1,0 +1,418 @@
+"""The grid-world simulator (Gymnasium-style ``reset`` / ``step``) and the mission runner.
+
+One step: faults due now take effect; each robot follows its :class:`Command` (A* + APF towards a
+goal, or a raw velocity) through the noisy dynamics; all LiDARs are cast and every robot's map is
+updated; tasks in range and line of sight are discovered (and seen done); task clocks advance; the
+communication graph is built and each connected component merges maps and task lists and calls the
+message hook. The mission ends when every task is done and every robot is at the base
+(``terminated``), or at the time limit (``truncated``).
+
+Every random choice comes from one of four generators spawned from the seed (obstacles, tasks,
+faults, motion noise), so a seed fixes the whole mission.
+
+>>> from robotics_adapter.config import Scenario, WorldConfig
+>>> from robotics_adapter.reference import ReferenceController
+>>> scenario = Scenario(world=WorldConfig(width_m=20, height_m=20, obstacles_min=1, obstacles_max=2),
+...                     time_limit_s=20.0)
+>>> result = run_mission(scenario, ReferenceController(), seed=3)
+>>> result.seed, len(result.robots), result.mission_time_s <= 20.0
+(3, 3, True)
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from robotics_adapter.comms import comm_adjacency, components, edges
+from robotics_adapter.config import Scenario
+from robotics_adapter.control import step_dynamics
+from robotics_adapter.controller import Command, Controller, KnownTask, MissionInfo, RobotView, Sighting
+from robotics_adapter.coverage import weighted_voronoi
+from robotics_adapter.mapping import TeamMaps, frontier_mask, merge_log_odds
+from robotics_adapter.navigation import Navigator
+from robotics_adapter.results import FaultRecord, MissionResult, RobotRecord, TaskRecord
+from robotics_adapter.sensing import cast_rays, visible
+from robotics_adapter.tasks import Fault, TaskTracker, draw_faults
+from robotics_adapter.world import World, generate_world
+
+__all__ = ["Simulator", "StepResult", "Frame", "run_mission", "PHASES"]
+
+log = logging.getLogger(__name__)
+
+PHASES = ("sensing", "mapping", "planning", "control", "comms", "decision")
+
+
+@dataclass(frozen=True, slots=True)
+class StepResult:
+    """What ``step`` returns: the new views and whether the mission ended (done, or out of time)."""
+
+    views: list[RobotView]
+    terminated: bool
+    truncated: bool
+
+
+@dataclass(frozen=True, slots=True)
+class Frame:
+    """A snapshot for pictures: robot poses and trails, who covered which cell, frontiers, links, tasks."""
+
+    time_s: float
+    positions: np.ndarray
+    trails: tuple[np.ndarray, ...]
+    covered_by: np.ndarray
+    frontier_xy: np.ndarray
+    frontier_owner: np.ndarray
+    links: tuple[tuple[int, int], ...]
+    goals: tuple[np.ndarray | None, ...]
+    discovered: tuple[bool, ...]
+    completed: tuple[bool, ...]
+
+
+@dataclass(slots=True)
+class _Knowledge:
+    tasks: dict[int, KnownTask] = field(default_factory=dict)
+    teammates: dict[int, Sighting] = field(default_factory=dict)
+
+
+class Simulator:
+    """A seeded mission of a :class:`Scenario`.
+
+    Parameters
+    ----------
+    scenario
+        The configuration (world, team, sensors, comms, tasks, faults, clock).
+    seed
+        Overrides ``scenario.seed``.
+    frame_every_s
+        Keep a :class:`Frame` every so many simulated seconds (None: no frames).
+    """
+
+    def __init__(self, scenario: Scenario, seed: int | None = None, frame_every_s: float | None = None) -> None:
+        self.scenario = scenario
+        self.seed = scenario.seed if seed is None else int(seed)
+        self.frame_every_s = frame_every_s
+        self.hooks: list[Callable[[float, tuple[int, ...], Sequence[RobotView]], None]] = []
+        self.timings = dict.fromkeys(PHASES, 0.0)
+        self.reset()
+
+    # -- set-up -----------------------------------------------------------------------------------
+    def reset(self, seed: int | None = None) -> list[RobotView]:
+        """Start the mission again (same seed unless given) and return the first views."""
+        if seed is not None:
+            self.seed = int(seed)
+        sc = self.scenario
+        obstacles_rng, tasks_rng, faults_rng, self._motion_rng = (
+            np.random.default_rng(s) for s in np.random.SeedSequence(self.seed).spawn(4)
+        )
+        self.world: World = generate_world(sc, obstacles_rng, tasks_rng)
+        n = len(sc.team)
+        self.faults: tuple[Fault, ...] = draw_faults(sc.faults, n, faults_rng)
+        grid = self.world.grid
+        kinds = [sc.robot_types[name] for name in sc.team]
+        self.capabilities = [frozenset(k.capabilities) for k in kinds]
+        self.speeds = np.array([k.speed_mps for k in kinds], dtype=float)
+        self.weights = np.array([k.coverage_weight for k in kinds], dtype=float)
+        self.speed_factor = np.ones(n)
+        self.positions = self.world.starts.copy()
+        self.distance = np.zeros(n)
+        self.maps = TeamMaps(grid, n, sc.mapping)
+        self.covered_by = np.full(grid.shape, -1, dtype=np.int8)
+        self.navigators = [Navigator(grid, sc.motion) for _ in range(n)]
+        self.tracker = TaskTracker(self.world.tasks, sc.tasks.radius_m)
+        self.discovered_at: list[float | None] = [None] * len(self.world.tasks)
+        self.discovered_by: list[int | None] = [None] * len(self.world.tasks)
+        self.knowledge = [_Knowledge() for _ in range(n)]
+        self._task_xy = np.array([t.position for t in self.world.tasks], dtype=float).reshape(-1, 2)
+        self.steps = 0
+        self.time_s = 0.0
+        self.done_at: float | None = None
+        self.coverage: list[tuple[float, float]] = []
+        self.frames: list[Frame] = []
+        self._trail: list[list[np.ndarray]] = [[p.copy()] for p in self.positions]
+        self._fault_seen = 0
+        self.components: list[tuple[int, ...]] = []
+        self.adjacency = np.zeros((n, n), dtype=bool)
+        self.timings = dict.fromkeys(PHASES, 0.0)
+        self.info = MissionInfo(grid=grid, base_xy=self.world.base_xy.copy(), base_radius_m=self.world.base_radius_m,
+                                team=tuple(sc.team), robot_types=MappingProxyType(dict(sc.robot_types)),
+                                starts=self.world.starts.copy(), dt_s=sc.dt_s, task_radius_m=sc.tasks.radius_m,
+                                lidar_range_m=sc.sensing.lidar_range_m,
+                                comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m)
+        self._sense()
+        self._communicate()
+        self._record_coverage()
+        self._maybe_frame(force=True)
+        return self.views()
+
+    # -- the step ---------------------------------------------------------------------------------
+    def step(self, commands: Sequence[Command]) -> StepResult:
+        """Advance one time step with one command per robot."""
+        sc = self.scenario
+        if len(commands) != len(sc.team):
+            raise ValueError(f"expected {len(sc.team)} commands, got {len(commands)}")
+        dt = sc.dt_s
+        while self._fault_seen < len(self.faults) and self.faults[self._fault_seen].time_s <= self.time_s + 1e-9:
+            fault = self.faults[self._fault_seen]
+            self.speed_factor[fault.robot] = fault.speed_factor
+            log.info("t=%.1fs fault: robot %d now at %.0f%% speed", self.time_s, fault.robot, 100 * fault.speed_factor)
+            self._fault_seen += 1
+        self._move(commands, dt)
+        self.steps += 1
+        self.time_s = round(self.steps * dt, 9)
+        self._sense()
+        for task_id in self.tracker.update(self.time_s, dt, self.positions, self.capabilities):
+            log.info("t=%.1fs task %d completed", self.time_s, task_id)
+        self._perceive_tasks()
+        self._communicate()
+        if self.steps % max(int(round(1.0 / dt)), 1) == 0:
+            self._record_coverage()
+        terminated = self.done_at is None and self.tracker.all_done and bool(self.at_base().all())
+        if terminated:
+            self.done_at = self.time_s
+        truncated = not terminated and self.time_s >= sc.time_limit_s - 1e-9
+        self._maybe_frame(force=terminated or truncated)
+        return StepResult(self.views(), terminated, truncated)
+
+    def _move(self, commands: Sequence[Command], dt: float) -> None:
+        grid = self.world.grid
+        motion = self.scenario.motion
+        clock = time.perf_counter
+        for r, command in enumerate(commands):
+            nav = self.navigators[r]
+            speed = float(self.speeds[r] * self.speed_factor[r])
+            omap = self.maps.view(r)
+            t0 = clock()
+            if command.velocity is not None:
+                nav.set_goal(None)
+                u = np.asarray(command.velocity, dtype=float)
+                t1 = t0
+            else:
+                nav.set_goal(command.goal)
+                nav.plan(self.positions[r], omap)
+                t1 = clock()
+                u = nav.velocity(self.positions[r], omap, speed, dt)
+            new = step_dynamics(self.positions[r], u, dt, speed, motion.noise_std_mps, self._motion_rng,
+                                self.world.occupied, grid)
+            self.distance[r] += float(np.hypot(*(new - self.positions[r])))
+            self.positions[r] = new
+            if self.frame_every_s is not None:
+                self._trail[r].append(new.copy())
+            t2 = clock()
+            self.timings["planning"] += t1 - t0
+            self.timings["control"] += t2 - t1
+
+    def _sense(self) -> None:
+        clock = time.perf_counter
+        t0 = clock()
+        sc = self.scenario
+        grid = self.world.grid
+        scan = cast_rays(self.world.occupied, grid, self.positions, sc.sensing.lidar_range_m, sc.sensing.rays,
+                         sc.sensing.sample_step_cells)
+        t1 = clock()
+        self.maps.update(scan.free, scan.hit)
+        cells = grid.rows * grid.cols
+        seen = np.concatenate([scan.free, scan.hit])
+        robot, cell = np.divmod(seen, cells)
+        flat = self.covered_by.reshape(-1)
+        fresh = flat[cell] < 0
+        order = np.argsort(robot[fresh], kind="stable")[::-1]  # lowest robot index written last, so it wins
+        flat[cell[fresh][order]] = robot[fresh][order]
+        t2 = clock()
+        self.timings["sensing"] += t1 - t0
+        self.timings["mapping"] += t2 - t1
+
+    def _perceive_tasks(self) -> None:
+        if not len(self._task_xy):
+            return
+        t0 = time.perf_counter()
+        sees = visible(self.world.occupied, self.world.grid, self.positions, self._task_xy,
+                       self.scenario.sensing.lidar_range_m)
+        for r, k in zip(*np.nonzero(sees), strict=True):
+            task = self.world.tasks[k]
+            known = self.knowledge[r].tasks.get(task.id)
+            done = self.tracker.completed_at[k] is not None
+            if known is None:
+                if self.discovered_at[k] is None:
+                    self.discovered_at[k], self.discovered_by[k] = self.time_s, int(r)
+                    log.info("t=%.1fs robot %d discovered task %d", self.time_s, r, task.id)
+                self.knowledge[r].tasks[task.id] = KnownTask(task.id, task.position, task.requires, task.duration_s,
+                                                             self.time_s, done)
+            elif done and not known.completed:
+                self.knowledge[r].tasks[task.id] = _completed(known)
+        self.timings["sensing"] += time.perf_counter() - t0
+
+    def _communicate(self) -> None:
+        t0 = time.perf_counter()
+        sc = self.scenario
+        grid = self.world.grid
+        reach = float("inf") if sc.comms.global_ else sc.comms.range_m
+        los = (self.world.occupied, grid) if sc.comms.line_of_sight else (None, None)
+        self.adjacency = comm_adjacency(self.positions, reach, *los)
+        self.components = components(self.adjacency)
+        now = self.time_s
+        for r in range(len(sc.team)):
+            self.knowledge[r].teammates[r] = Sighting(_xy(self.positions[r]), now)
+        t1 = time.perf_counter()
+        for members in self.components:
+            if len(members) < 2:
+                continue
+            self.maps.merge(members)
+            _merge_knowledge([self.knowledge[m] for m in members])
+        t2 = time.perf_counter()
+        self.timings["comms"] += t1 - t0
+        self.timings["mapping"] += t2 - t1
+        if self.hooks:
+            views = self.views()
+            for members in self.components:
+                if len(members) > 1:
+                    for hook in self.hooks:
+                        hook(now, members, views)
+        self.timings["comms"] += time.perf_counter() - t2
+
+    # -- observations and bookkeeping -------------------------------------------------------------
+    def views(self) -> list[RobotView]:
+        """What each robot knows now."""
+        component_of = {m: members for members in self.components for m in members}
+        sc = self.scenario
+        return [
+            RobotView(
+                id=r,
+                type=sc.team[r],
+                capabilities=self.capabilities[r],
+                coverage_weight=float(self.weights[r]),
+                position=self.positions[r].copy(),
+                speed_mps=float(self.speeds[r]),
+                speed_factor=float(self.speed_factor[r]),
+                home=self.world.starts[r].copy(),
+                time_s=self.time_s,
+                map=self.maps.view(r),
+                tasks=MappingProxyType(self.knowledge[r].tasks),
+                teammates=MappingProxyType(self.knowledge[r].teammates),
+                component=component_of.get(r, (r,)),
+                nav_status=self.navigators[r].status,
+            )
+            for r in range(len(sc.team))
+        ]
+
+    def at_base(self) -> np.ndarray:
+        """Which robots are within the base radius."""
+        return np.hypot(*(self.positions - self.world.base_xy).T) <= self.world.base_radius_m
+
+    def known_fraction(self) -> float:
+        """Share of the true free cells known to at least one robot."""
+        known = (np.abs(self.maps.log_odds) >= self.maps.view(0).known_threshold).any(axis=0)
+        return self.world.free_fraction_known(known)
+
+    def _record_coverage(self) -> None:
+        self.coverage.append((self.time_s, self.known_fraction()))
+
+    def _maybe_frame(self, force: bool = False) -> None:
+        every = self.frame_every_s
+        if every is None:
+            return
+        period = max(int(round(every / self.scenario.dt_s)), 1)
+        if not force and self.steps % period:
+            return
+        union = merge_log_odds(self.maps.log_odds)
+        thr = self.maps.view(0).known_threshold
+        cells = np.argwhere(frontier_mask(union <= -thr, np.abs(union) < thr))
+        xy = self.world.grid.centers(cells[:, 0], cells[:, 1])
+        owner = weighted_voronoi(xy, self.positions, self.weights)
+        self.frames.append(Frame(
+            time_s=self.time_s,
+            positions=self.positions.copy(),
+            trails=tuple(np.array(t) for t in self._trail),
+            covered_by=self.covered_by.copy(),
+            frontier_xy=xy,
+            frontier_owner=owner,
+            links=tuple(edges(self.adjacency)),
+            goals=tuple(None if n.goal is None else n.goal.copy() for n in self.navigators),
+            discovered=tuple(d is not None for d in self.discovered_at),
+            completed=tuple(c is not None for c in self.tracker.completed_at),
+        ))
+
+    def run(self, controller: Controller, progress: Callable[[float], None] | None = None) -> MissionResult:
+        """Run the mission from its current state to the end with ``controller``.
+
+        ``progress`` is called with the simulated time once per simulated second.
+        """
+        start = time.perf_counter()
+        controller.reset(self.info)
+        self.hooks = [controller.communicate]
+        views = self.views()
+        per_second = max(int(round(1.0 / self.scenario.dt_s)), 1)
+        while True:
+            t0 = time.perf_counter()
+            commands = controller.decide(self.time_s, views)
+            self.timings["decision"] += time.perf_counter() - t0
+            outcome = self.step(commands)
+            views = outcome.views
+            if progress is not None and self.steps % per_second == 0:
+                progress(self.time_s)
+            if outcome.terminated or outcome.truncated:
+                break
+        return self.result(controller.name, wall_time_s=time.perf_counter() - start)
+
+    def result(self, controller: str = "", wall_time_s: float = 0.0) -> MissionResult:
+        """The results record of the mission so far."""
+        sc = self.scenario
+        at_base = self.at_base()
+        tasks = tuple(
+            TaskRecord(t.id, t.position, dict(t.requires), t.duration_s, self.discovered_at[k],
+                       self.discovered_by[k], self.tracker.completed_at[k])
+            for k, t in enumerate(self.world.tasks)
+        )
+        robots = tuple(
+            RobotRecord(r, sc.team[r], float(self.distance[r]),
+                        tuple(FaultRecord(f.time_s, f.speed_factor) for f in self.faults[: self._fault_seen]
+                              if f.robot == r),
+                        bool(at_base[r]))
+            for r in range(len(sc.team))
+        )
+        return MissionResult(
+            seed=self.seed, scenario=sc.name, controller=controller, team=tuple(sc.team),
+            completed=self.done_at is not None,
+            mission_time_s=self.done_at if self.done_at is not None else self.time_s,
+            time_limit_s=sc.time_limit_s, dt_s=sc.dt_s, steps=self.steps, tasks=tasks, robots=robots,
+            coverage=tuple(self.coverage), wall_time_s=wall_time_s,
+        )
+
+
+def _xy(p: np.ndarray) -> tuple[float, float]:
+    return (float(p[0]), float(p[1]))
+
+
+def _completed(task: KnownTask) -> KnownTask:
+    return KnownTask(task.id, task.position, task.requires, task.duration_s, task.discovered_at_s, True)
+
+
+def _merge_knowledge(group: list[_Knowledge]) -> None:
+    tasks: dict[int, KnownTask] = {}
+    mates: dict[int, Sighting] = {}
+    for k in group:
+        for tid, task in k.tasks.items():
+            old = tasks.get(tid)
+            if old is None:
+                tasks[tid] = task
+            elif task.completed and not old.completed:
+                tasks[tid] = _completed(old)
+        for rid, seen in k.teammates.items():
+            if rid not in mates or seen.time_s > mates[rid].time_s:
+                mates[rid] = seen
+    for k in group:
+        k.tasks.clear()
+        k.tasks.update(sorted(tasks.items()))
+        k.teammates.clear()
+        k.teammates.update(sorted(mates.items()))
+
+
+def run_mission(scenario: Scenario, controller: Controller, seed: int | None = None,
+                frame_every_s: float | None = None,
+                progress: Callable[[float], None] | None = None) -> MissionResult:
+    """Run a whole mission of ``scenario`` with ``controller`` (see :meth:`Simulator.run`)."""
+    return Simulator(scenario, seed=seed, frame_every_s=frame_every_s).run(controller, progress)

@@ -1,0 +1,120 @@
+"""Tasks (position, required capabilities as counts, duration) and faults (a speed cut at a time).
+
+A task is done once robots able to fill every required slot stay *simultaneously* within its radius
+``r_c`` for its whole duration; leaving resets the clock.
+
+>>> can_staff({"ground": 2}, [{"ground"}, {"aerial"}])
+False
+>>> can_staff({"aerial": 1, "ground": 1}, [{"ground"}, {"aerial"}])
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from robotics_adapter.config import FaultConfig
+
+__all__ = ["Task", "Fault", "TaskTracker", "can_staff", "draw_faults"]
+
+
+@dataclass(frozen=True, slots=True)
+class Task:
+    """A stationary task ``(x, y, R, delta)``; ``requires`` maps capability to robot count."""
+
+    id: int
+    position: tuple[float, float]
+    requires: Mapping[str, int]
+    duration_s: float
+
+
+@dataclass(frozen=True, slots=True)
+class Fault:
+    """From ``time_s`` on, robot ``robot`` moves at ``speed_factor`` times its top speed (0 = stopped)."""
+
+    robot: int
+    time_s: float
+    speed_factor: float
+
+
+def can_staff(requires: Mapping[str, int], capabilities: Iterable[Iterable[str]]) -> bool:
+    """Whether the robots (each a capability set, each filling one slot) cover every required slot.
+
+    A bipartite matching of slots to robots by augmenting paths (Kuhn's algorithm).
+    """
+    slots = [cap for cap, n in sorted(requires.items()) for _ in range(n)]
+    robots = [frozenset(c) for c in capabilities]
+    if len(slots) > len(robots):
+        return False
+    owner: dict[int, int] = {}  # robot -> slot
+
+    def augment(slot: int, seen: set[int]) -> bool:
+        for r, caps in enumerate(robots):
+            if slots[slot] in caps and r not in seen:
+                seen.add(r)
+                if r not in owner or augment(owner[r], seen):
+                    owner[r] = slot
+                    return True
+        return False
+
+    return all(augment(s, set()) for s in range(len(slots)))
+
+
+class TaskTracker:
+    """Ground truth of task progress: completion clocks and completion times.
+
+    >>> t = TaskTracker([Task(0, (0.0, 0.0), {"ground": 1}, 1.0)], radius_m=1.0)
+    >>> caps = [frozenset({"ground"})]
+    >>> [t.update(s * 0.5, 0.5, np.array([[0.2, 0.0]]), caps) for s in range(1, 4)]
+    [[], [0], []]
+    >>> t.completed_at
+    [1.0]
+    """
+
+    def __init__(self, tasks: Sequence[Task], radius_m: float) -> None:
+        self.tasks = tuple(tasks)
+        self.radius_m = radius_m
+        self.progress_s = [0.0] * len(self.tasks)
+        self.completed_at: list[float | None] = [None] * len(self.tasks)
+        self._xy = np.array([t.position for t in self.tasks], dtype=float).reshape(-1, 2)
+
+    @property
+    def all_done(self) -> bool:
+        return all(c is not None for c in self.completed_at)
+
+    def update(self, t: float, dt: float, positions: np.ndarray, capabilities: Sequence[frozenset[str]]) -> list[int]:
+        """Advance every open task's clock by ``dt`` if staffed at time ``t``; return ids finished now."""
+        if not self.tasks:
+            return []
+        near = np.hypot(*(positions[None, :, :] - self._xy[:, None, :]).transpose(2, 0, 1)) <= self.radius_m
+        done: list[int] = []
+        for k, task in enumerate(self.tasks):
+            if self.completed_at[k] is not None:
+                continue
+            present = [capabilities[r] for r in np.flatnonzero(near[k])]
+            if present and can_staff(task.requires, present):
+                self.progress_s[k] += dt
+                if self.progress_s[k] >= task.duration_s - 1e-9:
+                    self.completed_at[k] = t
+                    done.append(task.id)
+            else:
+                self.progress_s[k] = 0.0
+        return done
+
+
+def draw_faults(config: FaultConfig, n_robots: int, rng: np.random.Generator) -> tuple[Fault, ...]:
+    """``config.count`` faults on distinct robots at uniform times in ``config.window_s``.
+
+    >>> cfg = FaultConfig(count=2)
+    >>> faults = draw_faults(cfg, 3, np.random.default_rng(1))
+    >>> len({f.robot for f in faults}), all(5 <= f.time_s <= 60 for f in faults)
+    (2, True)
+    """
+    robots = rng.choice(n_robots, size=config.count, replace=False)
+    times = rng.uniform(*config.window_s, size=config.count)
+    factors = rng.choice(np.asarray(config.speed_factors, dtype=float), size=config.count)
+    faults = [Fault(int(r), round(float(s), 2), float(f)) for r, s, f in zip(robots, times, factors, strict=True)]
+    return tuple(sorted(faults, key=lambda f: (f.time_s, f.robot)))

@@ -1,0 +1,135 @@
+"""Ground truth: a seeded world of random convex obstacles, the base, start poses and tasks.
+
+Obstacles are convex polygons (the convex hull of points around a random centre) kept clear of the
+base; tasks are placed on free cells reachable from the base (with the planner's inflation), away
+from the base and from each other, with requirements the team can staff.
+
+>>> from robotics_adapter.config import Scenario
+>>> import numpy as np
+>>> world = generate_world(Scenario(), np.random.default_rng(0), np.random.default_rng(1))
+>>> world.occupied.shape, len(world.tasks), bool(world.occupied[world.grid.to_cell(world.base_xy)])
+((100, 100), 2, False)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+from scipy.spatial import ConvexHull
+
+from del_core.errors import ConfigError
+from robotics_adapter.config import Scenario
+from robotics_adapter.geometry import GridSpec, disk
+from robotics_adapter.tasks import Task, can_staff
+
+__all__ = ["World", "generate_world", "start_positions", "rasterize_polygon"]
+
+
+@dataclass(frozen=True, slots=True)
+class World:
+    """The true environment: occupancy (rows = y), obstacle polygons, base, start poses and tasks."""
+
+    grid: GridSpec
+    occupied: np.ndarray
+    obstacles: tuple[np.ndarray, ...]
+    base_xy: np.ndarray
+    base_radius_m: float
+    starts: np.ndarray
+    tasks: tuple[Task, ...]
+
+    def free_fraction_known(self, known: np.ndarray) -> float:
+        """Share of the true free cells that ``known`` (a boolean grid) marks as known."""
+        free = ~self.occupied
+        return float((known & free).sum() / max(int(free.sum()), 1))
+
+
+def rasterize_polygon(grid: GridSpec, vertices: np.ndarray) -> np.ndarray:
+    """Cells whose centre lies inside a convex polygon (vertices counter-clockwise).
+
+    >>> g = GridSpec(4, 4, 1.0)
+    >>> int(rasterize_polygon(g, np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])).sum())
+    4
+    """
+    centres = grid.centers(*np.indices(grid.shape).reshape(2, -1))
+    inside = np.ones(len(centres), dtype=bool)
+    for a, b in zip(vertices, np.roll(vertices, -1, axis=0), strict=True):
+        edge = b - a
+        inside &= (edge[0] * (centres[:, 1] - a[1]) - edge[1] * (centres[:, 0] - a[0])) >= 0
+    return inside.reshape(grid.shape)
+
+
+def start_positions(base_xy: np.ndarray, n: int, spacing_m: float = 1.0) -> np.ndarray:
+    """``n`` start points on a square lattice around the base, nearest first.
+
+    >>> start_positions(np.array([5.0, 5.0]), 3).tolist()
+    [[5.0, 5.0], [5.0, 4.0], [4.0, 5.0]]
+    """
+    k = int(np.ceil(np.sqrt(n))) + 1
+    offsets = np.array([(dx, dy) for dy in range(-k, k + 1) for dx in range(-k, k + 1)], dtype=float)
+    order = np.lexsort((offsets[:, 0], offsets[:, 1], np.hypot(offsets[:, 0], offsets[:, 1])))
+    return base_xy + spacing_m * offsets[order[:n]]
+
+
+def _random_obstacle(scenario: Scenario, rng: np.random.Generator) -> np.ndarray:
+    w = scenario.world
+    base = np.asarray(w.base_xy_m)
+    while True:
+        radius = rng.uniform(*w.obstacle_radius_m)
+        centre = rng.uniform((0.0, 0.0), (w.width_m, w.height_m))
+        if np.hypot(*(centre - base)) > radius + w.base_radius_m + 2.0:
+            break
+    angles = np.sort(rng.uniform(0.0, 2 * np.pi, size=int(rng.integers(4, 9))))
+    radii = radius * rng.uniform(0.6, 1.0, size=len(angles))
+    points = centre + np.stack([radii * np.cos(angles), radii * np.sin(angles)], axis=1)
+    hull = ConvexHull(points)
+    return points[hull.vertices]  # counter-clockwise
+
+
+def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base: np.ndarray,
+                 rng: np.random.Generator) -> tuple[Task, ...]:
+    cfg = scenario.tasks
+    if cfg.count == 0:
+        return ()
+    team_caps = [set(scenario.robot_types[name].capabilities) for name in scenario.team]
+    options = [dict(req) for req in cfg.requirements if can_staff(req, team_caps)]
+    if not options:
+        raise ConfigError("key 'tasks.requirements': the team cannot staff any of the requirements")
+    margin = scenario.motion.inflation_m / grid.cell_m + 1.0
+    free = ~ndimage.binary_dilation(occupied, structure=disk(margin))
+    labels, _ = ndimage.label(free, structure=np.ones((3, 3), dtype=bool))
+    base_label = labels[grid.to_cell(base)]
+    rows, cols = np.nonzero(labels == base_label)
+    centres = grid.centers(rows, cols)
+    w, h = grid.size_m
+    ok = (np.hypot(*(centres - base).T) >= cfg.min_base_distance_m)
+    ok &= (centres[:, 0] > 1.0) & (centres[:, 0] < w - 1.0) & (centres[:, 1] > 1.0) & (centres[:, 1] < h - 1.0)
+    candidates = centres[ok]
+    tasks: list[Task] = []
+    for k in range(cfg.count):
+        if len(candidates) == 0:
+            raise ConfigError("key 'tasks.count': not enough reachable free space for the tasks")
+        xy = candidates[rng.integers(len(candidates))]
+        candidates = candidates[np.hypot(*(candidates - xy).T) > 4 * cfg.radius_m]
+        requires = options[int(rng.integers(len(options)))]
+        duration = round(float(rng.uniform(*cfg.duration_s)), 2)
+        tasks.append(Task(k, (float(xy[0]), float(xy[1])), requires, duration))
+    return tuple(tasks)
+
+
+def generate_world(scenario: Scenario, obstacle_rng: np.random.Generator, task_rng: np.random.Generator) -> World:
+    """Build the true world of a scenario from two independent random streams."""
+    w = scenario.world
+    grid = GridSpec(int(round(w.height_m / w.cell_m)), int(round(w.width_m / w.cell_m)), w.cell_m)
+    base = np.asarray(w.base_xy_m, dtype=float)
+    n_obstacles = int(obstacle_rng.integers(w.obstacles_min, w.obstacles_max + 1))
+    polygons = tuple(_random_obstacle(scenario, obstacle_rng) for _ in range(n_obstacles))
+    occupied = np.zeros(grid.shape, dtype=bool)
+    for polygon in polygons:
+        occupied |= rasterize_polygon(grid, polygon)
+    starts = start_positions(base, len(scenario.team))
+    if not grid.inside(starts).all():
+        raise ConfigError("key 'world.base_xy_m': the team's start positions leave the world")
+    tasks = _place_tasks(scenario, grid, occupied, base, task_rng)
+    return World(grid, occupied, polygons, base, w.base_radius_m, starts, tasks)
