@@ -5,8 +5,8 @@ The enumeration covers every plan that can be optimal when travel times obey the
 or a step from a plan, never delays anything, because every time is a non-decreasing function of the
 earlier ones. So it is enough to enumerate
 
-* for each task, a *minimal* covering set of robots (no robot can be dropped; an uncoverable task stays
-  unassigned and is penalised like everywhere else);
+* for each task, a *minimal* covering set of robots (no robot can be dropped); for a task the team cannot
+  cover, a minimal set with the least shortfall (the penalty dominates every makespan);
 * for each disconnected robot, no gossip or one gossip (gossiper, particle); a gossiped robot must have
   steps of its own, every robot with steps must be reachable from ``v0`` through the gossips;
 * every order of each robot's steps.
@@ -42,19 +42,21 @@ _BATCH = 8192
 
 
 def _minimal_covers(compiled: Compiled, task: int) -> list[tuple[int, ...]]:
+    """Sets of robots with the least capability shortfall for a task (0 when it can be covered) from which
+    no robot can be dropped without raising it."""
     need = compiled.requires[task]
     useful = [i for i in range(compiled.n) if compiled.capabilities[i][need > 0].any()]
 
-    def covers(robots: tuple[int, ...]) -> bool:
-        return bool(np.all(compiled.capabilities[list(robots)].sum(axis=0) >= need)) if robots else False
+    def shortfall(robots: tuple[int, ...]) -> int:
+        return int(np.clip(need - compiled.capabilities[list(robots)].sum(axis=0), 0, None).sum())
 
-    found = [
+    subsets = [s for size in range(len(useful) + 1) for s in itertools.combinations(useful, size)]
+    least = min(shortfall(s) for s in subsets)
+    return [
         s
-        for size in range(1, len(useful) + 1)
-        for s in itertools.combinations(useful, size)
-        if covers(s) and not any(covers(tuple(r for r in s if r != x)) for x in s)
+        for s in subsets
+        if shortfall(s) == least and not any(shortfall(tuple(r for r in s if r != x)) == least for x in s)
     ]
-    return found or [()]
 
 
 def _gossip_options(compiled: Compiled, j: int) -> list[tuple[int, int] | None]:
@@ -137,4 +139,6 @@ def solve_exact(problem: AllocationProblem, *, max_candidates: int = 2_000_000) 
             flush()
     if batch:
         flush()
-    return build_allocation(problem, plans_of(compiled, best_genes), method="exact", stopped_by="enumeration")
+    return build_allocation(
+        problem, plans_of(compiled, best_genes), method="exact", stopped_by="enumeration", compiled=compiled
+    )

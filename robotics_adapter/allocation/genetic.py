@@ -73,7 +73,7 @@ class GAConfig:
 
     population: int = 48
     generations: int = 300
-    stall: int = 60
+    stall: int = 30
     elite: int = 2
     crossover_rate: float = 0.9
     mutation_rate: float = 1.0
@@ -207,4 +207,5 @@ def allocate(
         warm_start_cost=warm_cost,
         generations=generation,
         stopped_by=stopped_by,
+        compiled=compiled,
     )

@@ -72,7 +72,7 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     need[:, :m] = assigned.sum(axis=1)
     need = need.ravel()
 
-    target = np.where(genes >= m, c.target[np.maximum(genes, 0)], -1).ravel()
+    target = np.append(c.target, -1)[genes].ravel()  # gossiped robot per step; -1 for tasks and idle genes
     gossips = np.flatnonzero(target >= 0)
     first = np.full(pop * n, target.size)  # per (individual, target robot): flat index of its informing step
     np.minimum.at(first, gossips // (n * t) * n + target[gossips], gossips)

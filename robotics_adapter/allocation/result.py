@@ -183,9 +183,13 @@ def build_allocation(
     warm_start_cost: float | None = None,
     generations: int = 0,
     stopped_by: str = "",
+    compiled: Compiled | None = None,
 ) -> Allocation:
-    """Schedule explicit plans and wrap them, with their times and cost, in an :class:`Allocation`."""
-    compiled = compile_problem(problem)
+    """Schedule explicit plans and wrap them, with their times and cost, in an :class:`Allocation`.
+
+    ``compiled`` (the problem's :func:`compile_problem`) saves recompiling it.
+    """
+    compiled = compiled if compiled is not None else compile_problem(problem)
     genes, returns = plans_to_genes(compiled, plans)
     sim = simulate(compiled, genes, returns, detail=True)
     robot_plans = []
