@@ -312,7 +312,11 @@ def _toml_name(name: str) -> str:
 def _build(cls: type, data: Any, prefix: str) -> Any:
     if not isinstance(data, Mapping):
         raise ConfigError(f"key {prefix!r}: expected a table")
-    return cls(**_convert_fields(cls, data, prefix))
+    kwargs = _convert_fields(cls, data, prefix)
+    for f in dataclasses.fields(cls):
+        if f.name not in kwargs and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ConfigError(f"key '{prefix}.{_toml_name(f.name)}': missing (required)")
+    return cls(**kwargs)
 
 
 def _convert_fields(cls: type, data: Mapping[str, Any], prefix: str, skip: set[str] = frozenset()) -> dict:

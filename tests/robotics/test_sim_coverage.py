@@ -1,0 +1,50 @@
+"""Weighted Voronoi partition against its brute-force definition; frontier utility and goals."""
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from robotics_adapter.coverage import (
+    frontier_goal,
+    frontier_utility,
+    meeting_point,
+    voronoi_cells,
+    weighted_voronoi,
+)
+
+
+@given(st.integers(0, 2**32 - 1), st.integers(1, 6), st.integers(0, 40))
+def test_partition_matches_the_generalised_dirichlet_definition(seed, n, f):
+    rng = np.random.default_rng(seed)
+    points = rng.uniform(0, 50, size=(f, 2)).round(1)
+    positions = rng.uniform(0, 50, size=(n, 2)).round(1)
+    weights = rng.choice([0.5, 1.0, 1.5, 2.0], size=n)
+    labels = weighted_voronoi(points, positions, weights)
+    cells = voronoi_cells(labels, n)
+    assert sorted(np.concatenate(cells).tolist()) == list(range(f))
+    for z, point in enumerate(points):
+        scaled = [weights[k] * np.hypot(*(point - positions[k])) for k in range(n)]
+        owners = [j for j in range(n) if all(scaled[j] <= scaled[k] + 1e-9 for k in range(n) if k != j)]
+        assert labels[z] == min(owners)  # V_ij as in the paper; ties to the lowest index
+
+
+def test_utility_penalises_points_outside_the_cell_and_goal_is_its_argmin():
+    points = np.array([[1.0, 0.0], [4.0, 0.0], [9.0, 0.0]])
+    positions = np.array([[0.0, 0.0], [10.0, 0.0]])
+    labels = weighted_voronoi(points, positions, np.ones(2))
+    u = frontier_utility(points, labels, 1, positions[1], delta=100.0)
+    assert u.tolist() == [109.0, 106.0, 1.0]
+    assert frontier_goal(points, positions, np.ones(2), 1, delta=100.0) == 2
+    assert frontier_goal(points[:2], positions, np.ones(2), 1, delta=100.0) == 1  # empty cell: nearest outside
+    assert frontier_goal(np.zeros((0, 2)), positions, np.ones(2), 0, delta=1.0) is None
+
+
+def test_goal_uses_any_cost_and_accepts_belief_positions():
+    points = np.array([[0.0, 5.0], [5.0, 0.0]])
+    particles = np.array([[0.0, 0.0], [0.0, 0.0]])  # two belief particles at the same place
+    only_y = lambda pts, pos: np.abs(pts[:, 1] - pos[1])  # noqa: E731
+    assert frontier_goal(points, particles, np.array([1.0, 2.0]), 0, delta=0.0, cost=only_y) == 1
+
+
+def test_meeting_point_is_the_mean():
+    assert meeting_point(np.array([[0.0, 0.0], [4.0, 0.0], [2.0, 6.0]])).tolist() == [2.0, 2.0]

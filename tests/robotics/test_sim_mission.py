@@ -1,0 +1,100 @@
+"""End-to-end missions: a seeded mission completes, results are deterministic, the CLI works."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from del_core.cli import main
+from robotics_adapter.config import load_scenario
+from robotics_adapter.controller import Command, Controller
+from robotics_adapter.reference import ReferenceController
+from robotics_adapter.simulator import Simulator, run_mission
+
+SMALL = Path(__file__).parents[2] / "examples" / "missions" / "small.toml"
+
+
+def test_seeded_mission_completes_end_to_end():
+    scenario = load_scenario(SMALL)
+    result = run_mission(scenario, ReferenceController(), seed=1)
+    assert result.completed and result.mission_time_s < scenario.time_limit_s
+    for task in result.tasks:
+        assert task.discovered_at_s is not None and task.completed_at_s is not None
+        assert task.completed_at_s >= task.discovered_at_s + task.duration_s - 1e-6
+        assert task.completed_at_s <= result.mission_time_s
+    assert all(r.at_base and r.distance_m > 0 for r in result.robots)
+    fractions = [c for _, c in result.coverage]
+    assert fractions == sorted(fractions) and fractions[-1] > 0.95
+
+
+def test_same_seed_same_bytes_other_seed_other_mission():
+    scenario = load_scenario(SMALL)
+    a = run_mission(scenario, ReferenceController(), seed=4).to_json(reproducible=True)
+    b = run_mission(scenario, ReferenceController(), seed=4).to_json(reproducible=True)
+    c = run_mission(scenario, ReferenceController(), seed=5).to_json(reproducible=True)
+    assert a == b and a != c
+
+
+def test_reset_replays_the_mission():
+    sim = Simulator(load_scenario(SMALL), seed=2)
+    first = sim.run(ReferenceController()).to_json(reproducible=True)
+    sim.reset()
+    assert sim.run(ReferenceController()).to_json(reproducible=True) == first
+    sim.reset(seed=3)
+    assert sim.seed == 3 and sim.run(ReferenceController()).to_json(reproducible=True) != first
+
+
+class _Recorder(Controller):
+    """Holds still and checks that each view only holds what its robot could know."""
+
+    name = "recorder"
+
+    def __init__(self, sim):
+        self.sim = sim
+
+    def decide(self, time_s, views):
+        for view in views:
+            assert view.map.log_odds is self.sim.maps.log_odds[view.id] or np.shares_memory(
+                view.map.log_odds, self.sim.maps.log_odds[view.id])
+            for task in view.tasks.values():
+                assert task.discovered_at_s <= time_s
+            assert view.id in view.component
+        return [Command(velocity=(0.0, 1.0)) if v.id == 0 else Command() for v in views]
+
+
+def test_a_lone_robot_learns_nothing_from_out_of_range_teammates():
+    scenario = load_scenario(SMALL)
+    scenario = dataclasses.replace(scenario, comms=dataclasses.replace(scenario.comms, global_=False, range_m=1.5),
+                                   time_limit_s=6.0)
+    sim = Simulator(scenario, seed=1)
+    result = sim.run(_Recorder(sim))
+    assert not result.completed and result.mission_time_s == 6.0
+    mover = sim.views()[0]
+    assert mover.component == (0,) and mover.teammates[1].time_s < 6.0
+    assert not np.array_equal(sim.maps.log_odds[0], sim.maps.log_odds[1])
+
+
+def test_cli_run_writes_the_results_json(tmp_path, capsys):
+    out = tmp_path / "r.json"
+    assert main(["sim", "run", str(SMALL), "--seed", "1", "--json", str(out), "--reproducible", "--no-progress"]) == 0
+    assert "completed" in capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert {"seed", "completed", "mission_time_s", "tasks", "robots", "wall_time_s"} <= set(data)
+    assert data["seed"] == 1 and data["completed"] is True and data["wall_time_s"] is None
+    assert set(data["tasks"][0]) >= {"id", "requires", "discovered_at_s", "completed_at_s"}
+    assert set(data["robots"][0]) >= {"id", "type", "distance_m", "faults"}
+    assert main(["sim", "run", str(SMALL), "--seed", "1", "--json", "-", "--reproducible",
+                 "--no-progress"]) == 0
+    assert json.loads(capsys.readouterr().out) == data
+
+
+def test_cli_gif_of_a_tiny_mission(tmp_path):
+    from PIL import Image
+
+    gif = tmp_path / "m.gif"
+    assert main(["sim", "run", str(SMALL), "--seed", "2", "--gif", str(gif), "--frame-every", "6",
+                 "--no-progress"]) == 0
+    with Image.open(gif) as im:
+        assert im.format == "GIF" and im.n_frames >= 3
+    assert main(["sim", "run", str(SMALL), "--gif", str(tmp_path / "m.png"), "--no-progress"]) == 2

@@ -1,0 +1,103 @@
+"""A* against networkx on random grids, smoothing, and replanning when the path becomes blocked."""
+
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from robotics_adapter.config import MappingConfig, MotionConfig
+from robotics_adapter.geometry import GridSpec, segment_clear
+from robotics_adapter.mapping import TeamMaps
+from robotics_adapter.navigation import NAV_ARRIVED, NAV_MOVING, NAV_UNREACHABLE, Navigator
+from robotics_adapter.planning import astar, inflate, path_length, smooth_path
+
+
+def _graph(blocked: np.ndarray) -> nx.Graph:
+    """The same grid graph, built independently: 8-connected, no cutting of blocked corners."""
+    rows, cols = blocked.shape
+    g = nx.Graph()
+    free = [(r, c) for r in range(rows) for c in range(cols) if not blocked[r, c]]
+    g.add_nodes_from(free)
+    for r, c in free:
+        for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+            nr, nc = r + dr, c + dc
+            if not (0 <= nr < rows and 0 <= nc < cols) or blocked[nr, nc]:
+                continue
+            if dr and dc and (blocked[r, nc] or blocked[nr, c]):
+                continue
+            g.add_edge((r, c), (nr, nc), weight=math.hypot(dr, dc))
+    return g
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_astar_is_optimal_against_networkx(seed):
+    rng = np.random.default_rng(seed)
+    shape = tuple(rng.integers(6, 25, size=2))
+    blocked = rng.random(shape) < rng.uniform(0.1, 0.4)
+    free = np.argwhere(~blocked)
+    start, goal = (tuple(int(v) for v in free[k]) for k in rng.choice(len(free), size=2))
+    path = astar(blocked, start, goal)
+    g = _graph(blocked)
+    if not nx.has_path(g, start, goal):
+        assert path is None
+        return
+    best = nx.shortest_path_length(g, start, goal, weight="weight")
+    assert path is not None and path[0] == start and path[-1] == goal
+    assert math.isclose(path_length(path), best, rel_tol=1e-9, abs_tol=1e-9)
+    for a, b in zip(path, path[1:], strict=False):
+        assert g.has_edge(a, b)
+
+
+def test_smoothing_keeps_line_of_sight_and_shortens():
+    grid = GridSpec(30, 30, 0.5)
+    blocked = np.zeros(grid.shape, dtype=bool)
+    blocked[5:25, 14:16] = True
+    path = astar(blocked, (15, 2), (15, 27))
+    waypoints = smooth_path(path, blocked, grid)
+    assert np.allclose(waypoints[0], grid.center((15, 2))) and np.allclose(waypoints[-1], grid.center((15, 27)))
+    assert len(waypoints) < len(path)
+    for a, b in zip(waypoints, waypoints[1:], strict=False):
+        assert segment_clear(blocked, grid, a, b)
+    length = np.hypot(*np.diff(waypoints, axis=0).T).sum()
+    assert length <= path_length(path) * grid.cell_m + 1e-9
+
+
+def test_inflation_grows_obstacles_by_the_margin():
+    occupied = np.zeros((7, 7), dtype=bool)
+    occupied[3, 3] = True
+    assert inflate(occupied, 1.5).sum() == 9 and inflate(occupied, 0.5).sum() == 1
+
+
+def _follow(nav, omap, start, steps=200, dt=0.2):
+    pos = np.array(start, dtype=float)
+    for _ in range(steps):
+        if nav.plan(pos, omap) != NAV_MOVING:
+            break
+        pos = pos + nav.velocity(pos, omap, speed=2.0, dt=dt) * dt
+    return pos
+
+
+def test_navigator_replans_when_a_new_obstacle_blocks_the_path():
+    grid = GridSpec(40, 40, 0.5)
+    maps = TeamMaps(grid, 1, MappingConfig())
+    omap = maps.view(0)
+    nav = Navigator(grid, MotionConfig())
+    nav.set_goal((18.0, 10.0))
+    assert nav.plan(np.array([2.0, 10.0]), omap) == NAV_MOVING and nav.plans == 1
+    wall = [r * grid.cols + 20 for r in range(8, 33)]  # a wall across the straight line, now observed
+    maps.update(free=np.array([], dtype=int), hit=np.array(wall))
+    nav.plan(np.array([2.0, 10.0]), omap)
+    assert nav.plans == 2
+    end = _follow(nav, omap, (2.0, 10.0), steps=400)
+    assert nav.status == NAV_ARRIVED and np.hypot(*(end - (18.0, 10.0))) <= MotionConfig().arrival_m
+
+
+def test_navigator_reports_an_enclosed_goal_unreachable():
+    grid = GridSpec(20, 20, 0.5)
+    maps = TeamMaps(grid, 1, MappingConfig())
+    ring = [r * 20 + c for r in range(8, 13) for c in range(8, 13) if r in (8, 12) or c in (8, 12)]
+    maps.update(free=np.array([], dtype=int), hit=np.array(ring))
+    nav = Navigator(grid, MotionConfig())
+    nav.set_goal(grid.center((10, 10)))
+    assert nav.plan(np.array([1.0, 1.0]), maps.view(0)) == NAV_UNREACHABLE

@@ -1,0 +1,66 @@
+"""LiDAR ray casting against hand-made grids, occlusion, and line-of-sight visibility."""
+
+import numpy as np
+import pytest
+
+from robotics_adapter.geometry import GridSpec
+from robotics_adapter.sensing import cast_rays, visible
+
+GRID = GridSpec(10, 10, 1.0)
+
+
+def _cells(flat, robot=0):
+    per = GRID.rows * GRID.cols
+    flat = flat[(flat // per) == robot] % per
+    return {divmod(int(k), GRID.cols) for k in flat}
+
+
+def test_four_rays_against_a_hand_made_wall():
+    occupied = np.zeros(GRID.shape, dtype=bool)
+    occupied[:, 6] = True  # a wall at x in [6, 7)
+    scan = cast_rays(occupied, GRID, np.array([[2.5, 4.5]]), max_range=8.0, n_rays=4, step_cells=0.5)
+    free, hit = _cells(scan.free), _cells(scan.hit)
+    east = {(4, c) for c in range(2, 6)}
+    north = {(r, 2) for r in range(4, 10)}
+    west = {(4, c) for c in range(0, 3)}
+    south = {(r, 2) for r in range(0, 5)}
+    assert free == east | north | west | south
+    assert hit == {(4, 6)}  # the edge of the world is a wall but not a cell
+    assert np.allclose(scan.ranges, [[3.5, 5.5, 3.0, 5.0]])
+
+
+def test_cells_behind_an_obstacle_are_never_observed():
+    occupied = np.zeros(GRID.shape, dtype=bool)
+    occupied[3:7, 5] = True
+    scan = cast_rays(occupied, GRID, np.array([[2.5, 4.5]]), max_range=9.0, n_rays=360, step_cells=0.25)
+    seen = _cells(scan.free) | _cells(scan.hit)
+    shadow = {(r, c) for r in range(4, 6) for c in range(6, 10)}
+    assert not (seen & shadow)
+    assert (4, 5) in _cells(scan.hit)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_observations_agree_with_the_truth_on_random_grids(seed):
+    rng = np.random.default_rng(seed)
+    occupied = rng.random(GRID.shape) < 0.2
+    origins = np.array([[rng.uniform(0, 10), rng.uniform(0, 10)] for _ in range(3)])
+    per = GRID.rows * GRID.cols
+    for iy, ix in zip(*GRID.to_cells(origins), strict=True):
+        occupied[iy, ix] = False
+    scan = cast_rays(occupied, GRID, origins, max_range=4.0, n_rays=64)
+    assert not occupied.reshape(-1)[scan.free % per].any()
+    assert occupied.reshape(-1)[scan.hit % per].all()
+    assert not np.intersect1d(scan.free, scan.hit).size
+    for flat in (scan.free, scan.hit):
+        robot, cell = np.divmod(flat, per)
+        centres = GRID.centers(*np.divmod(cell, GRID.cols))
+        assert (np.hypot(*(centres - origins[robot]).T) <= 4.0 + np.sqrt(0.5) + 1e-9).all()
+
+
+def test_visibility_needs_range_and_line_of_sight():
+    occupied = np.zeros(GRID.shape, dtype=bool)
+    occupied[2:8, 5] = True
+    origins = np.array([[2.5, 5.0]])
+    targets = np.array([[8.5, 5.0], [2.5, 9.5], [2.5, 1.0], [4.5, 5.0]])
+    assert visible(occupied, GRID, origins, targets, max_range=5.0).tolist() == [[False, True, True, True]]
+    assert visible(occupied, GRID, origins, targets, max_range=3.0).tolist() == [[False, False, False, True]]
