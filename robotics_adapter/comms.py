@@ -9,8 +9,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.sensing import visible
@@ -32,15 +30,25 @@ def comm_adjacency(positions: np.ndarray, range_m: float, occupied: np.ndarray |
 
 
 def components(adjacency: np.ndarray) -> list[tuple[int, ...]]:
-    """Connected components, each a sorted tuple, ordered by their smallest member."""
+    """Connected components, each a sorted tuple, ordered by their smallest member (depth-first search:
+    teams are small, so this beats building a sparse graph every step)."""
     n = len(adjacency)
-    if n == 0:
-        return []
-    _, labels = connected_components(csr_matrix(adjacency), directed=False)
-    groups: dict[int, list[int]] = {}
-    for robot, label in enumerate(labels.tolist()):
-        groups.setdefault(label, []).append(robot)
-    return sorted((tuple(g) for g in groups.values()), key=lambda g: g[0])
+    neighbours = [np.flatnonzero(row).tolist() for row in adjacency]
+    label = [-1] * n
+    groups: list[tuple[int, ...]] = []
+    for root in range(n):
+        if label[root] >= 0:
+            continue
+        label[root] = root
+        stack, members = [root], [root]
+        while stack:
+            for j in neighbours[stack.pop()]:
+                if label[j] < 0:
+                    label[j] = root
+                    stack.append(j)
+                    members.append(j)
+        groups.append(tuple(sorted(members)))
+    return groups
 
 
 def edges(adjacency: np.ndarray) -> list[tuple[int, int]]:

@@ -12,6 +12,7 @@ Cells are indexed ``(row, col) = (iy, ix)``; cell ``(iy, ix)`` covers
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -66,7 +67,8 @@ class GridSpec:
 def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, b: np.ndarray, step_cells: float = 0.25) -> bool:
     """Whether the segment from ``a`` to ``b`` (metres) crosses no blocked cell.
 
-    The segment is sampled every ``step_cells`` cells, end points included.
+    The segment is sampled every ``step_cells`` cells, end points included (points are truncated to
+    cells, so the segment should lie inside the grid's area).
 
     >>> blocked = np.zeros((4, 4), dtype=bool); blocked[:, 2] = True
     >>> g = GridSpec(4, 4, 1.0)
@@ -75,12 +77,22 @@ def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, b: np.ndar
     >>> segment_clear(blocked, g, np.array([0.5, 0.5]), np.array([3.5, 0.5]))
     False
     """
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    n = max(int(math.ceil(float(np.hypot(*(b - a))) / (grid.cell_m * step_cells))), 1)
-    s = np.linspace(0.0, 1.0, n + 1)[:, None]
-    rows, cols = grid.to_cells(a + s * (b - a))
+    ax, ay = float(a[0]), float(a[1])
+    dx, dy = float(b[0]) - ax, float(b[1]) - ay
+    n = max(int(math.ceil(math.hypot(dx, dy) / (grid.cell_m * step_cells))), 1)
+    s = np.arange(n + 1) * (1.0 / n)
+    cols = np.minimum(np.maximum(((ax + s * dx) / grid.cell_m).astype(np.intp), 0), grid.cols - 1)
+    rows = np.minimum(np.maximum(((ay + s * dy) / grid.cell_m).astype(np.intp), 0), grid.rows - 1)
     return not bool(blocked[rows, cols].any())
+
+
+@functools.lru_cache(maxsize=16)
+def _disk(radius_cells: float) -> np.ndarray:
+    r = int(np.floor(radius_cells))
+    yy, xx = np.mgrid[-r : r + 1, -r : r + 1]
+    element = (xx * xx + yy * yy) <= radius_cells * radius_cells + 1e-9
+    element.setflags(write=False)
+    return element
 
 
 def disk(radius_cells: float) -> np.ndarray:
@@ -89,6 +101,4 @@ def disk(radius_cells: float) -> np.ndarray:
     >>> disk(1).astype(int).tolist()
     [[0, 1, 0], [1, 1, 1], [0, 1, 0]]
     """
-    r = int(np.floor(radius_cells))
-    yy, xx = np.mgrid[-r : r + 1, -r : r + 1]
-    return (xx * xx + yy * yy) <= radius_cells * radius_cells + 1e-9
+    return _disk(float(radius_cells))

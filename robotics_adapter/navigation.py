@@ -30,7 +30,7 @@ from robotics_adapter.config import MotionConfig
 from robotics_adapter.control import apf_velocity
 from robotics_adapter.geometry import GridSpec, segment_clear
 from robotics_adapter.mapping import OccupancyGrid
-from robotics_adapter.planning import astar, inflate, inflation_offsets, segments_clear, smooth_path
+from robotics_adapter.planning import astar, inflate, inflation_offsets, smooth_path
 
 __all__ = ["Navigator", "NAV_IDLE", "NAV_MOVING", "NAV_ARRIVED", "NAV_UNREACHABLE"]
 
@@ -101,16 +101,17 @@ class Navigator:
         if len(self.waypoints) and self._margin_hits(omap.occupied) <= self._hits:
             return self.status
         occupied = omap.occupied
+        self.plans += 1
+        straight = np.vstack([position, self.goal])
+        self._follow(straight, occupied)
+        if self._hits == 0:  # the straight line keeps the margin: no search needed
+            return self.status
         blocked = inflate(occupied, self.radius_cells)
         start, goal_cell = self.grid.to_cell(position), self.grid.to_cell(self.goal)
         for cell in (start, goal_cell):  # waive the margin around both ends
             rows = np.clip(cell[0] + self._offsets[:, 0], 0, self.grid.rows - 1)
             cols = np.clip(cell[1] + self._offsets[:, 1], 0, self.grid.cols - 1)
             blocked[rows, cols] = occupied[rows, cols]
-        self.plans += 1
-        if segments_clear(blocked, self.grid, position, self.goal[None])[0]:
-            self._follow(np.vstack([position, self.goal]), occupied)
-            return self.status
         path = astar(blocked, start, goal_cell)
         if path is None:  # a gap narrower than the margin, or a goal hugging an obstacle
             blocked = occupied
