@@ -90,7 +90,7 @@ def save_frame(path: str | Path, world: World, frame: Frame, scenario: Scenario,
 
 
 def write_animation(path: str | Path, world: World, frames: Sequence[Frame], scenario: Scenario, fps: int = 8,
-                    size_in: float = 4.0, dpi: int = 60) -> Path:
+                    size_in: float = 4.0, dpi: int = 75) -> Path:
     """Write the frames as an animated GIF (pillow) or, for ``.mp4``, a video (needs ffmpeg)."""
     path = Path(path)
     if not frames:

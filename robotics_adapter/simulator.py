@@ -90,6 +90,19 @@ class Simulator:
         Overrides ``scenario.seed``.
     frame_every_s
         Keep a :class:`Frame` every so many simulated seconds (None: no frames).
+
+    Attributes
+    ----------
+    timings
+        Wall-clock seconds spent per phase (:data:`PHASES`) since the last reset; never part of
+        the results, so they cannot break determinism.
+    hooks
+        Callables ``hook(time_s, members, views)`` run once per connected component (two or more
+        robots) per step, after maps and task lists were merged; :meth:`run` installs the
+        controller's ``communicate``.
+
+    Robots know their own position exactly (localisation is not simulated); everything else they
+    know comes from their own LiDAR, their own task sightings, and merges with connected teammates.
     """
 
     def __init__(self, scenario: Scenario, seed: int | None = None, frame_every_s: float | None = None) -> None:
@@ -97,7 +110,6 @@ class Simulator:
         self.seed = scenario.seed if seed is None else int(seed)
         self.frame_every_s = frame_every_s
         self.hooks: list[Callable[[float, tuple[int, ...], Sequence[RobotView]], None]] = []
-        self.timings = dict.fromkeys(PHASES, 0.0)
         self.reset()
 
     # -- set-up -----------------------------------------------------------------------------------
@@ -144,6 +156,7 @@ class Simulator:
                                 lidar_range_m=sc.sensing.lidar_range_m,
                                 comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m)
         self._sense()
+        self._perceive_tasks()
         self._communicate()
         self._record_coverage()
         self._maybe_frame(force=True)
