@@ -56,6 +56,9 @@ class Compiled:
     to_base: np.ndarray  # (n, n + C) float: robot i from location l to the base
     alleles: np.ndarray  # (n, A) int: the genes robot i may take, padded with -1
     n_alleles: np.ndarray  # (n,) int
+    needs: tuple[tuple[tuple[int, int], ...], ...]  # per task: (capability index, count) pairs
+    capability_sets: tuple[frozenset[int], ...]  # per robot: its capability indices
+    gossip_of: tuple[tuple[int, ...], ...]  # per robot: its gossip columns, in particle order
 
     def column_step(self, column: int) -> Step:
         """The plan step a column stands for."""
@@ -66,7 +69,7 @@ class Compiled:
 
     def gossip_columns(self, robot: int) -> tuple[int, ...]:
         """The gossip columns targeting robot ``robot`` (one per particle, in particle order)."""
-        return tuple(int(c) for c in np.flatnonzero(self.target == robot))
+        return self.gossip_of[robot]
 
 
 def _travel_matrices(problem: AllocationProblem, points: np.ndarray) -> np.ndarray:
@@ -147,6 +150,9 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
         to_base=to_base,
         alleles=alleles,
         n_alleles=np.array([1 + len(u) for u in useful], dtype=np.int64),
+        needs=tuple(tuple((int(k), int(v)) for k, v in enumerate(row) if v > 0) for row in requires),
+        capability_sets=tuple(frozenset(int(k) for k in np.flatnonzero(row)) for row in capabilities),
+        gossip_of=tuple(tuple(int(c) for c in np.flatnonzero(target == j)) for j in range(n)),
     )
 
 

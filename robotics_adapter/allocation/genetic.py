@@ -100,7 +100,8 @@ def decode(bits: np.ndarray) -> np.ndarray:
     array([[[ 2,  0, -1]]])
     """
     depth, columns = bits.shape[-2:]
-    first = np.where(bits.any(axis=-2), bits.argmax(axis=-2), depth)  # (P, n, C) first epoch of each column
+    first = bits.argmax(axis=-2)  # (P, n, C) first epoch of each column (0 if it has none)
+    first = np.where(np.take_along_axis(bits, first[..., None, :], axis=-2)[..., 0, :], first, depth)
     order = np.argsort(first * columns + np.arange(columns), axis=-1, kind="stable")
     present = np.take_along_axis(first, order, axis=-1) < depth
     return np.where(present, order, -1)

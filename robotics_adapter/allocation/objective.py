@@ -80,53 +80,50 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     informs[first[first < target.size]] = True
     duplicate = ((target >= 0) & ~informs).reshape(pop, n, t)
 
-    flat = genes.ravel()
+    flat = np.concatenate([genes, np.full((pop, n, 1), -1)], axis=2).ravel()  # a -1 after every row
     lengths = (genes >= 0).sum(axis=2).ravel()
     robot = np.tile(np.arange(n), pop)
     member = np.repeat(np.arange(pop), n)
-    row_start = np.arange(size) * t
-    locations = n + c.n_columns
+    row_start = np.arange(size) * (t + 1)
+    keys = pop * (m + 1)
+    not_at_task = member * (m + 1) + m
     travel = c.travel.ravel()
-    travel_row = robot * (locations * c.n_columns)
+    travel_row = robot * ((n + c.n_columns) * c.n_columns)
     ptr = np.zeros(size, dtype=np.int64)
     informed = np.tile(c.connected, pop)
     clock = np.tile(c.free_at, pop)
     loc = robot.copy()
-    last_end = np.zeros(size)
     arrival_at = np.full(size * t, np.nan)
     start_at = np.full(size * t, np.nan)
     while True:
-        pending = ptr < lengths
-        at = row_start + np.minimum(ptr, t - 1)
-        cur = np.where(pending, flat[at], -1)
-        active = pending & informed
+        cur = flat[row_start + ptr]
+        active = (cur >= 0) & informed
         on_task = active & (cur < m)
-        key = member * (m + 1) + np.where(on_task, cur, m)
-        present = np.bincount(key, minlength=pop * (m + 1))
-        ready = active & (~on_task | (present[key] == need[key]))
-        if not ready.any():
+        key = np.where(on_task, not_at_task - m + cur, not_at_task)
+        present = np.bincount(key, minlength=keys)
+        r = np.flatnonzero(active & (~on_task | (present[key] == need[key])))
+        if not r.size:
             break
-        col = np.where(ready, cur, 0)
-        arrive = clock + travel[travel_row + loc * c.n_columns + col]
-        joint = ready & on_task
-        latest = np.full(pop * (m + 1), -np.inf)
-        np.maximum.at(latest, key[joint], arrive[joint])
-        start = np.where(on_task, latest[key], arrive)
-        end = start + c.duration[col]
+        col, rkey = cur[r], key[r]
+        arrive = clock[r] + travel[travel_row[r] + loc[r] * c.n_columns + col]
+        latest = np.full(keys, -np.inf)
+        np.maximum.at(latest, rkey, arrive)
+        start = np.where(col < m, latest[rkey], arrive)
         if detail:
-            done = at[ready]
-            arrival_at[done], start_at[done] = arrive[ready], start[ready]
-        tell = np.flatnonzero(ready & informs[at])
-        clock = np.where(ready, end, clock)
-        last_end = np.where(ready, end, last_end)
-        loc = np.where(ready, n + col, loc)
-        ptr = ptr + ready
-        if tell.size:
-            j = c.target[cur[tell]]
-            told = member[tell] * n + j
+            done = r * t + ptr[r]
+            arrival_at[done], start_at[done] = arrive, start
+        tell = informs[(r * t + ptr[r])]
+        clock[r] = start + c.duration[col]
+        loc[r] = n + col
+        ptr[r] += 1
+        if tell.any():
+            g = r[tell]
+            j = c.target[col[tell]]
+            told = member[g] * n + j
             informed[told] = True
             clock[told] = np.maximum(c.free_at[j], arrive[tell])
-            loc[told] = n + cur[tell]
+            loc[told] = n + col[tell]
+    last_end = np.where(ptr > 0, clock, 0.0)
 
     finished = (ptr >= lengths) & informed
     back = returns.ravel() & finished

@@ -28,36 +28,40 @@ from robotics_adapter.allocation.compiled import Compiled
 __all__ = ["feasible_solution", "warm_start"]
 
 
-def _cover(compiled: Compiled, task: int, pool: list[int], rng: np.random.Generator) -> list[int] | None:
-    """Robots drawn uniformly from ``pool`` for each required capability, or ``None`` if it cannot cover."""
+def _cover(
+    needs: tuple[tuple[int, int], ...], caps: tuple[frozenset[int], ...], pool: list[int], keys: list[float]
+) -> list[int] | None:
+    """Robots drawn uniformly from ``pool`` for each required capability (``keys``: one uniform per robot,
+    the lowest keys win), or ``None`` if the pool cannot cover the task."""
     chosen: list[int] = []
-    have = np.zeros(compiled.requires.shape[1], dtype=np.int64)
-    for k in np.flatnonzero(compiled.requires[task]):
-        missing = compiled.requires[task, k] - have[k]
+    for k, count in needs:
+        missing = count - sum(k in caps[i] for i in chosen)
         if missing <= 0:
             continue
-        candidates = [i for i in pool if compiled.capabilities[i, k] and i not in chosen]
+        candidates = sorted((keys[i], i) for i in pool if k in caps[i] and i not in chosen)
         if len(candidates) < missing:
             return None
-        for i in rng.choice(candidates, size=missing, replace=False):
-            chosen.append(int(i))
-            have += compiled.capabilities[int(i)]
+        chosen.extend(i for _, i in candidates[:missing])
     return chosen
 
 
 def feasible_solution(compiled: Compiled, rng: np.random.Generator, threshold: float = 0.5) -> list[list[int]]:
     """One run of Algorithm 1: each robot's ordered list of columns (tasks, then gossip columns)."""
     n = compiled.n
+    needs, caps, gossip = compiled.needs, compiled.capability_sets, compiled.gossip_of
     plans: list[list[int]] = [[] for _ in range(n)]
     informed = [i for i in range(n) if compiled.connected[i]]
     remaining = list(range(compiled.m))
     while remaining:
         everyone = len(informed) == n
         busy: set[int] = set()
-        for task in [remaining[k] for k in rng.permutation(len(remaining))]:
-            if not everyone and rng.random() <= threshold:
+        order = rng.permutation(len(remaining)).tolist()
+        chance = rng.random(len(remaining)).tolist()
+        keys = rng.random((len(remaining), n)).tolist()
+        for k, task in enumerate([remaining[o] for o in order]):
+            if not everyone and chance[k] <= threshold:
                 continue
-            chosen = _cover(compiled, task, informed, rng)
+            chosen = _cover(needs[task], caps, informed, keys[k])
             if chosen is None:
                 continue
             for i in chosen:
@@ -72,11 +76,11 @@ def feasible_solution(compiled: Compiled, rng: np.random.Generator, threshold: f
             if everyone and not busy:
                 break  # every robot informed and still nothing assignable: the rest is impossible
             continue
-        reached = rng.permutation(outside)[: len(idle)]
-        for i, j in zip(idle, reached, strict=False):
-            columns = compiled.gossip_columns(int(j))
-            plans[i].append(columns[int(rng.integers(len(columns)))])
-        informed.extend(int(j) for j in reached)
+        reached = [outside[o] for o in rng.permutation(len(outside)).tolist()[: len(idle)]]
+        particle = rng.random(len(reached)).tolist()
+        for i, j, u in zip(idle, reached, particle, strict=False):
+            plans[i].append(gossip[j][int(u * len(gossip[j]))])
+        informed.extend(reached)
     return plans
 
 
@@ -89,7 +93,7 @@ def warm_start(compiled: Compiled, rng: np.random.Generator, size: int, threshol
     n, depth = compiled.n, max(1, compiled.n_columns)
     bits = np.zeros((size, n, depth, depth), dtype=bool)
     for s in range(size):
+        slots = np.argsort(rng.random((n, depth)), axis=1)
         for i, plan in enumerate(feasible_solution(compiled, rng, threshold)):
-            if plan:
-                bits[s, i, np.sort(rng.choice(depth, size=len(plan), replace=False)), plan] = True
+            bits[s, i, np.sort(slots[i, : len(plan)]), plan] = True
     return bits
