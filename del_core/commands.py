@@ -1,13 +1,16 @@
-"""Built-in sub-commands of ``epiplan`` (parse, check, show, render, update)."""
+"""Built-in sub-commands of ``epiplan``: parse, check, show, render, update."""
 
 from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
-from del_core.cli import EXIT_OK
+from del_core.cli import EXIT_FALSE, EXIT_OK
 
 __all__ = ["REGISTRARS"]
+
+Subparsers = "argparse._SubParsersAction[argparse.ArgumentParser]"
 
 
 def _cmd_parse(args: argparse.Namespace) -> int:
@@ -16,7 +19,6 @@ def _cmd_parse(args: argparse.Namespace) -> int:
     from del_core.syntax import agents_of, atoms_of, modal_depth, size
 
     formula = parse(args.formula)
-    text = to_unicode(formula) if args.unicode else str(formula)
     if args.json:
         print(json.dumps({
             "canonical": str(formula),
@@ -27,11 +29,11 @@ def _cmd_parse(args: argparse.Namespace) -> int:
             "modal_depth": modal_depth(formula),
         }, indent=2, ensure_ascii=False))
     else:
-        print(text)
+        print(to_unicode(formula) if args.unicode else str(formula))
     return EXIT_OK
 
 
-def register_parse(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+def register_parse(subparsers: Any) -> None:
     p = subparsers.add_parser("parse", help="parse a formula and print its canonical form")
     p.add_argument("formula", help="formula text, e.g. 'K[a] (p -> q)'")
     p.add_argument("--unicode", action="store_true", help="print with logical symbols")
@@ -39,4 +41,100 @@ def register_parse(subparsers: argparse._SubParsersAction[argparse.ArgumentParse
     p.set_defaults(handler=_cmd_parse)
 
 
-REGISTRARS = [register_parse]
+def _load_actions(paths: list[str] | None) -> dict[str, Any]:
+    if not paths:
+        return {}
+    from del_core.actions import load_actions
+
+    found: dict[str, Any] = {}
+    for path in paths:
+        found.update(load_actions(path))
+    return found
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from del_core.files import load_model
+    from del_core.parsing import parse
+
+    model = load_model(args.model)
+    formula = parse(args.formula)
+    actions = _load_actions(args.actions)
+    vector = model.truth_vector(formula, actions=actions)
+    worlds = args.world or list(model.designated)
+    results = {w: bool(vector[model.index(w)]) for w in worlds}
+    extension = [model.worlds[i] for i in range(model.size) if vector[i]]
+    holds = all(results.values())
+    if args.json:
+        print(json.dumps({"formula": str(formula), "holds": holds, "worlds": results, "extension": extension},
+                         indent=2))
+    else:
+        for world, value in results.items():
+            print(f"{world}: {'true' if value else 'false'}")
+        print(f"extension ({len(extension)} of {model.size}): {', '.join(extension) if extension else '(empty)'}")
+    return EXIT_OK if holds else EXIT_FALSE
+
+
+def register_check(subparsers: Any) -> None:
+    p = subparsers.add_parser("check", help="check a formula on a model file",
+                              description="Exit status 0 if the formula holds at every requested world, "
+                                          "1 if not, 2 on bad input.")
+    p.add_argument("model", help="model file (.toml or .json)")
+    p.add_argument("formula", help="formula text")
+    p.add_argument("--world", action="append", metavar="W", help="world to check (repeatable; default: designated)")
+    p.add_argument("--actions", action="append", metavar="FILE",
+                   help="action-model file for [act] modalities (repeatable); the file's stem names the action")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(handler=_cmd_check)
+
+
+def _cmd_show(args: argparse.Namespace) -> int:
+    from del_core.files import load_model
+
+    model = load_model(args.model)
+    info = {
+        "worlds": model.size,
+        "agents": list(model.agents),
+        "atoms": sorted(str(a) for a in model.atoms),
+        "designated": list(model.designated),
+        "knowledge": {a: model.frame_properties(a).to_dict() for a in model.agents},
+        "belief": {a: model.frame_properties(a, belief=True).to_dict() for a in model.agents
+                   if model.plausibility(a) is not None or model.explicit_belief(a) is not None},
+    }
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return EXIT_OK
+    print(f"{info['worlds']} worlds, {len(model.agents)} agents, {len(info['atoms'])} atoms")
+    print(f"designated: {', '.join(info['designated']) or '(none)'}")
+    print(f"atoms: {', '.join(info['atoms']) or '(none)'}")
+    for kind in ("knowledge", "belief"):
+        for agent, props in info[kind].items():
+            flags = ", ".join(k for k, v in props.items() if v is True)
+            print(f"{kind} {agent}: {props['logic']} ({flags or 'no frame property'})")
+    return EXIT_OK
+
+
+def register_show(subparsers: Any) -> None:
+    p = subparsers.add_parser("show", help="summarise a model file: sizes, agents, frame properties")
+    p.add_argument("model", help="model file (.toml or .json)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(handler=_cmd_show)
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from del_core.files import load_model
+    from del_core.render import render_model
+
+    out = render_model(load_model(args.model), args.output, seed=args.seed)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
+def register_render(subparsers: Any) -> None:
+    p = subparsers.add_parser("render", help="draw a model (png, svg or dot)")
+    p.add_argument("model", help="model file (.toml or .json)")
+    p.add_argument("-o", "--output", required=True, help="OUT.png, OUT.svg or OUT.dot")
+    p.add_argument("--seed", type=int, default=0, help="layout seed")
+    p.set_defaults(handler=_cmd_render)
+
+
+REGISTRARS = [register_parse, register_check, register_show, register_render]

@@ -62,6 +62,7 @@ __all__ = [
     "size",
     "modal_depth",
     "substitute",
+    "share",
 ]
 
 Arg = str | int
@@ -596,5 +597,24 @@ def substitute(formula: Formula, mapping: Mapping[Atom, Formula]) -> Formula:
         if all(k is c for k, c in zip(kids, node.children(), strict=True)):
             return node
         return node.with_children(kids)
+
+    return fold(formula, rebuild)
+
+
+def share(formula: Formula) -> Formula:
+    """An equal formula in which equal sub-formulas are one object (hash-consing).
+
+    Memo tables keyed by sub-formulas then hit on identity instead of comparing trees.
+
+    >>> f = share(And(Not(Atom("p")), Not(Atom("p"))))
+    >>> f.left is f.right
+    True
+    """
+    pool: dict[Formula, Formula] = {}
+
+    def rebuild(node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        if not all(k is c for k, c in zip(kids, node.children(), strict=True)):
+            node = node.with_children(kids)
+        return pool.setdefault(node, node)
 
     return fold(formula, rebuild)

@@ -67,3 +67,51 @@ def static_formulas(atoms: tuple[s.Atom, ...] = ATOMS, agents: tuple[str, ...] =
                     *, max_leaves: int = 10) -> st.SearchStrategy[s.Formula]:
     """Formulas without dynamic modalities."""
     return formulas(atoms, agents, max_leaves=max_leaves, announcements=False)
+
+
+# -- random Kripke models ------------------------------------------------------------------------------
+
+@st.composite
+def relations(draw: st.DrawFn, size: int, *, kind: str | None = None):
+    """A random relation over ``size`` worlds: a partition or an arbitrary (possibly non-serial) edge set."""
+    import numpy as np
+
+    from del_core.relations import BlockRelation, EdgeRelation
+
+    kind = kind or draw(st.sampled_from(["partition", "edges"]))
+    if kind == "partition":
+        labels = draw(st.lists(st.integers(0, size - 1), min_size=size, max_size=size))
+        return BlockRelation(np.array(labels, dtype=np.int64))
+    pairs = draw(st.lists(st.tuples(st.integers(0, size - 1), st.integers(0, size - 1)), max_size=size * 3))
+    src = np.array([a for a, _ in pairs], dtype=np.int64)
+    dst = np.array([b for _, b in pairs], dtype=np.int64)
+    return EdgeRelation.from_pairs(src, dst, size)
+
+
+@st.composite
+def kripke_models(draw: st.DrawFn, *, max_worlds: int = 6, agents: tuple[str, ...] = AGENTS,
+                  atoms: tuple[s.Atom, ...] = ATOMS, kind: str | None = None, beliefs: bool = True):
+    """Random Kripke models: partitions or arbitrary relations, optional ranks or explicit belief."""
+    import numpy as np
+
+    from del_core.models import KripkeModel
+
+    n = draw(st.integers(1, max_worlds))
+    valuation = {a: np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)), dtype=bool) for a in atoms}
+    knowledge = {a: draw(relations(n, kind=kind)) for a in agents}
+    plausibility, belief = {}, {}
+    if beliefs:
+        for a in agents:
+            choice = draw(st.sampled_from(["none", "ranks", "relation"]))
+            if choice == "ranks":
+                plausibility[a] = np.array(draw(st.lists(st.integers(0, 2), min_size=n, max_size=n)), dtype=np.int64)
+            elif choice == "relation":
+                belief[a] = draw(relations(n))
+    designated = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
+    names = [f"w{i}" for i in range(n)]
+    return KripkeModel(names, agents, valuation, knowledge, designated, plausibility, belief)
+
+
+def s5_models(**kwargs):
+    """Random models whose knowledge relations are partitions (no separate belief)."""
+    return kripke_models(kind="partition", beliefs=False, **kwargs)

@@ -1,0 +1,280 @@
+"""Model files: TOML and JSON with one schema, read with errors that name the file, the key and the problem.
+
+```toml
+agents = ["a", "b"]
+designated = ["w1"]
+[worlds]                      # world = the atoms true in it
+w1 = ["p", "status(ugv1, exploring)"]
+w2 = ["p"]
+w3 = []
+[knowledge]
+a = [["w1", "w2"], ["w3"]]    # a partition: S5
+b = { edges = [["w1", "w2"], ["w2", "w2"], ["w3", "w3"], ["w1", "w1"]] }
+[plausibility]                # optional, per agent: lower is more plausible
+a = { w1 = 0, w2 = 1, w3 = 0 }
+[belief]                      # optional, per agent: an explicit belief relation
+b = { edges = [["w1", "w1"], ["w2", "w1"], ["w3", "w3"]] }
+```
+
+Atoms are read with the formula grammar's atom rule, so ``status(ugv1,exploring)`` and
+``status(ugv1, exploring)`` are the same atom. A file is checked completely before a model is made.
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from del_core.errors import FormulaSyntaxError, ModelError, ModelFileError
+from del_core.models import KripkeModel
+from del_core.parsing import parse_atom
+from del_core.relations import BlockRelation, EdgeRelation, Relation
+from del_core.syntax import Atom
+
+__all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "read_document", "write_document",
+           "SchemaReader", "relation_to_data"]
+
+_MODEL_KEYS = {"agents", "designated", "worlds", "knowledge", "plausibility", "belief"}
+
+
+def read_document(path: str | Path) -> dict[str, Any]:
+    """Read a TOML or JSON file (chosen by suffix) into a dict; syntax errors name the file."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".toml", ".json"):
+        raise ModelFileError(str(path), "", f"unknown file type {suffix or '(none)'!r}: use .toml or .json")
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ModelFileError(str(path), "", f"cannot read file: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8")
+        data = tomllib.loads(text) if suffix == ".toml" else json.loads(text)
+    except UnicodeDecodeError:
+        raise ModelFileError(str(path), "", "the file is not UTF-8 text") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelFileError(str(path), "", f"invalid TOML: {exc}") from None
+    except json.JSONDecodeError as exc:
+        problem = f"invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
+        raise ModelFileError(str(path), "", problem) from None
+    if not isinstance(data, dict):
+        raise ModelFileError(str(path), "", "the top level must be a table/object")
+    return data
+
+
+def write_document(data: Mapping[str, Any], path: str | Path) -> None:
+    """Write a dict as TOML or JSON (chosen by suffix)."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".toml":
+        import tomli_w
+
+        path.write_text(tomli_w.dumps(dict(data)), encoding="utf-8")
+    elif suffix == ".json":
+        path.write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    else:
+        raise ModelFileError(str(path), "", f"unknown file type {suffix or '(none)'!r}: use .toml or .json")
+
+
+class SchemaReader:
+    """Typed access to a document's keys; every problem becomes a :class:`ModelFileError`."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def fail(self, key: str, problem: str) -> ModelFileError:
+        return ModelFileError(self.source, key, problem)
+
+    def only_keys(self, table: Mapping[str, Any], allowed: set[str], where: str = "") -> None:
+        unknown = sorted(set(table) - allowed)
+        if unknown:
+            raise self.fail(f"{where}{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(allowed))})")
+
+    def table(self, value: Any, key: str) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            raise self.fail(key, f"must be a table, got {_kind(value)}")
+        return value
+
+    def names(self, value: Any, key: str, *, non_empty: bool = True) -> list[str]:
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise self.fail(key, f"must be a list of names, got {_kind(value)}")
+        if non_empty and not value:
+            raise self.fail(key, "must not be empty")
+        seen: set[str] = set()
+        for v in value:
+            if v in seen:
+                raise self.fail(key, f"{v!r} is listed twice")
+            seen.add(v)
+        return value
+
+    def atoms(self, value: Any, key: str) -> list[Atom]:
+        if not isinstance(value, list):
+            raise self.fail(key, f"must be a list of atoms, got {_kind(value)}")
+        atoms = []
+        for i, text in enumerate(value):
+            if not isinstance(text, str):
+                raise self.fail(f"{key}[{i}]", f"an atom must be text, got {_kind(text)}")
+            try:
+                atoms.append(parse_atom(text))
+            except FormulaSyntaxError as exc:
+                raise self.fail(f"{key}[{i}]", f"bad atom {text!r}: {exc.reason}") from None
+        return atoms
+
+    def world_ref(self, value: Any, key: str, index: Mapping[str, int]) -> int:
+        if not isinstance(value, str) or value not in index:
+            raise self.fail(key, f"unknown world {value!r}")
+        return index[value]
+
+    def relation(self, value: Any, key: str, index: Mapping[str, int], *, allow_partition: bool = True,
+                 what: str = "world") -> Relation:
+        """A partition (list of blocks) or ``{edges = [[from, to], ...]}``, over the names in ``index``."""
+        n = len(index)
+        if isinstance(value, list):
+            if not allow_partition:
+                raise self.fail(key, "must be a table {edges = [[from, to], ...]}")
+            labels = np.full(n, -1, dtype=np.int64)
+            for b, block in enumerate(value):
+                if not isinstance(block, list) or not block:
+                    raise self.fail(f"{key}[{b}]", f"a block must be a non-empty list of {what}s")
+                for name in block:
+                    if not isinstance(name, str) or name not in index:
+                        raise self.fail(f"{key}[{b}]", f"unknown {what} {name!r}")
+                    if labels[index[name]] >= 0:
+                        raise self.fail(key, f"{what} {name!r} is in two blocks")
+                    labels[index[name]] = b
+            missing = [name for name, i in index.items() if labels[i] < 0]
+            if missing:
+                raise self.fail(key, f"{what} {missing[0]!r} is in no block (a partition must cover every {what})")
+            return BlockRelation(labels)
+        if isinstance(value, dict):
+            self.only_keys(value, {"edges"}, f"{key}.")
+            edges = value.get("edges")
+            if not isinstance(edges, list):
+                raise self.fail(f"{key}.edges", f"must be a list of [from, to] pairs, got {_kind(edges)}")
+            pairs = np.zeros((len(edges), 2), dtype=np.int64)
+            for e, edge in enumerate(edges):
+                if not (isinstance(edge, list) and len(edge) == 2):
+                    raise self.fail(f"{key}.edges[{e}]", "an edge must be a [from, to] pair")
+                for side in (0, 1):
+                    name = edge[side]
+                    if not isinstance(name, str) or name not in index:
+                        raise self.fail(f"{key}.edges[{e}]", f"edge to an unknown {what} {name!r}")
+                    pairs[e, side] = index[name]
+            return EdgeRelation.from_pairs(pairs[:, 0], pairs[:, 1], n)
+        raise self.fail(key, "must be a list of blocks (a partition) or a table {edges = [[from, to], ...]}")
+
+    def ranks(self, value: Any, key: str, index: Mapping[str, int], what: str = "world") -> np.ndarray:
+        table = self.table(value, key)
+        ranks = np.zeros(len(index), dtype=np.int64)
+        for name, rank in table.items():
+            if name not in index:
+                raise self.fail(f"{key}.{name}", f"unknown {what} {name!r}")
+            if isinstance(rank, bool) or not isinstance(rank, int):
+                raise self.fail(f"{key}.{name}", f"a rank must be an integer, got {_kind(rank)} {rank!r}")
+            ranks[index[name]] = rank
+        missing = [name for name in index if name not in table]
+        if missing:
+            raise self.fail(key, f"no rank for {what} {missing[0]!r} (rank every {what})")
+        return ranks
+
+    def per_agent(self, data: Mapping[str, Any], section: str, agents: Sequence[str],
+                  read: Callable[[Any, str], Any]) -> dict[str, Any]:
+        table = self.table(data.get(section, {}), section)
+        result = {}
+        for agent, value in table.items():
+            if agent not in agents:
+                raise self.fail(f"{section}.{agent}", f"unknown agent {agent!r} (agents: {', '.join(agents)})")
+            result[agent] = read(value, f"{section}.{agent}")
+        return result
+
+
+def _kind(value: Any) -> str:
+    return {dict: "a table", list: "a list", str: "text", bool: "a boolean", int: "an integer",
+            float: "a number", type(None): "nothing"}.get(type(value), type(value).__name__)
+
+
+def model_from_dict(data: Mapping[str, Any], source: str = "<model>") -> KripkeModel:
+    """Build a model from the file schema; raises :class:`ModelFileError` naming ``source`` and the key."""
+    r = SchemaReader(source)
+    r.only_keys(data, _MODEL_KEYS)
+    for required in ("agents", "worlds", "knowledge", "designated"):
+        if required not in data:
+            raise r.fail(required, "missing key")
+    agents = r.names(data["agents"], "agents")
+    worlds = r.table(data["worlds"], "worlds")
+    if not worlds:
+        raise r.fail("worlds", "a model needs at least one world")
+    names = list(worlds)
+    index = {name: i for i, name in enumerate(names)}
+    true_atoms = {name: r.atoms(atoms, f"worlds.{name}") for name, atoms in worlds.items()}
+    designated = [r.world_ref(w, "designated", index) for w in r.names(data["designated"], "designated")]
+    knowledge = r.per_agent(data, "knowledge", agents, lambda v, k: r.relation(v, k, index))
+    missing = [a for a in agents if a not in knowledge]
+    if missing:
+        raise r.fail(f"knowledge.{missing[0]}", f"agent {missing[0]!r} has no knowledge relation")
+    plausibility = r.per_agent(data, "plausibility", agents, lambda v, k: r.ranks(v, k, index))
+    belief = r.per_agent(data, "belief", agents,
+                         lambda v, k: r.relation(v, k, index, allow_partition=True))
+    both = sorted(set(plausibility) & set(belief))
+    if both:
+        raise r.fail(f"belief.{both[0]}", f"agent {both[0]!r} has both plausibility ranks and a belief relation")
+    all_atoms = sorted({a for atoms in true_atoms.values() for a in atoms}, key=str)
+    valuation = {}
+    for atom in all_atoms:
+        vec = np.zeros(len(names), dtype=bool)
+        for name, atoms in true_atoms.items():
+            if atom in atoms:
+                vec[index[name]] = True
+        valuation[atom] = vec
+    try:
+        return KripkeModel(names, agents, valuation, knowledge, designated, plausibility, belief)
+    except ModelError as exc:  # pragma: no cover - the reader checks everything the model checks
+        raise r.fail("", str(exc)) from None
+
+
+def load_model(path: str | Path) -> KripkeModel:
+    """Read a model file (``.toml`` or ``.json``)."""
+    return model_from_dict(read_document(path), str(path))
+
+
+def relation_to_data(relation: Relation, names: Sequence[str]) -> list[list[str]] | dict[str, list[list[str]]]:
+    """A relation in file form: blocks for a partition, ``{edges: ...}`` otherwise."""
+    if isinstance(relation, BlockRelation) and relation.is_partition():
+        blocks: dict[int, list[str]] = {}
+        for i, label in enumerate(relation.labels.tolist()):
+            blocks.setdefault(label, []).append(names[i])
+        return list(blocks.values())
+    src, dst = relation.pairs()
+    order = np.lexsort((dst, src))
+    return {"edges": [[names[s], names[d]] for s, d in zip(src[order].tolist(), dst[order].tolist(), strict=True)]}
+
+
+def model_to_dict(model: KripkeModel) -> dict[str, Any]:
+    """The model in the file schema (``model_from_dict(model_to_dict(m))`` rebuilds it)."""
+    names = list(model.worlds)
+    valuation = model.valuation
+    atoms_sorted = sorted(valuation, key=str)
+    worlds = {name: [str(a) for a in atoms_sorted if valuation[a][i]] for i, name in enumerate(names)}
+    data: dict[str, Any] = {
+        "agents": list(model.agents),
+        "designated": list(model.designated),
+        "worlds": worlds,
+        "knowledge": {a: relation_to_data(model.knowledge(a), names) for a in model.agents},
+    }
+    ranks = {a: model.plausibility(a) for a in model.agents if model.plausibility(a) is not None}
+    if ranks:
+        data["plausibility"] = {a: {names[i]: int(r) for i, r in enumerate(vec.tolist())} for a, vec in ranks.items()}
+    belief = {a: model.explicit_belief(a) for a in model.agents if model.explicit_belief(a) is not None}
+    if belief:
+        data["belief"] = {a: relation_to_data(rel, names) for a, rel in belief.items() if rel is not None}
+    return data
+
+
+def save_model(model: KripkeModel, path: str | Path) -> None:
+    """Write a model file (``.toml`` or ``.json``, by suffix)."""
+    write_document(model_to_dict(model), path)

@@ -1,0 +1,94 @@
+"""``epiplan check``, ``show`` and ``render`` on model files."""
+
+import json
+
+import pytest
+
+from del_core.cli import main
+
+MODEL = """
+agents = ["a", "b"]
+designated = ["w1"]
+[worlds]
+w1 = ["p", "status(ugv1, exploring)"]
+w2 = ["p"]
+w3 = []
+[knowledge]
+a = [["w1", "w2"], ["w3"]]
+b = { edges = [["w1", "w2"], ["w2", "w2"], ["w3", "w3"], ["w1", "w1"]] }
+[plausibility]
+a = { w1 = 0, w2 = 1, w3 = 0 }
+"""
+
+
+@pytest.fixture
+def model_file(tmp_path):
+    path = tmp_path / "model.toml"
+    path.write_text(MODEL)
+    return str(path)
+
+
+def test_check_true_exits_0(model_file, capsys):
+    assert main(["check", model_file, "K[a] p"]) == 0
+    out = capsys.readouterr().out
+    assert "w1: true" in out and "extension (2 of 3): w1, w2" in out
+
+
+def test_check_false_exits_1(model_file, capsys):
+    assert main(["check", model_file, "K[a] p", "--world", "w1", "--world", "w3"]) == 1
+    out = capsys.readouterr().out
+    assert "w1: true" in out and "w3: false" in out
+
+
+def test_check_json(model_file, capsys):
+    assert main(["check", model_file, "B[a] status(ugv1,exploring)", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data == {"formula": "B[a] status(ugv1, exploring)", "holds": True, "worlds": {"w1": True},
+                    "extension": ["w1", "w2"]}
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["K[z] p"], "unknown agent"),
+    (["K[a p"], "line 1, column 5"),
+    (["p", "--world", "w9"], "unknown world 'w9'"),
+])
+def test_check_bad_input_exits_2(model_file, capsys, argv, message):
+    assert main(["check", model_file, *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_check_bad_model_file_exits_2(tmp_path, capsys):
+    path = tmp_path / "m.toml"
+    path.write_text(MODEL.replace('a = [["w1", "w2"], ["w3"]]', 'a = [["w1", "w2"], ["w2", "w3"]]'))
+    assert main(["check", str(path), "p"]) == 2
+    err = capsys.readouterr().err
+    assert "key 'knowledge.a'" in err and "'w2' is in two blocks" in err
+    assert main(["check", str(tmp_path / "nope.toml"), "p"]) == 2
+
+
+def test_show(model_file, capsys):
+    assert main(["show", model_file]) == 0
+    out = capsys.readouterr().out
+    assert "3 worlds, 2 agents, 2 atoms" in out and "knowledge a: S5" in out and "knowledge b: S4" in out
+    assert main(["show", model_file, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["knowledge"]["b"]["logic"] == "S4" and data["belief"]["a"]["logic"] == "KD45"
+
+
+def test_render_dot(model_file, tmp_path):
+    out = tmp_path / "m.dot"
+    assert main(["render", model_file, "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text.startswith("digraph kripke") and "peripheries=2" in text and 'label="a"' in text
+
+
+def test_render_bad_suffix(model_file, tmp_path, capsys):
+    assert main(["render", model_file, "-o", str(tmp_path / "m.gif")]) == 2
+    assert "use .png, .svg or .dot" in capsys.readouterr().err
+
+
+def test_render_png(model_file, tmp_path):
+    out = tmp_path / "m.png"
+    assert main(["render", model_file, "-o", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,0 +1,133 @@
+"""A deliberately naive model checker written straight from the textbook definitions.
+
+Per world, recursive, sets of pairs: slow and obviously right. The fast checker is tested against it.
+(van Ditmarsch, van der Hoek and Kooi, *Dynamic Epistemic Logic*, ch. 2-4; Baltag and Smets for belief.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from del_core import syntax as s
+
+
+@dataclass
+class NaiveModel:
+    worlds: list[int]
+    true_atoms: dict[int, set[s.Atom]]
+    knowledge: dict[str, set[tuple[int, int]]]
+    ranks: dict[str, dict[int, int]]
+    belief_relation: dict[str, set[tuple[int, int]]]
+
+    @classmethod
+    def of(cls, model) -> NaiveModel:
+        worlds = list(range(model.size))
+        true_atoms = {w: {a for a, vec in model.valuation.items() if vec[w]} for w in worlds}
+        knowledge = {}
+        for agent in model.agents:
+            src, dst = model.knowledge(agent).pairs()
+            knowledge[agent] = set(zip(src.tolist(), dst.tolist(), strict=False))
+        ranks = {a: dict(enumerate(model.plausibility(a).tolist())) for a in model.agents
+                 if model.plausibility(a) is not None}
+        belief = {}
+        for agent in model.agents:
+            rel = model.explicit_belief(agent)
+            if rel is not None:
+                src, dst = rel.pairs()
+                belief[agent] = set(zip(src.tolist(), dst.tolist(), strict=False))
+        return cls(worlds, true_atoms, knowledge, ranks, belief)
+
+    def successors(self, agent: str, w: int) -> list[int]:
+        return [v for (x, v) in self.knowledge[agent] if x == w]
+
+    def believed(self, agent: str, w: int) -> list[int]:
+        if agent in self.belief_relation:
+            return [v for (x, v) in self.belief_relation[agent] if x == w]
+        possible = self.successors(agent, w)
+        if agent in self.ranks and possible:
+            best = min(self.ranks[agent][v] for v in possible)
+            return [v for v in possible if self.ranks[agent][v] == best]
+        return possible
+
+    def restrict(self, keep: set[int]) -> NaiveModel:
+        return NaiveModel(
+            worlds=[w for w in self.worlds if w in keep],
+            true_atoms={w: a for w, a in self.true_atoms.items() if w in keep},
+            knowledge={a: {(x, y) for x, y in r if x in keep and y in keep} for a, r in self.knowledge.items()},
+            ranks={a: {w: r for w, r in table.items() if w in keep} for a, table in self.ranks.items()},
+            belief_relation={a: {(x, y) for x, y in r if x in keep and y in keep}
+                             for a, r in self.belief_relation.items()},
+        )
+
+
+def reachable_in_one_or_more(step, w: int) -> set[int]:
+    seen: set[int] = set()
+    frontier = list(step(w))
+    while frontier:
+        v = frontier.pop()
+        if v not in seen:
+            seen.add(v)
+            frontier.extend(step(v))
+    return seen
+
+
+def holds(m: NaiveModel, w: int, f: s.Formula, actions=None) -> bool:
+    """Truth of f at world w of the naive model m, by the definitions."""
+    match f:
+        case s.Top():
+            return True
+        case s.Bottom():
+            return False
+        case s.Atom():
+            return f in m.true_atoms[w]
+        case s.Not(operand=g):
+            return not holds(m, w, g, actions)
+        case s.And(left=g, right=h):
+            return holds(m, w, g, actions) and holds(m, w, h, actions)
+        case s.Or(left=g, right=h):
+            return holds(m, w, g, actions) or holds(m, w, h, actions)
+        case s.Implies(left=g, right=h):
+            return (not holds(m, w, g, actions)) or holds(m, w, h, actions)
+        case s.Iff(left=g, right=h):
+            return holds(m, w, g, actions) == holds(m, w, h, actions)
+        case s.Knows(agent=a, operand=g):
+            return all(holds(m, v, g, actions) for v in m.successors(a, w))
+        case s.Possible(agent=a, operand=g):
+            return any(holds(m, v, g, actions) for v in m.successors(a, w))
+        case s.Believes(agent=a, operand=g):
+            return all(holds(m, v, g, actions) for v in m.believed(a, w))
+        case s.BelievesPossible(agent=a, operand=g):
+            return any(holds(m, v, g, actions) for v in m.believed(a, w))
+        case s.KnowsWhether(agent=a, operand=g):
+            return holds(m, w, s.Knows(a, g), actions) or holds(m, w, s.Knows(a, s.Not(g)), actions)
+        case s.Everybody(group=group, operand=g):
+            return all(holds(m, w, s.Knows(a, g), actions) for a in group)
+        case s.Distributed(group=group, operand=g):
+            common = [v for v in m.worlds if all((w, v) in m.knowledge[a] for a in group)]
+            return all(holds(m, v, g, actions) for v in common)
+        case s.Common(group=group, operand=g):
+            def step(x):
+                return {v for a in group for v in m.successors(a, x)}
+            return all(holds(m, v, g, actions) for v in reachable_in_one_or_more(step, w))
+        case s.CommonBelief(group=group, operand=g):
+            def bstep(x):
+                return {v for a in group for v in m.believed(a, x)}
+            return all(holds(m, v, g, actions) for v in reachable_in_one_or_more(bstep, w))
+        case s.Announce(announced=g, operand=h):
+            if not holds(m, w, g, actions):
+                return True
+            sub = m.restrict({v for v in m.worlds if holds(m, v, g, actions)})
+            return holds(sub, w, h, actions)
+        case s.AnnounceDual(announced=g, operand=h):
+            if not holds(m, w, g, actions):
+                return False
+            sub = m.restrict({v for v in m.worlds if holds(m, v, g, actions)})
+            return holds(sub, w, h, actions)
+    if actions is not None:
+        return actions(m, w, f)
+    raise TypeError(f"the reference checker has no rule for {type(f).__name__}")
+
+
+def extension(model, f: s.Formula) -> set[int]:
+    m = NaiveModel.of(model)
+    return {w for w in m.worlds if holds(m, w, f)}
