@@ -64,8 +64,10 @@ def _scenario(args: argparse.Namespace) -> Scenario:
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     scenario = _scenario(args)
-    if args.gif is not None and args.gif.suffix.lower() not in (".gif", ".mp4"):
-        raise ConfigError(f"--gif {args.gif}: the animation must end in .gif or .mp4")
+    if args.gif is not None:
+        from robotics_adapter.render import check_animation_path  # matplotlib only when drawing
+
+        check_animation_path(args.gif)
     if args.frame_every <= 0:
         raise ConfigError("--frame-every: must be > 0")
     sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)

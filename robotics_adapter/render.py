@@ -25,7 +25,7 @@ from robotics_adapter.config import Scenario
 from robotics_adapter.simulator import Frame
 from robotics_adapter.world import World
 
-__all__ = ["draw_frame", "save_frame", "write_animation", "robot_colors"]
+__all__ = ["draw_frame", "save_frame", "write_animation", "check_animation_path", "robot_colors"]
 
 log = logging.getLogger(__name__)
 
@@ -89,16 +89,24 @@ def save_frame(path: str | Path, world: World, frame: Frame, scenario: Scenario,
     return Path(path)
 
 
+def check_animation_path(path: str | Path) -> None:
+    """Raise :class:`ConfigError` unless an animation can be written to ``path`` (.gif, or .mp4 with ffmpeg)."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ConfigError(f"{path}: animations are written as .gif or .mp4")
+    if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
+        raise ConfigError(f"{path}: writing MP4 needs ffmpeg, which is not installed (use a .gif)")
+
+
 def write_animation(path: str | Path, world: World, frames: Sequence[Frame], scenario: Scenario, fps: int = 8,
                     size_in: float = 4.0, dpi: int = 75) -> Path:
     """Write the frames as an animated GIF (pillow) or, for ``.mp4``, a video (needs ffmpeg)."""
     path = Path(path)
+    check_animation_path(path)
     if not frames:
         raise ConfigError("no frames to animate")
     fig, ax = _figure(size_in)
     if path.suffix.lower() == ".mp4":
-        if not animation.writers.is_available("ffmpeg"):
-            raise ConfigError(f"{path}: writing MP4 needs ffmpeg, which is not installed (use a .gif)")
         writer = animation.FFMpegWriter(fps=fps)
         with writer.saving(fig, str(path), dpi):
             for frame in frames:
@@ -106,8 +114,6 @@ def write_animation(path: str | Path, world: World, frames: Sequence[Frame], sce
                 draw_frame(ax, world, frame, scenario)
                 writer.grab_frame()
         return path
-    if path.suffix.lower() != ".gif":
-        raise ConfigError(f"{path}: animations are written as .gif or .mp4")
     fig.set_dpi(dpi)
     images = []
     for frame in frames:
