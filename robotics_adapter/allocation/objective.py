@@ -62,30 +62,35 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     c = compiled
     pop, n, t = genes.shape
     m, size = c.m, pop * n
-    assigned = np.zeros((pop, n, m + 1), dtype=bool)  # the extra slot catches idle and gossip genes
-    ap, ai, ae = np.nonzero(genes >= 0)
-    assigned[ap, ai, np.minimum(genes[ap, ai, ae], m)] = True
-    assigned = assigned[:, :, :m]
-    have = np.einsum("pim,ik->pmk", assigned.astype(np.int64), c.capabilities.astype(np.int64))
-    shortfall = np.clip(c.requires[None] - have, 0, None)
-    need = np.full((pop, m + 1), -1, dtype=np.int64)  # the extra slot stands for "not at a task"
-    need[:, :m] = assigned.sum(axis=1)
-    need = need.ravel()
+    keys = pop * (m + 1)  # one slot per (individual, task), plus one for "not at a task"
+    sp, si, se = np.nonzero(genes >= 0)
+    col = genes[sp, si, se]
+    at_task = col < m
+    task_key = sp[at_task] * (m + 1) + col[at_task]
+    need = np.bincount(task_key, minlength=keys)
+    need[m :: m + 1] = -1
+    crew = si[at_task]
+    have = np.zeros((keys, c.requires.shape[1]))
+    for k in range(c.requires.shape[1]):
+        have[:, k] = np.bincount(task_key, weights=c.capabilities[crew, k], minlength=keys)
+    have = have.reshape(pop, m + 1, -1)[:, :m]
+    shortfall = np.clip(c.requires[None] - have, 0, None).astype(np.int64)
 
-    target = np.append(c.target, -1)[genes].ravel()  # gossiped robot per step; -1 for tasks and idle genes
-    gossips = np.flatnonzero(target >= 0)
-    first = np.full(pop * n, target.size)  # per (individual, target robot): flat index of its informing step
-    np.minimum.at(first, gossips // (n * t) * n + target[gossips], gossips)
-    informs = np.zeros(pop * n * t, dtype=bool)
-    informs[first[first < target.size]] = True
-    duplicate = ((target >= 0) & ~informs).reshape(pop, n, t)
+    step = (sp * n + si) * t + se  # flat index of every step
+    told_step, told_key = step[~at_task], sp[~at_task] * n + c.target[col[~at_task]]
+    first = np.full(pop * n, pop * n * t)  # per (individual, target robot): flat index of its informing step
+    np.minimum.at(first, told_key, told_step)
+    informs = np.zeros(pop * n * t + 1, dtype=bool)
+    informs[first] = True
+    duplicate = np.zeros(pop * n * t, dtype=bool)
+    duplicate[told_step[~informs[told_step]]] = True
+    duplicate = duplicate.reshape(pop, n, t)
 
     flat = np.concatenate([genes, np.full((pop, n, 1), -1)], axis=2).ravel()  # a -1 after every row
-    lengths = (genes >= 0).sum(axis=2).ravel()
+    lengths = np.bincount(sp * n + si, minlength=size)
     robot = np.tile(np.arange(n), pop)
     member = np.repeat(np.arange(pop), n)
     row_start = np.arange(size) * (t + 1)
-    keys = pop * (m + 1)
     not_at_task = member * (m + 1) + m
     travel = c.travel.ravel()
     travel_row = robot * ((n + c.n_columns) * c.n_columns)
@@ -93,8 +98,8 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     informed = np.tile(c.connected, pop)
     clock = np.tile(c.free_at, pop)
     loc = robot.copy()
-    arrival_at = np.full(size * t, np.nan)
-    start_at = np.full(size * t, np.nan)
+    arrival_at = np.full(size * t if detail else 0, np.nan)
+    start_at = np.full(size * t if detail else 0, np.nan)
     while True:
         cur = flat[row_start + ptr]
         active = (cur >= 0) & informed
@@ -137,8 +142,8 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
         makespan,
         shortfall,
         duplicate,
-        arrival_at.reshape(pop, n, t),
-        start_at.reshape(pop, n, t),
+        arrival_at.reshape(pop, n, t) if detail else np.full((pop, n, t), np.nan),
+        start_at.reshape(pop, n, t) if detail else np.full((pop, n, t), np.nan),
         back.reshape(pop, n),
     )
 

@@ -35,7 +35,7 @@ def test_allocation_is_feasible_when_possible_and_scored_right(problem, seed):
 
 @given(problems(), seeds)
 def test_same_seed_same_allocation(problem, seed):
-    assert allocate(problem, seed=seed) == allocate(problem, seed=seed)
+    assert allocate(problem, seed=seed).to_json() == allocate(problem, seed=seed).to_json()  # nan-safe
 
 
 @given(problems(feasible=True), seeds)
