@@ -98,3 +98,28 @@ def test_cli_gif_of_a_tiny_mission(tmp_path):
     with Image.open(gif) as im:
         assert im.format == "GIF" and im.n_frames >= 3
     assert main(["sim", "run", str(SMALL), "--gif", str(tmp_path / "m.png"), "--no-progress"]) == 2
+
+
+def test_results_do_not_depend_on_the_process(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    outputs = []
+    for hash_seed in ("1", "2"):
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        command = [sys.executable, "-m", "del_core", "sim", "run", str(SMALL), "--seed", "3", "--faults", "1",
+                   "--json", "-", "--reproducible", "--no-progress"]
+        done = subprocess.run(command,
+                              capture_output=True, text=True, env=env, check=True)
+        outputs.append(done.stdout)
+    assert outputs[0] == outputs[1] and json.loads(outputs[0])["robots"]
+
+
+def test_cli_options_change_the_scenario(tmp_path, capsys):
+    out = tmp_path / "r.json"
+    assert main(["sim", "run", str(SMALL), "--team", "ugv,ugv", "--faults", "2", "--json", str(out),
+                 "--no-progress"]) == 0
+    data = json.loads(out.read_text())
+    assert data["team"] == ["ugv", "ugv"] and isinstance(data["wall_time_s"], float)
+    assert sum(len(r["faults"]) for r in data["robots"]) <= 2
