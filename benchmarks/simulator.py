@@ -18,6 +18,7 @@ from robotics_adapter import ReferenceController, Scenario, Simulator
 
 TEAM = ("uav", "uav", "uav", "ugv", "ugv", "ugv", "ugv", "ugv")
 SHOWN = ("sensing", "mapping", "planning", "control")
+TARGET = 50.0
 
 
 def run(seed: int, scenario: Scenario) -> tuple[float, float, dict[str, float], bool]:
@@ -56,6 +57,8 @@ def main(argv: list[str] | None = None) -> int:
     shares = [totals[name] / total_wall for name in SHOWN]
     print(f"{'all':>4} {'':>5} {total_sim:7.1f} {total_wall:7.2f} {total_sim / total_wall:7.1f} "
           + " ".join(f"{s:9.1%}" for s in (*shares, 1 - sum(shares))))
+    ratio = total_sim / total_wall
+    print(f"target >= {TARGET:g}x real time: {'met' if ratio >= TARGET else 'missed'} ({ratio:.1f}x)")
     return 0
 
 

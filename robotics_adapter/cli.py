@@ -48,8 +48,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 def _scenario(args: argparse.Namespace) -> Scenario:
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
     if args.team:
-        team = tuple(t.strip() for t in args.team.split(",") if t.strip())
-        scenario = dataclasses.replace(scenario, team=team)
+        scenario = scenario.with_team(tuple(t.strip() for t in args.team.split(",") if t.strip()))
     if args.seed is not None:
         if args.seed < 0:
             raise ConfigError("--seed: must be >= 0")

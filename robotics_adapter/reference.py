@@ -106,7 +106,8 @@ class ReferenceController(Controller):
         r = view.id
         if self.commit[r] is not None:
             task = view.tasks[self.commit[r]]
-            if view.nav_status == NAV_ARRIVED and self.arrived_at[r] is None:
+            here = np.hypot(*(view.position - np.asarray(task.position))) <= self.info.task_radius_m
+            if here and self.arrived_at[r] is None:
                 self.arrived_at[r] = time_s
             if self.arrived_at[r] is not None and time_s - self.arrived_at[r] > self.wait_limit_s:
                 self.skip_until[r][task.id] = time_s + self.wait_limit_s

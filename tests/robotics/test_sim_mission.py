@@ -123,3 +123,17 @@ def test_cli_options_change_the_scenario(tmp_path, capsys):
     data = json.loads(out.read_text())
     assert data["team"] == ["ugv", "ugv"] and isinstance(data["wall_time_s"], float)
     assert sum(len(r["faults"]) for r in data["robots"]) <= 2
+
+
+def test_a_frame_renders_to_png(tmp_path):
+    from PIL import Image
+
+    from robotics_adapter.render import save_frame
+
+    scenario = load_scenario(SMALL)
+    sim = Simulator(scenario, seed=1, frame_every_s=5.0)
+    sim.run(ReferenceController())
+    png = save_frame(tmp_path / "f.png", sim.world, sim.frames[1], scenario, size_in=2.0, dpi=50)
+    with Image.open(png) as im:
+        assert im.size == (100, 100)
+    assert sim.frames[-1].completed == (True, True) and len(sim.frames[1].frontier_xy)
