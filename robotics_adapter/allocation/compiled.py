@@ -72,19 +72,24 @@ class Compiled:
         return self.gossip_of[robot]
 
 
-def _travel_matrices(problem: AllocationProblem, points: np.ndarray) -> np.ndarray:
-    """``(n, P, P)`` travel times between all points, per robot; validated finite and non-negative."""
+def _travel_matrices(
+    problem: AllocationProblem, points: np.ndarray, entries: list[int], pairs: list[tuple[int, int]]
+) -> np.ndarray:
+    """``(n, P, P)`` travel times between points, per robot; validated finite and non-negative.
+
+    A custom ``travel_time`` is only called, for robot ``i``, from its own start (point ``i``) to the
+    ``entries`` and for the (from, to) ``pairs``; the other entries stay 0 and are never read.
+    """
     robots = problem.robots
     if problem.travel_time is None:
         dist = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
         speeds = np.array([r.speed for r in robots])
         return dist[None, :, :] / speeds[:, None, None]
     tuples = [tuple(float(v) for v in p) for p in points]
-    out = np.empty((len(robots), len(tuples), len(tuples)))
+    out = np.zeros((len(robots), len(tuples), len(tuples)))
     for i, robot in enumerate(robots):
-        for a, pa in enumerate(tuples):
-            for b, pb in enumerate(tuples):
-                out[i, a, b] = problem.travel_time(robot, pa, pb)
+        for a, b in [(i, e) for e in entries] + pairs:
+            out[i, a, b] = problem.travel_time(robot, tuples[a], tuples[b])
     if not np.all(np.isfinite(out)) or np.any(out < 0):
         raise ConfigError("travel_time must return finite, non-negative times for every pair of points")
     return out
@@ -112,8 +117,10 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
     starts = [r.position if r.position is not None else problem.base for r in robots]
     column_points = [t.position for t in tasks] + [robots[j].particles[b] for j, b in gossip]
     points = np.array([*starts, *column_points, problem.base], dtype=float).reshape(-1, dim)
-    tt = _travel_matrices(problem, points)
     base_pt = len(points) - 1
+    entries = [n + c for c in range(n_columns) if c < m or particle[c] == 0] + [base_pt]
+    legs = [(n + c - 1, n + c) for c in range(m, n_columns) if particle[c] > 0]
+    tt = _travel_matrices(problem, points, entries, [(n + c, e) for c in range(n_columns) for e in entries] + legs)
     # Search path cost of a gossip column (j, b) after reaching particle 0: legs 0->1->...->b.
     search = np.zeros((n, n_columns))
     for c in range(m, n_columns):

@@ -65,6 +65,23 @@ def as_generator(seed: int | np.random.Generator | np.random.SeedSequence | None
 class GAConfig:
     """Genetic-algorithm settings (defaults tuned for up to ~8 robots and ~10 tasks in ~0.1 s).
 
+    Parameters
+    ----------
+    population : int
+        Individuals per generation (all of the first one come from Algorithm 1).
+    generations, stall : int
+        Stop after this many generations, or this many generations without improvement.
+    elite : int
+        Best individuals copied unchanged into the next generation.
+    crossover_rate : float
+        Probability that a pair of parents is crossed (one-point).
+    mutation_rate, remove_rate : float
+        Probability that a child gets its point mutation, and that the flipped bit is a set one.
+    beta : float
+        Selection pressure of the fitness ``exp(-beta * (cost - best) / best)``.
+    threshold : float
+        Algorithm 1's ``rand() > threshold`` test for assigning a task before everybody is informed.
+
     Examples
     --------
     >>> GAConfig(population=20).elite
@@ -125,10 +142,10 @@ def _offspring(rng: np.random.Generator, compiled: Compiled, parents: np.ndarray
     length = n * depth * columns
     rows = parents.reshape(count, length).copy()
     half = count // 2
-    a, b = rows[:half].copy(), rows[half : 2 * half].copy()
+    a, b = rows[:half], rows[half : 2 * half]
     cut = rng.integers(1, max(2, length), size=half)
     swap = (np.arange(length) >= cut[:, None]) & (rng.random(half) < config.crossover_rate)[:, None]
-    rows[:half], rows[half : 2 * half] = np.where(swap, b, a), np.where(swap, a, b)
+    rows[:half], rows[half : 2 * half] = np.where(swap, b, a), np.where(swap, a, b)  # both built before assigning
     # Point mutation: one bit per child, a set one with probability remove_rate.
     robot = rng.integers(n, size=count)
     allowed = compiled.alleles[robot, 1 + (rng.random(count) * (compiled.n_alleles[robot] - 1)).astype(np.int64)]

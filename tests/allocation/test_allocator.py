@@ -156,3 +156,19 @@ def test_public_api_is_re_exported():
     # ``Task`` is left out: robotics_adapter also exports the simulator's Task under that name.
     for name in ("Robot", "AllocationProblem", "allocate", "solve_exact", "evaluate", "Allocation"):
         assert getattr(robotics_adapter, name) is getattr(robotics_adapter.allocation, name)
+
+
+def test_a_custom_travel_time_equal_to_the_default_gives_the_same_allocation():
+    calls = []
+
+    def straight(robot, a, b):
+        calls.append((a, b))
+        return float(np.hypot(a[0] - b[0], a[1] - b[1])) / robot.speed
+
+    for k in range(5):
+        p = random_problem(k, 3, 4, return_to_base=k % 2 == 0)
+        q = AllocationProblem(p.robots, p.tasks, base=p.base, travel_time=straight, return_to_base=p.return_to_base)
+        a, b = allocate(p, seed=k), allocate(q, seed=k)
+        assert a.steps() == b.steps() and a.cost == pytest.approx(b.cost)
+        assert solve_exact(p).cost == pytest.approx(solve_exact(q).cost)
+    assert calls
