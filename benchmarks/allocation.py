@@ -3,6 +3,9 @@
 Run: ``python benchmarks/allocation.py`` (``--instances N`` and ``--repeats R`` to change the sample sizes).
 Prints two tables: median / 95th-percentile run time of ``allocate`` for n robots x m tasks, and the
 relative gap ``(ga - exact) / exact`` over random instances with at most 3 robots and 5 tasks.
+Instances come from ``random_problem``: UAVs and UGVs alternate, each robot after the first is disconnected
+(1-2 belief particles) with probability 0.3 in the timing table and 0.5 in the gap table, and a quarter of
+the gap instances return to base.
 """
 
 from __future__ import annotations
@@ -39,18 +42,21 @@ def timing_table(repeats: int) -> str:
 
 def gap_table(instances: int) -> str:
     """Optimality gap of the GA against :func:`solve_exact` on small random instances."""
-    gaps, infeasible, sizes = [], 0, []
+    gaps, infeasible, gossip = [], 0, 0
     rng = np.random.default_rng(2024)
     for k in range(instances):
         n, m = int(rng.integers(1, 4)), int(rng.integers(1, 6))
-        problem = random_problem(k, n, m, return_to_base=bool(k % 4 == 0))
+        problem = random_problem(k, n, m, disconnected=0.5, return_to_base=bool(k % 4 == 0))
         exact = solve_exact(problem)
         ga = allocate(problem, seed=k)
         infeasible += not ga.feasible
+        gossip += bool(problem.disconnected)
         gaps.append((ga.cost - exact.cost) / exact.cost if exact.cost > 0 else 0.0)
-        sizes.append((n, m))
     g = np.array(gaps) * 100
-    lines = [f"optimality gap of allocate() vs solve_exact(), {instances} instances, <= 3 robots, <= 5 tasks"]
+    lines = [
+        f"optimality gap of allocate() vs solve_exact(), {instances} instances, <= 3 robots, <= 5 tasks "
+        f"({gossip} with a disconnected robot)"
+    ]
     lines.append(f"{'median':>10}{'p95':>10}{'worst':>10}{'best':>10}{'optimal':>10}{'infeasible':>12}")
     lines.append(
         f"{np.median(g):9.2f}%{np.percentile(g, 95):9.2f}%{g.max():9.2f}%{g.min():9.2f}%"
