@@ -9,7 +9,8 @@ sound with limited range, because every choice uses only what a robot knows:
   until it sees it done; it gives up after ``wait_limit_s`` at the task without the others.
 * **Exploration.** An uncommitted robot takes the frontier cell minimising the utility
   ``h + Delta [outside own cell]`` over the weighted Voronoi partition of its map's frontier among
-  the explorers' positions (current for the component, last known for the others).
+  the explorers' positions (current for the component, last known for the others); ``h`` is the
+  distance to the cell, plus ``stickiness`` times its distance to the goal being replaced.
 * **Home.** With no task and no frontier left, it returns to its start position.
 """
 
@@ -20,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from robotics_adapter.controller import Command, Controller, MissionInfo, RobotView
-from robotics_adapter.coverage import frontier_goal
+from robotics_adapter.coverage import euclidean_cost, frontier_goal
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
 from robotics_adapter.tasks import can_staff
 
@@ -38,12 +39,17 @@ class ReferenceController(Controller):
         How often an exploring robot reconsiders its frontier goal.
     wait_limit_s
         How long a robot waits at a task for the others before giving it up for a while.
+    stickiness
+        Weight of the distance to the previous goal in ``h`` when a goal is replaced, so successive
+        goals stay on the same side instead of flipping between ends of the frontier.
     """
 
     name = "reference"
 
-    def __init__(self, delta: float = 25.0, reassign_s: float = 2.0, wait_limit_s: float = 30.0) -> None:
+    def __init__(self, delta: float = 25.0, reassign_s: float = 2.0, wait_limit_s: float = 30.0,
+                 stickiness: float = 0.5) -> None:
         self.delta = delta
+        self.stickiness = stickiness
         self.reassign_s = reassign_s
         self.wait_limit_s = wait_limit_s
 
@@ -137,7 +143,11 @@ class ReferenceController(Controller):
             return None
         points = grid.centers(cells[:, 0], cells[:, 1])
         explorers, positions = self._explorers(view, views)
-        pick = frontier_goal(points, positions, self.weights[explorers], explorers.index(r), self.delta)
+        cost = euclidean_cost
+        if goal is not None and self.stickiness > 0:
+            def cost(pts: np.ndarray, position: np.ndarray, previous: np.ndarray = goal) -> np.ndarray:
+                return euclidean_cost(pts, position) + self.stickiness * euclidean_cost(pts, previous)
+        pick = frontier_goal(points, positions, self.weights[explorers], explorers.index(r), self.delta, cost)
         self.goal[r] = points[pick]
         self.goal_time[r] = time_s
         return self.goal[r]
