@@ -232,8 +232,8 @@ class AllocationProblem:
     penalty: float = 1e6
     return_to_base: bool = False
     allocator: str = ""
-    _robot_index: Mapping[str, int] = field(default=None, repr=False, compare=False, hash=False)  # type: ignore
-    _task_index: Mapping[str, int] = field(default=None, repr=False, compare=False, hash=False)  # type: ignore
+    _robot_index: Mapping[str, int] = field(init=False, repr=False, compare=False, hash=False)
+    _task_index: Mapping[str, int] = field(init=False, repr=False, compare=False, hash=False)
 
     def __init__(
         self,

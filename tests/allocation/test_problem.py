@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from del_core.errors import ConfigError, EpiplanError
@@ -61,3 +63,10 @@ def test_random_problem_is_feasible_and_reproducible():
     a, b = random_problem(7, 5, 6), random_problem(7, 5, 6)
     assert a == b and a.infeasibility_reasons() == ()
     assert len(a.robots) == 5 and len(a.tasks) == 6
+
+
+def test_dataclasses_replace_revalidates():
+    problem = random_problem(2, 3, 2)
+    assert dataclasses.replace(problem, return_to_base=True).return_to_base
+    with pytest.raises(ConfigError):
+        dataclasses.replace(problem.robots[0], speed=-1)
