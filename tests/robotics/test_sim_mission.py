@@ -137,3 +137,12 @@ def test_a_frame_renders_to_png(tmp_path):
     with Image.open(png) as im:
         assert im.size == (100, 100)
     assert sim.frames[-1].completed == (True, True) and len(sim.frames[1].frontier_xy)
+
+
+def test_the_plug_in_example_runs(capsys):
+    import runpy
+
+    example = runpy.run_path(str(SMALL.parent / "plug_in_a_controller.py"))
+    assert example["main"]([str(SMALL), "--seed", "1"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "nearest-frontier" in lines[1] and "reference" in lines[2] and " completed" in lines[2]
