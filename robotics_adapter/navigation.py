@@ -143,6 +143,12 @@ class Navigator:
         self._cells = np.unique(np.stack([rows, cols], axis=1), axis=0)
         self._hits = self._margin_hits(occupied)
 
+    def route(self, position: np.ndarray) -> np.ndarray:
+        """The remaining planned route ``(k, 2)`` from ``position`` (just the position unless moving)."""
+        if self.status != NAV_MOVING or not len(self.waypoints):
+            return np.asarray(position, dtype=float)[None].copy()
+        return np.vstack([position, self.waypoints[self._next :]])
+
     def velocity(self, position: np.ndarray, omap: OccupancyGrid, speed: float, dt: float) -> np.ndarray:
         """The APF command towards the current waypoint (zero unless moving)."""
         if self.status != NAV_MOVING or not len(self.waypoints):

@@ -1,9 +1,9 @@
 """Pictures of a mission in the style of the paper's figures, and animations (GIF, or MP4 with ffmpeg).
 
 A frame shows the true obstacles, each robot's explored area shaded in its colour (the robot that
-first covered a cell), trails, robots (triangles: aerial, squares: ground), frontier cells coloured
-by their weighted Voronoi owner, tasks (grey: unknown, red: discovered, green: done) and
-communication links. Only the Agg canvas is used: no window is ever opened.
+first covered a cell), trails (solid) and planned routes (dotted), robots (triangles: aerial,
+squares: ground), frontier cells coloured by their weighted Voronoi owner, tasks (grey: unknown,
+red: discovered, green: done) and communication links. Only the Agg canvas is used: no window is ever opened.
 """
 
 from __future__ import annotations
@@ -58,6 +58,9 @@ def draw_frame(ax: Axes, world: World, frame: Frame, scenario: Scenario) -> None
     for r, (trail, colour) in enumerate(zip(frame.trails, palette, strict=True)):
         if len(trail) > 1:
             ax.plot(trail[:, 0], trail[:, 1], color=colour, linewidth=0.8)
+        route = frame.routes[r]
+        if len(route) > 1:
+            ax.plot(route[:, 0], route[:, 1], color=colour, linewidth=0.8, linestyle=":")
         marker = "^" if "aerial" in scenario.robot_types[team[r]].capabilities else "s"
         ax.plot(*frame.positions[r], marker=marker, color=colour, markersize=5, markeredgecolor="k",
                 markeredgewidth=0.5)

@@ -59,7 +59,8 @@ class StepResult:
 
 @dataclass(frozen=True, slots=True)
 class Frame:
-    """A snapshot for pictures: robot poses and trails, who covered which cell, frontiers, links, tasks."""
+    """A snapshot for pictures: robot poses, trails and planned routes, who covered which cell,
+    frontiers with their Voronoi owner, communication links, task states."""
 
     time_s: float
     positions: np.ndarray
@@ -68,7 +69,7 @@ class Frame:
     frontier_xy: np.ndarray
     frontier_owner: np.ndarray
     links: tuple[tuple[int, int], ...]
-    goals: tuple[np.ndarray | None, ...]
+    routes: tuple[np.ndarray, ...]
     discovered: tuple[bool, ...]
     completed: tuple[bool, ...]
 
@@ -344,7 +345,7 @@ class Simulator:
             frontier_xy=xy,
             frontier_owner=owner,
             links=tuple(edges(self.adjacency)),
-            goals=tuple(None if n.goal is None else n.goal.copy() for n in self.navigators),
+            routes=tuple(n.route(p) for n, p in zip(self.navigators, self.positions, strict=True)),
             discovered=tuple(d is not None for d in self.discovered_at),
             completed=tuple(c is not None for c in self.tracker.completed_at),
         ))
