@@ -301,7 +301,7 @@ def scenario_from_dict(data: Mapping[str, Any]) -> Scenario:
         merged = {f.name: getattr(base, f.name) for f in dataclasses.fields(RobotType)} if base else {}
         merged.update(spec)
         robot_types[name] = _build(RobotType, merged, f"robot_types.{name}")
-    kwargs = _convert_fields(Scenario, values, "", skip={"robot_types"})
+    kwargs = _convert_fields(Scenario, values, "", skip=frozenset({"robot_types"}))
     return Scenario(robot_types=robot_types, **kwargs)
 
 
@@ -319,7 +319,8 @@ def _build(cls: type, data: Any, prefix: str) -> Any:
     return cls(**kwargs)
 
 
-def _convert_fields(cls: type, data: Mapping[str, Any], prefix: str, skip: set[str] = frozenset()) -> dict:
+def _convert_fields(cls: type, data: Mapping[str, Any], prefix: str,
+                    skip: frozenset[str] = frozenset()) -> dict[str, Any]:
     hints = typing.get_type_hints(cls)
     by_toml = {_toml_name(f.name): f for f in dataclasses.fields(cls) if f.name not in skip}
     out: dict[str, Any] = {}
