@@ -57,26 +57,49 @@ class _Context:
 
 
 def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[str, ActionModel]) -> None:
-    unknown = sorted(s.agents_of(formula) - set(model.agents))
+    """Unknown agents, actions and events are errors before any work is done."""
+    formulas = [formula] + [f for action in actions.values() for f in action.formulas()]
+    agents: set[str] = set()
+    for f in formulas:
+        agents |= s.agents_of(f)
+    unknown = sorted(agents - set(model.agents))
     if unknown:
         raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "
                                 f"the model's agents are {', '.join(model.agents)}")
-    missing = sorted(s.actions_of(formula) - set(actions))
-    if missing:
-        raise ActionError(f"formula uses action(s) {', '.join(map(repr, missing))} but no such action was given"
-                          + (f" (known: {', '.join(sorted(actions))})" if actions else ""))
-    for node in s.walk(formula):
-        if isinstance(node, s.ActionBox | s.ActionDiamond) and node.event is not None:
-            action = actions[node.action]
-            if node.event not in action.events:
-                raise ActionError(f"action {node.action!r} has no event {node.event!r} "
-                                  f"(events: {', '.join(action.events)})")
+    for f in formulas:
+        missing = sorted(s.actions_of(f) - set(actions))
+        if missing:
+            raise ActionError(f"formula uses action(s) {', '.join(map(repr, missing))} but no such action was "
+                              "given" + (f" (known: {', '.join(sorted(actions))})" if actions else ""))
+        for node in s.walk(f):
+            if isinstance(node, s.ActionBox | s.ActionDiamond):
+                action = actions[node.action]
+                if node.event is not None:
+                    action.event_index(node.event)  # raises ActionError naming the events
+                for agent in model.agents:
+                    action.relation(agent)  # raises ActionError if the action says nothing of an agent
+
+
+def _with_requirements(actions: Mapping[str, ActionModel]) -> dict[str, ActionModel]:
+    found: dict[str, ActionModel] = {}
+    stack = list(actions.items())
+    while stack:
+        name, action = stack.pop()
+        if name not in found:
+            found[name] = action
+            stack.extend(action.requires.items())
+    found.update(actions)  # explicitly given names win
+    return found
 
 
 def evaluate(model: KripkeModel, formula: s.Formula,
              actions: Mapping[str, ActionModel] | None = None) -> Vector:
-    """The truth value of ``formula`` at every world of ``model``, as a boolean vector."""
-    actions = dict(actions or {})
+    """The truth value of ``formula`` at every world of ``model``, as a boolean vector.
+
+    ``actions`` names the action models that ``[name] phi`` refers to; actions that a given action
+    needs (a composed action refers to its first part) are added automatically.
+    """
+    actions = _with_requirements(actions or {})
     _check_vocabulary(model, formula, actions)
     return _Evaluator(model, actions).run(formula)
 

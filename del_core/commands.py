@@ -137,4 +137,25 @@ def register_render(subparsers: Any) -> None:
     p.set_defaults(handler=_cmd_render)
 
 
-REGISTRARS = [register_parse, register_check, register_show, register_render]
+def _cmd_update(args: argparse.Namespace) -> int:
+    from del_core.actions import load_action
+    from del_core.files import load_model, save_model
+    from del_core.update import product_update
+
+    model = load_model(args.model)
+    result = product_update(model, load_action(args.action), contract=args.contract)
+    save_model(result, args.output)
+    print(f"wrote {args.output}: {result.size} worlds (from {model.size}), designated {', '.join(result.designated)}")
+    return EXIT_OK
+
+
+def register_update(subparsers: Any) -> None:
+    p = subparsers.add_parser("update", help="product update of a model file with an action file")
+    p.add_argument("model", help="model file (.toml or .json)")
+    p.add_argument("action", help="action-model file (.toml or .json)")
+    p.add_argument("-o", "--output", required=True, help="where to write the updated model (.toml or .json)")
+    p.add_argument("--contract", action="store_true", help="reduce the result by bisimulation contraction")
+    p.set_defaults(handler=_cmd_update)
+
+
+REGISTRARS = [register_parse, register_check, register_show, register_render, register_update]

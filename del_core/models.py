@@ -310,6 +310,12 @@ class KripkeModel:
                                      for s, d in zip(src.tolist(), dst.tolist(), strict=True))
         return graph
 
+    def update(self, action: Any, *, contract: bool = False) -> KripkeModel:
+        """The product update ``self ⊗ action`` (see :func:`del_core.update.product_update`)."""
+        from del_core.update import product_update
+
+        return product_update(self, action, contract=contract)
+
     def to_dict(self) -> dict[str, Any]:
         """The model in the model-file schema (see :mod:`del_core.files`)."""
         from del_core.files import model_to_dict

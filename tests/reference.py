@@ -131,3 +131,65 @@ def holds(m: NaiveModel, w: int, f: s.Formula, actions=None) -> bool:
 def extension(model, f: s.Formula) -> set[int]:
     m = NaiveModel.of(model)
     return {w for w in m.worlds if holds(m, w, f)}
+
+
+def naive_product(m: NaiveModel, action) -> tuple[NaiveModel, dict[tuple[int, int], int]]:
+    """The product update by the textbook definition (all pairs, no reachability pruning)."""
+    import numpy as np
+
+    pairs = [(w, e) for w in m.worlds for e in range(len(action.events))
+             if holds(m, w, action.precondition(e), action_rule(action))]
+    index = {pair: i for i, pair in enumerate(pairs)}
+    true_atoms = {}
+    atoms = {a for w in m.worlds for a in m.true_atoms[w]} | set(action.assigned_atoms())
+    for (w, e), i in index.items():
+        post = action.postcondition(e)
+        true_atoms[i] = {a for a in atoms
+                         if (holds(m, w, post[a]) if a in post else a in m.true_atoms[w])}
+    knowledge = {}
+    for agent, rel in m.knowledge.items():
+        src, dst = action.relation(agent).pairs()
+        event_edges = set(zip(src.tolist(), dst.tolist(), strict=True))
+        knowledge[agent] = {(index[(w, e)], index[(v, f)]) for (w, e) in pairs for (v, f) in pairs
+                            if (w, v) in rel and (e, f) in event_edges}
+    ranks = {}
+    for agent in m.knowledge:
+        wr = m.ranks.get(agent)
+        er = action.plausibility(agent)
+        if agent in m.belief_relation or (wr is None and er is None):
+            continue
+        top = max(wr.values()) - min(wr.values()) + 1 if wr else 1
+        low_w = min(wr.values()) if wr else 0
+        low_e = int(np.min(er)) if er is not None else 0
+        ranks[agent] = {index[(w, e)]: ((int(er[e]) - low_e) if er is not None else 0) * top
+                        + ((wr[w] - low_w) if wr else 0) for (w, e) in pairs}
+    belief = {}
+    for agent, rel in m.belief_relation.items():
+        er = action.plausibility(agent)
+        src, dst = action.relation(agent).pairs()
+        edges = set(zip(src.tolist(), dst.tolist(), strict=True))
+        if er is not None:  # the agent believes the most plausible events it considers possible
+            best = {}
+            for e, f in edges:
+                best[e] = min(best.get(e, 10**9), int(er[f]))
+            edges = {(e, f) for e, f in edges if int(er[f]) == best[e]}
+        belief[agent] = {(index[(w, e)], index[(v, f)]) for (w, e) in pairs for (v, f) in pairs
+                         if (w, v) in rel and (e, f) in edges}
+    product = NaiveModel(list(range(len(pairs))), true_atoms, knowledge, ranks, belief)
+    return product, index
+
+
+def action_rule(action_or_map):
+    """A rule for ``holds`` that evaluates [act]/<act> by naive product update."""
+    actions = action_or_map if isinstance(action_or_map, dict) else {action_or_map.name: action_or_map}
+
+    def rule(m: NaiveModel, w: int, f: s.Formula) -> bool:
+        if not isinstance(f, s.ActionBox | s.ActionDiamond):
+            raise TypeError(type(f).__name__)
+        action = actions[f.action]
+        product, index = naive_product(m, action)
+        events = [action.event_index(f.event)] if f.event is not None else list(action.designated_indices)
+        outcomes = [holds(product, index[(w, e)], f.operand, rule) for e in events if (w, e) in index]
+        return all(outcomes) if isinstance(f, s.ActionBox) else any(outcomes)
+
+    return rule

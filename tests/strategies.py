@@ -115,3 +115,34 @@ def kripke_models(draw: st.DrawFn, *, max_worlds: int = 6, agents: tuple[str, ..
 def s5_models(**kwargs):
     """Random models whose knowledge relations are partitions (no separate belief)."""
     return kripke_models(kind="partition", beliefs=False, **kwargs)
+
+
+@st.composite
+def action_models(draw: st.DrawFn, *, max_events: int = 3, agents: tuple[str, ...] = AGENTS,
+                  atoms: tuple[s.Atom, ...] = ATOMS[:3], kind: str | None = None, name: str = "act",
+                  postconditions: bool = True, ranks: bool = True):
+    """Random action models: preconditions and postconditions from small static formulas."""
+    import numpy as np
+
+    from del_core.actions import ActionModel
+
+    m = draw(st.integers(1, max_events))
+    events = [f"e{i}" for i in range(m)]
+    pre = {e: draw(formulas(atoms, agents, max_leaves=3, announcements=False)) for e in events}
+    post = {}
+    if postconditions:
+        for e in events:
+            changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
+            post[e] = {a: draw(formulas(atoms, agents, max_leaves=2, announcements=False)) for a in changed}
+    relations = {a: draw(relations_over(m, kind)) for a in agents}
+    plausibility = {}
+    if ranks:
+        for a in agents:
+            if draw(st.booleans()):
+                plausibility[a] = np.array(draw(st.lists(st.integers(0, 2), min_size=m, max_size=m)), dtype=np.int64)
+    designated = draw(st.lists(st.sampled_from(events), min_size=1, max_size=m, unique=True))
+    return ActionModel(events, pre, relations, designated, post, plausibility, name=name)
+
+
+def relations_over(size: int, kind: str | None = None):
+    return relations(size, kind=kind)

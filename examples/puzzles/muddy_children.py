@@ -1,0 +1,43 @@
+"""Muddy children, told step by step with action models.
+
+n children play outside; k of them get mud on their foreheads. Each sees the others' foreheads but not
+its own. The father says "at least one of you is muddy", then asks again and again "do you know whether
+you are muddy?". Nobody says yes until round k, when exactly the muddy children say yes.
+
+Run: ``python examples/puzzles/muddy_children.py [n] [muddy children, e.g. 1 3 4]``
+"""
+
+from __future__ import annotations
+
+import sys
+
+from del_core.actions import public_announcement
+from del_core.puzzles import father_announcement, muddy_children, nobody_knows
+from del_core.update import product_update
+
+
+def main(argv: list[str] | None = None) -> list[str]:
+    args = sys.argv[1:] if argv is None else argv
+    n = int(args[0]) if args else 4
+    muddy = [int(a) for a in args[1:]] or [1, 2, 3]
+    children = [f"c{i}" for i in range(1, n + 1)]
+    model = muddy_children(n, muddy)
+    lines = [f"{n} children, muddy: {', '.join(f'c{i}' for i in muddy)}; {model.size} possible worlds."]
+    model = product_update(model, public_announcement(father_announcement(n)))
+    lines.append(f"Father: at least one of you is muddy. ({model.size} worlds left)")
+    for round_ in range(1, n + 1):
+        knowing = [c for i, c in enumerate(children, 1) if model.holds(f"Kw[{c}] m{i}")]
+        if knowing:
+            lines.append(f"Round {round_}: {', '.join(knowing)} know whether they are muddy.")
+            break
+        lines.append(f"Round {round_}: nobody knows.")
+        model = product_update(model, public_announcement(nobody_knows(n)), contract=True)
+    answer = sorted(knowing) == sorted(f"c{i}" for i in muddy)
+    lines.append(f"Answer: the muddy children know after {round_ - 1} rounds of 'nobody knows' "
+                 f"({'as the theory says' if answer and round_ == len(muddy) else 'unexpected!'}).")
+    print("\n".join(lines))
+    return lines
+
+
+if __name__ == "__main__":
+    main()
