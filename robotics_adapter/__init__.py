@@ -26,14 +26,14 @@ from robotics_adapter.reference import ReferenceController
 from robotics_adapter.results import MissionResult
 from robotics_adapter.sensing import cast_rays, visible
 from robotics_adapter.simulator import Frame, Simulator, StepResult, run_mission
-from robotics_adapter.tasks import Fault, Task
+from robotics_adapter.tasks import Fault, MissionTask
 from robotics_adapter.world import World, generate_world
 
-__all__: list[str] = list(_allocation.__all__)
+__all__: list[str] = list(_allocation.__all__)  # Robot, Task, AllocationProblem, allocate, ...
 __all__ += [
     "Scenario", "WorldConfig", "RobotType", "SensingConfig", "MappingConfig", "CommsConfig", "TaskConfig",
     "FaultConfig", "MotionConfig", "load_scenario", "scenario_from_dict",
-    "World", "generate_world", "GridSpec", "Task", "Fault",
+    "World", "generate_world", "GridSpec", "MissionTask", "Fault",
     "cast_rays", "visible", "OccupancyGrid", "TeamMaps", "frontier_mask",
     "weighted_voronoi", "frontier_utility", "frontier_goal", "meeting_point",
     "astar", "smooth_path", "Navigator", "comm_adjacency", "components",

@@ -18,11 +18,11 @@ import numpy as np
 
 from robotics_adapter.config import FaultConfig
 
-__all__ = ["Task", "Fault", "TaskTracker", "can_staff", "draw_faults"]
+__all__ = ["MissionTask", "Fault", "TaskTracker", "can_staff", "draw_faults"]
 
 
 @dataclass(frozen=True, slots=True)
-class Task:
+class MissionTask:
     """A stationary task ``(x, y, R, delta)``; ``requires`` maps capability to robot count."""
 
     id: int
@@ -66,7 +66,7 @@ def can_staff(requires: Mapping[str, int], capabilities: Iterable[Iterable[str]]
 class TaskTracker:
     """Ground truth of task progress: completion clocks and completion times.
 
-    >>> t = TaskTracker([Task(0, (0.0, 0.0), {"ground": 1}, 1.0)], radius_m=1.0)
+    >>> t = TaskTracker([MissionTask(0, (0.0, 0.0), {"ground": 1}, 1.0)], radius_m=1.0)
     >>> caps = [frozenset({"ground"})]
     >>> [t.update(s * 0.5, 0.5, np.array([[0.2, 0.0]]), caps) for s in range(1, 4)]
     [[], [0], []]
@@ -74,7 +74,7 @@ class TaskTracker:
     [1.0]
     """
 
-    def __init__(self, tasks: Sequence[Task], radius_m: float) -> None:
+    def __init__(self, tasks: Sequence[MissionTask], radius_m: float) -> None:
         self.tasks = tuple(tasks)
         self.radius_m = radius_m
         self.progress_s = [0.0] * len(self.tasks)

@@ -22,7 +22,7 @@ from scipy.spatial import ConvexHull
 from del_core.errors import ConfigError
 from robotics_adapter.config import Scenario
 from robotics_adapter.geometry import GridSpec, disk
-from robotics_adapter.tasks import Task, can_staff
+from robotics_adapter.tasks import MissionTask, can_staff
 
 __all__ = ["World", "generate_world", "start_positions", "rasterize_polygon"]
 
@@ -37,7 +37,7 @@ class World:
     base_xy: np.ndarray
     base_radius_m: float
     starts: np.ndarray
-    tasks: tuple[Task, ...]
+    tasks: tuple[MissionTask, ...]
 
     def free_fraction_known(self, known: np.ndarray) -> float:
         """Share of the true free cells that ``known`` (a boolean grid) marks as known."""
@@ -88,7 +88,7 @@ def _random_obstacle(scenario: Scenario, rng: np.random.Generator) -> np.ndarray
 
 
 def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base: np.ndarray,
-                 rng: np.random.Generator) -> tuple[Task, ...]:
+                 rng: np.random.Generator) -> tuple[MissionTask, ...]:
     cfg = scenario.tasks
     if cfg.count == 0:
         return ()
@@ -106,7 +106,7 @@ def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base:
     ok = (np.hypot(*(centres - base).T) >= cfg.min_base_distance_m)
     ok &= (centres[:, 0] > 1.0) & (centres[:, 0] < w - 1.0) & (centres[:, 1] > 1.0) & (centres[:, 1] < h - 1.0)
     candidates = centres[ok]
-    tasks: list[Task] = []
+    tasks: list[MissionTask] = []
     for k in range(cfg.count):
         if len(candidates) == 0:
             raise ConfigError("key 'tasks.count': not enough reachable free space for the tasks")
@@ -114,7 +114,7 @@ def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base:
         candidates = candidates[np.hypot(*(candidates - xy).T) > 4 * cfg.radius_m]
         requires = options[int(rng.integers(len(options)))]
         duration = round(float(rng.uniform(*cfg.duration_s)), 2)
-        tasks.append(Task(k, (float(xy[0]), float(xy[1])), requires, duration))
+        tasks.append(MissionTask(k, (float(xy[0]), float(xy[1])), requires, duration))
     return tuple(tasks)
 
 

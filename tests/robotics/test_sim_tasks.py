@@ -8,7 +8,7 @@ import pytest
 from robotics_adapter.config import FaultConfig, Scenario, WorldConfig
 from robotics_adapter.controller import Command
 from robotics_adapter.simulator import Simulator
-from robotics_adapter.tasks import Fault, Task, TaskTracker, can_staff, draw_faults
+from robotics_adapter.tasks import Fault, MissionTask, TaskTracker, can_staff, draw_faults
 
 GROUND, AERIAL, BOTH = frozenset({"ground"}), frozenset({"aerial"}), frozenset({"ground", "aerial"})
 
@@ -29,7 +29,7 @@ def test_can_staff(requires, robots, ok):
 
 
 def test_task_needs_the_team_together_for_the_whole_duration():
-    tracker = TaskTracker([Task(0, (0.0, 0.0), {"aerial": 1, "ground": 1}, 1.0)], radius_m=1.0)
+    tracker = TaskTracker([MissionTask(0, (0.0, 0.0), {"aerial": 1, "ground": 1}, 1.0)], radius_m=1.0)
     caps = [AERIAL, GROUND]
     here, away = np.array([0.5, 0.0]), np.array([5.0, 0.0])
     dt = 0.25
