@@ -41,3 +41,15 @@ def test_dining_cryptographers(payer, capsys):
     lines = load("dining_cryptographers").main([payer])
     assert lines[4] == "Common knowledge whether a cryptographer paid: True"
     assert all(line.endswith("False") for line in lines[5:])
+
+
+def test_muddy_children_through_the_command_line(tmp_path, capsys):
+    from del_core.cli import main
+
+    model, father, nobody = (str(PUZZLES / f) for f in ("muddy3.toml", "father.toml", "nobody_knows.toml"))
+    assert main(["update", model, father, "-o", str(tmp_path / "m1.toml")]) == 0
+    assert main(["update", str(tmp_path / "m1.toml"), nobody, "-o", str(tmp_path / "m2.toml")]) == 0
+    assert main(["check", str(tmp_path / "m2.toml"), "K[c1] m1 & K[c2] m2 & ~Kw[c3] m3"]) == 0
+    assert main(["check", model, "[father] (K[c1] m1 | K[c2] m2)", "--actions", father]) == 1
+    assert main(["check", model, "[father][nobody_knows] (K[c1] m1 & K[c2] m2)",
+                 "--actions", father, "--actions", nobody]) == 0

@@ -51,7 +51,8 @@ def main(argv: list[str] | None = None) -> list[str]:
         model = product_update(model, announce_whether(says_differ(x)))
         lines.append(f"{x} says the coins it sees {'differ' if model.holds(says_differ(x)) else 'agree'}.")
     someone = "paid(a) | paid(b) | paid(c)"
-    lines.append(f"Common knowledge whether a cryptographer paid: {model.holds(f'C[a,b,c] ({someone}) | C[a,b,c] ~({someone})')}")
+    common = model.holds(f"C[a,b,c] ({someone}) | C[a,b,c] ~({someone})")
+    lines.append(f"Common knowledge whether a cryptographer paid: {common}")
     for x in CRYPTOGRAPHERS:
         others = [y for y in CRYPTOGRAPHERS if y != x]
         knows_who = model.holds(" | ".join(f"K[{x}] paid({y})" for y in others))

@@ -194,3 +194,33 @@ def test_deep_and_long_input_never_recurses(text):
         assert err.found == "end of input"
     else:
         assert parse(str(f)) == f
+
+
+# -- text generated from the grammar itself ------------------------------------------------------------
+
+def _grammar_text_strategy():
+    from hypothesis.extra.lark import from_lark
+    from lark import Lark
+
+    from del_core.parsing import grammar_text
+
+    operators = {"_KNOWS": "K", "_BELIEVES": "B", "_POSSIBLE": "M", "_BELIEVES_POSSIBLE": "Bd",
+                 "_KNOWS_WHETHER": "Kw", "_EVERYBODY": "E", "_COMMON": "C", "_DISTRIBUTED": "D",
+                 "_COMMON_BELIEF": "CB"}
+    # Words get spaces around them (the generator concatenates tokens), comments end with a newline.
+    explicit = {name: st.just(word + " ") for name, word in operators.items()}
+    explicit |= {
+        "NAME": st.from_regex(r"[a-z][a-z0-9_]{0,3}", fullmatch=True)
+        .filter(lambda w: w not in {"true", "false", "not", "and", "or"}).map(lambda w: f" {w} "),
+        "KNOWS_SUB": st.just(" K_a "), "BELIEVES_SUB": st.just(" B_b "),
+        "_TRUE": st.sampled_from([" true ", "⊤"]), "_FALSE": st.sampled_from([" false ", "⊥"]),
+        "_NOT": st.sampled_from(["~", " not ", "¬"]), "_AND": st.sampled_from(["&", " and ", "∧"]),
+        "_OR": st.sampled_from(["|", " or ", "∨"]), "COMMENT": st.just("# note\n"), "WHITESPACE": st.just(" "),
+    }
+    return from_lark(Lark(grammar_text(), parser="lalr", start="start"), explicit=explicit)
+
+
+@given(st.deferred(_grammar_text_strategy))
+def test_every_sentence_of_the_grammar_parses_and_round_trips(text):
+    f = parse(text)
+    assert parse(str(f)) == f

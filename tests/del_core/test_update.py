@@ -8,8 +8,17 @@ from hypothesis import strategies as st
 from del_core import ActionError, ModelBuilder, parse
 from del_core import syntax as s
 from del_core.actions import (
-    ActionModel, announce, announce_whether, compose, perceive, private_announcement, private_assignment,
-    public_announcement, public_assignment, semi_private_announcement, trivial_action,
+    ActionModel,
+    announce,
+    announce_whether,
+    compose,
+    perceive,
+    private_announcement,
+    private_assignment,
+    public_announcement,
+    public_assignment,
+    semi_private_announcement,
+    trivial_action,
 )
 from del_core.bisimulation import bisimilar, bisimulation_classes, bisimulation_contraction, distinguishing_formula
 from del_core.puzzles import muddy_children
