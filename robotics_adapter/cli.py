@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 from pathlib import Path
 
@@ -47,8 +48,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def _scenario(args: argparse.Namespace) -> Scenario:
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
-    if args.team:
-        scenario = scenario.with_team(tuple(t.strip() for t in args.team.split(",") if t.strip()))
+    if args.team is not None:
+        names = tuple(t.strip() for t in args.team.split(","))
+        if not all(names):
+            raise ConfigError(f"--team: expected comma-separated robot type names, got {args.team!r}")
+        scenario = scenario.with_team(names)
     if args.seed is not None:
         if args.seed < 0:
             raise ConfigError("--seed: must be >= 0")
@@ -60,6 +64,14 @@ def _scenario(args: argparse.Namespace) -> Scenario:
     return scenario
 
 
+def _check_output(option: str, path: Path) -> None:
+    """Fail before the mission runs if ``path`` cannot be written as a file."""
+    if path.is_dir():
+        raise ConfigError(f"{option}: {path} is a directory")
+    if not path.parent.is_dir():
+        raise ConfigError(f"{option}: directory {path.parent} does not exist")
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     scenario = _scenario(args)
@@ -67,9 +79,15 @@ def run_command(args: argparse.Namespace) -> int:
         from robotics_adapter.render import check_animation_path  # matplotlib only when drawing
 
         check_animation_path(args.gif)
-    if args.frame_every <= 0:
-        raise ConfigError("--frame-every: must be > 0")
-    sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)
+        _check_output("--gif", args.gif)
+    if not 0 < args.frame_every < math.inf:
+        raise ConfigError(f"--frame-every: must be a finite number > 0, got {args.frame_every!r}")
+    if args.json is not None and str(args.json) != "-":
+        _check_output("--json", args.json)
+    try:  # generating the world can still reject the scenario (e.g. no room for the obstacles)
+        sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)
+    except ConfigError as exc:
+        raise ConfigError(f"{args.scenario}: {exc}" if args.scenario else str(exc)) from None
     with tqdm(total=round(scenario.time_limit_s), unit="sim s", disable=True if args.no_progress else None,
               desc=f"{scenario.name} seed {scenario.seed}", file=sys.stderr, leave=False) as bar:
         result = sim.run(ReferenceController(), progress=lambda t: bar.update(round(t) - bar.n))

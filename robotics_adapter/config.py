@@ -16,6 +16,7 @@ cell_m, height_m, obstacle_radius_m, obstacles_max, obstacles_min, width_m)
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
 import typing
 from collections.abc import Mapping
@@ -26,6 +27,9 @@ from typing import Any
 from del_core.errors import ConfigError
 
 __all__ = [
+    "MAX_GRID_CELLS",
+    "MAX_OBSTACLES",
+    "MAX_RAY_SAMPLES",
     "WorldConfig",
     "RobotType",
     "SensingConfig",
@@ -39,6 +43,14 @@ __all__ = [
     "scenario_from_dict",
     "default_robot_types",
 ]
+
+
+MAX_GRID_CELLS = 4_000_000
+"""Largest occupancy grid a scenario may ask for (e.g. 1 km x 1 km at 0.5 m)."""
+MAX_OBSTACLES = 1000
+"""Largest ``world.obstacles_max``."""
+MAX_RAY_SAMPLES = 1_000_000
+"""Largest number of ray samples per robot and scan (``rays`` x samples per ray)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,9 +70,19 @@ class WorldConfig:
         _positive("world.width_m", self.width_m)
         _positive("world.height_m", self.height_m)
         _positive("world.cell_m", self.cell_m)
+        rows, cols = round(self.height_m / self.cell_m), round(self.width_m / self.cell_m)
+        if rows < 1 or cols < 1:
+            raise ConfigError("key 'world.cell_m': the world must be at least one cell wide and high")
+        if rows * cols > MAX_GRID_CELLS:
+            raise ConfigError(f"key 'world.cell_m': the grid would have {rows * cols} cells "
+                              f"(at most {MAX_GRID_CELLS}); use larger cells or a smaller world")
         if not 0 <= self.obstacles_min <= self.obstacles_max:
             raise ConfigError("key 'world.obstacles_min': must satisfy 0 <= obstacles_min <= obstacles_max")
+        if self.obstacles_max > MAX_OBSTACLES:
+            raise ConfigError(f"key 'world.obstacles_max': at most {MAX_OBSTACLES}, got {self.obstacles_max}")
         _interval("world.obstacle_radius_m", self.obstacle_radius_m)
+        if not self.obstacle_radius_m[0] > 0:
+            raise ConfigError("key 'world.obstacle_radius_m': the smallest radius must be > 0")
         x, y = self.base_xy_m
         if not (0 < x < self.width_m and 0 < y < self.height_m):
             raise ConfigError("key 'world.base_xy_m': the base must lie inside the world")
@@ -128,6 +150,8 @@ class MappingConfig:
         if not 0.5 < self.p_known:
             raise ConfigError("key 'mapping.p_known': must exceed 0.5")
         _positive("mapping.clamp_log_odds", self.clamp_log_odds)
+        if self.clamp_log_odds > 100:
+            raise ConfigError(f"key 'mapping.clamp_log_odds': at most 100, got {self.clamp_log_odds!r}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -231,6 +255,7 @@ class Scenario:
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` naming the first bad key."""
+        _finite("", self)
         if self.seed < 0:
             raise ConfigError("key 'seed': must be >= 0")
         _positive("dt_s", self.dt_s)
@@ -247,6 +272,10 @@ class Scenario:
             part.validate()
         if self.faults.count > len(self.team):
             raise ConfigError("key 'faults.count': more faults than robots")
+        samples = int(self.sensing.lidar_range_m / (self.world.cell_m * self.sensing.sample_step_cells))
+        if self.sensing.rays * samples > MAX_RAY_SAMPLES:
+            raise ConfigError(f"key 'sensing.rays': {self.sensing.rays} rays x {samples} samples per ray "
+                              f"(lidar_range_m / (cell_m * sample_step_cells)) exceed {MAX_RAY_SAMPLES}")
 
     def with_team(self, team: tuple[str, ...]) -> Scenario:
         """A copy with another team (validated)."""
@@ -367,6 +396,25 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
             raise ConfigError(f"key {where!r}: expected a table, got {value!r}")
         return {str(k): _convert(args[1], v, f"{where}.{k}") for k, v in value.items()}
     raise ConfigError(f"key {where!r}: unsupported type {hint!r}")  # pragma: no cover
+
+
+def _finite(prefix: str, obj: Any) -> None:
+    """Reject ``inf`` and ``nan`` in any float (or tuple of floats) of a config dataclass, recursively."""
+    if isinstance(obj, Mapping):
+        for name, value in obj.items():
+            _finite(f"{prefix}.{name}", value)
+        return
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        where = f"{prefix}.{_toml_name(f.name)}" if prefix else _toml_name(f.name)
+        if dataclasses.is_dataclass(value) or (isinstance(value, Mapping) and f.name == "robot_types"):
+            _finite(where, value)
+            continue
+        values = value if isinstance(value, tuple) else (value,)
+        for v in values:
+            if isinstance(v, float) and not math.isfinite(v):
+                hint = " (use comms.global = true for unlimited range)" if where == "comms.range_m" else ""
+                raise ConfigError(f"key {where!r}: must be a finite number, got {v!r}{hint}")
 
 
 def _positive(key: str, value: float) -> None:

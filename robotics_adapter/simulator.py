@@ -134,7 +134,7 @@ class Simulator:
         self.positions = self.world.starts.copy()
         self.distance = np.zeros(n)
         self.maps = TeamMaps(grid, n, sc.mapping)
-        self.covered_by = np.full(grid.shape, -1, dtype=np.int8)
+        self.covered_by = np.full(grid.shape, -1, dtype=np.int32)
         self.navigators = [Navigator(grid, sc.motion) for _ in range(n)]
         self.tracker = TaskTracker(self.world.tasks, sc.tasks.radius_m)
         self.discovered_at: list[float | None] = [None] * len(self.world.tasks)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
 from del_core.errors import ConfigError
 from robotics_adapter.config import Scenario
@@ -72,18 +72,28 @@ def start_positions(base_xy: np.ndarray, n: int, spacing_m: float = 1.0) -> np.n
     return base_xy + spacing_m * offsets[order[:n]]
 
 
+_PLACEMENT_TRIES = 10_000
+
+
 def _random_obstacle(scenario: Scenario, rng: np.random.Generator) -> np.ndarray:
     w = scenario.world
     base = np.asarray(w.base_xy_m)
-    while True:
+    for _ in range(_PLACEMENT_TRIES):
         radius = rng.uniform(*w.obstacle_radius_m)
         centre = rng.uniform((0.0, 0.0), (w.width_m, w.height_m))
         if np.hypot(*(centre - base)) > radius + w.base_radius_m + 2.0:
             break
+    else:
+        raise ConfigError("key 'world.obstacle_radius_m': no room for an obstacle at least 2 m away from the "
+                          "base area; use a larger world, a smaller base or smaller obstacles")
     angles = np.sort(rng.uniform(0.0, 2 * np.pi, size=int(rng.integers(4, 9))))
     radii = radius * rng.uniform(0.6, 1.0, size=len(angles))
     points = centre + np.stack([radii * np.cos(angles), radii * np.sin(angles)], axis=1)
-    hull = ConvexHull(points)
+    try:
+        hull = ConvexHull(points)
+    except QhullError:
+        raise ConfigError(f"key 'world.obstacle_radius_m': an obstacle of radius {radius:.3g} m is too small "
+                          "to build a polygon") from None
     return points[hull.vertices]  # counter-clockwise
 
 
@@ -131,5 +141,11 @@ def generate_world(scenario: Scenario, obstacle_rng: np.random.Generator, task_r
     starts = start_positions(base, len(scenario.team))
     if not grid.inside(starts).all():
         raise ConfigError("key 'world.base_xy_m': the team's start positions leave the world")
+    # A robot sent home stops within arrival_m of its start: it must still be inside the base then,
+    # or the mission ("every robot back at the base") could never complete.
+    needed = float(np.hypot(*(starts - base).T).max()) + scenario.motion.arrival_m
+    if needed > w.base_radius_m + 1e-9:
+        raise ConfigError(f"key 'world.base_radius_m': a base of radius {w.base_radius_m:g} m cannot hold the "
+                          f"start positions of {len(scenario.team)} robots (needs at least {needed:.2f} m)")
     tasks = _place_tasks(scenario, grid, occupied, base, task_rng)
     return World(grid, occupied, polygons, base, w.base_radius_m, starts, tasks)

@@ -48,6 +48,21 @@ def test_paper_default_file_equals_the_dataclass_defaults():
         ({"comms": {"global": "yes"}}, "comms.global"),
         ({"seed": 1.5}, "seed"),
         ({"sensing": 5}, "sensing"),
+        # inf and nan are valid TOML floats: none may reach the simulator
+        ({"world": {"width_m": float("inf")}}, "world.width_m"),
+        ({"time_limit_s": float("inf")}, "time_limit_s"),
+        ({"dt_s": float("nan")}, "dt_s"),
+        ({"faults": {"count": 1, "window_s": [5.0, float("inf")]}}, "faults.window_s"),
+        ({"motion": {"noise_std_mps": float("inf")}}, "motion.noise_std_mps"),
+        ({"comms": {"range_m": float("inf")}}, "comms.range_m"),
+        ({"robot_types": {"uav": {"speed_mps": float("inf")}}}, "robot_types.uav.speed_mps"),
+        # sizes that would exhaust memory or never finish
+        ({"world": {"cell_m": 0.001}}, "world.cell_m"),
+        ({"world": {"width_m": 0.2, "height_m": 0.2, "base_xy_m": [0.1, 0.1]}}, "world.cell_m"),
+        ({"world": {"obstacles_max": 10**9}}, "world.obstacles_max"),
+        ({"world": {"obstacle_radius_m": [0.0, 0.0]}}, "world.obstacle_radius_m"),
+        ({"sensing": {"rays": 10**8}}, "sensing.rays"),
+        ({"mapping": {"clamp_log_odds": 1e300}}, "mapping.clamp_log_odds"),
     ],
 )
 def test_bad_keys_and_values_name_the_key(data, key):
@@ -79,3 +94,36 @@ def test_cli_reports_config_errors_in_one_line(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and "key 'world.width_m'" in err
     assert main(["sim", "run", "--team", "uav,submarine", "--no-progress"]) == 2
     assert "submarine" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("data", "key"),
+    [
+        # no place for an obstacle 2 m clear of the base: used to loop forever
+        ({"world": {"width_m": 10.0, "height_m": 10.0, "base_xy_m": [5.0, 5.0]}}, "world.obstacle_radius_m"),
+        # robots sent home would stop outside the base: the mission could never complete
+        ({"world": {"base_radius_m": 0.5}}, "world.base_radius_m"),
+        ({"team": ["ugv"] * 20, "world": {"base_radius_m": 2.5}}, "world.base_radius_m"),
+    ],
+)
+def test_scenarios_the_world_generator_rejects_name_the_key(data, key):
+    from robotics_adapter.simulator import Simulator
+
+    with pytest.raises(ConfigError, match=re.escape(f"key '{key}'")):
+        Simulator(scenario_from_dict(data))
+
+
+def test_cli_rejects_bad_options_before_running(tmp_path, capsys):
+    assert main(["sim", "run", "--team", "", "--no-progress"]) == 2
+    assert main(["sim", "run", "--team", "uav,,ugv", "--no-progress"]) == 2
+    assert capsys.readouterr().err.count("--team") == 2
+    assert main(["sim", "run", "--json", str(tmp_path / "missing" / "r.json"), "--no-progress"]) == 2
+    err, out = capsys.readouterr()[::-1]
+    assert "does not exist" in err and out == ""  # failed before the mission ran
+    (tmp_path / "d.gif").mkdir()
+    assert main(["sim", "run", "--gif", str(tmp_path / "d.gif"), "--no-progress"]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    tiny = tmp_path / "tiny.toml"
+    tiny.write_text("[world]\nwidth_m = 10.0\nheight_m = 10.0\n")
+    assert main(["sim", "run", str(tiny), "--no-progress"]) == 2
+    assert "tiny.toml: key 'world.obstacle_radius_m'" in capsys.readouterr().err
