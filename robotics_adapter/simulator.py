@@ -29,6 +29,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from del_core.errors import ConfigError
 from robotics_adapter.comms import comm_adjacency, components, edges
 from robotics_adapter.config import Scenario
 from robotics_adapter.control import step_dynamics
@@ -108,7 +109,7 @@ class Simulator:
 
     def __init__(self, scenario: Scenario, seed: int | None = None, frame_every_s: float | None = None) -> None:
         self.scenario = scenario
-        self.seed = scenario.seed if seed is None else int(seed)
+        self.seed = scenario.seed if seed is None else _check_seed(seed)
         self.frame_every_s = frame_every_s
         self.hooks: list[Callable[[float, tuple[int, ...], Sequence[RobotView]], None]] = []
         self.reset()
@@ -117,7 +118,7 @@ class Simulator:
     def reset(self, seed: int | None = None) -> list[RobotView]:
         """Start the mission again (same seed unless given) and return the first views."""
         if seed is not None:
-            self.seed = int(seed)
+            self.seed = _check_seed(seed)
         sc = self.scenario
         obstacles_rng, tasks_rng, faults_rng, self._motion_rng = (
             np.random.default_rng(s) for s in np.random.SeedSequence(self.seed).spawn(4)
@@ -395,6 +396,12 @@ class Simulator:
             time_limit_s=sc.time_limit_s, dt_s=sc.dt_s, steps=self.steps, tasks=tasks, robots=robots,
             coverage=tuple(self.coverage), wall_time_s=wall_time_s,
         )
+
+
+def _check_seed(seed: object) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ConfigError(f"seed must be a non-negative integer, got {seed!r}")
+    return int(seed)
 
 
 def _xy(p: np.ndarray) -> tuple[float, float]:

@@ -198,9 +198,9 @@ def plans_to_genes(compiled: Compiled, plans: Mapping[str, Sequence[Step]]) -> t
                     columns = compiled.gossip_columns(j)
                     if j == i or not columns:
                         raise ConfigError(f"robot {robot_id!r} cannot gossip {target_id!r} (self or connected)")
-                    if not (isinstance(b, int) and 0 <= b < len(columns)):
+                    if not (isinstance(b, int | np.integer) and not isinstance(b, bool) and 0 <= b < len(columns)):
                         raise ConfigError(f"robot {target_id!r} has no particle {b!r}")
-                    column = columns[b]
+                    column = columns[int(b)]
                 case ReturnToBase():
                     if pos != len(steps) - 1:
                         raise ConfigError(f"robot {robot_id!r}: ReturnToBase must be the last step")

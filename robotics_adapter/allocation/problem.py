@@ -17,6 +17,7 @@ either a known position (connected, in the allocator's set ``v0``) or an ordered
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -47,6 +48,21 @@ def _point(value: Sequence[float], what: str) -> Point:
     if not point or not all(math.isfinite(v) for v in point):
         raise ConfigError(f"{what}: a position needs finite coordinates, got {value!r}")
     return point
+
+
+def _number(value: object, what: str) -> float:
+    """A finite real number (not a bool), else :class:`ConfigError`."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise ConfigError(f"{what} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _count(value: object, what: str) -> int:
+    """A non-negative integer count (not a bool; an integral float such as ``2.0`` is accepted)."""
+    if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value):
+        if float(value).is_integer() and value >= 0:
+            return int(value)
+    raise ConfigError(f"{what} must be a non-negative whole number, got {value!r}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,9 +114,11 @@ class Robot:
         parts = tuple(_point(p, f"robot {id!r} particle {b}") for b, p in enumerate(particles))
         if (position is None) == (not parts):
             raise ConfigError(f"robot {id!r}: give exactly one of a known position or belief particles")
-        if not (math.isfinite(speed) and speed > 0):
+        speed = _number(speed, f"robot {id!r}: speed")
+        free_at = _number(free_at, f"robot {id!r}: free_at")
+        if not speed > 0:
             raise ConfigError(f"robot {id!r}: speed must be positive, got {speed!r}")
-        if not (math.isfinite(free_at) and free_at >= 0):
+        if not free_at >= 0:
             raise ConfigError(f"robot {id!r}: free_at must be a non-negative time, got {free_at!r}")
         object.__setattr__(self, "id", id)
         object.__setattr__(self, "capabilities", caps)
@@ -138,10 +156,16 @@ class Task:
     ) -> None:
         if not isinstance(id, str) or not id:
             raise ConfigError(f"task id must be a non-empty string, got {id!r}")
-        needs = tuple(sorted((str(k), int(v)) for k, v in dict(requires).items() if int(v) != 0))
-        if not needs or any(v < 0 for _, v in needs):
+        try:  # a mapping, or (capability, count) pairs such as ``Task.requires`` itself
+            pairs = dict(requires).items()
+        except (TypeError, ValueError):
+            raise ConfigError(f"task {id!r}: requires must map capabilities to counts, got {requires!r}") from None
+        counts = {str(k): _count(v, f"task {id!r}: the count of {k!r}") for k, v in pairs}
+        needs = tuple(sorted((k, v) for k, v in counts.items() if v != 0))
+        if not needs:
             raise ConfigError(f"task {id!r}: requires needs positive capability counts, got {requires!r}")
-        if not (math.isfinite(duration) and duration >= 0):
+        duration = _number(duration, f"task {id!r}: duration")
+        if not duration >= 0:
             raise ConfigError(f"task {id!r}: duration must be a non-negative time, got {duration!r}")
         object.__setattr__(self, "id", id)
         object.__setattr__(self, "position", _point(position, f"task {id!r}"))
@@ -259,7 +283,8 @@ class AllocationProblem:
         chosen = connected[0] if allocator is None else allocator
         if chosen not in connected:
             raise ConfigError(f"allocator {chosen!r} is not a connected robot")
-        if not (math.isfinite(penalty) and penalty > 0):
+        penalty = _number(penalty, "penalty")
+        if not penalty > 0:
             raise ConfigError(f"penalty must be positive, got {penalty!r}")
         if travel_time is not None and not callable(travel_time):
             raise ConfigError("travel_time must be callable as travel_time(robot, a, b)")

@@ -30,6 +30,16 @@ UAV = Robot("uav", ["aerial"], position=(0, 0))
         lambda: AllocationProblem([UAV], [], penalty=0),
         lambda: AllocationProblem([UAV], [], travel_time=3),
         lambda: AllocationProblem([UAV], [Task("t", (0, 0, 0), {"aerial": 1})]),  # mixed dimensions
+        # non-numbers were TypeErrors, fractional counts were silently truncated (1.7 -> 1, 0.5 -> dropped)
+        lambda: Robot("r", ["ground"], position=(0, 0), speed="fast"),
+        lambda: Robot("r", ["ground"], position=(0, 0), free_at=None),
+        lambda: Task("t", (0, 0), {"ground": 1.7}),
+        lambda: Task("t", (0, 0), {"ground": 1, "aerial": 0.5}),
+        lambda: Task("t", (0, 0), {"ground": True}),
+        lambda: Task("t", (0, 0), {"ground": "2"}),
+        lambda: Task("t", (0, 0), 5),
+        lambda: Task("t", (0, 0), {"ground": 1}, duration="3"),
+        lambda: AllocationProblem([UAV], [], penalty="high"),
     ],
 )
 def test_bad_input_raises_config_error(make):
@@ -68,5 +78,7 @@ def test_random_problem_is_feasible_and_reproducible():
 def test_dataclasses_replace_revalidates():
     problem = random_problem(2, 3, 2)
     assert dataclasses.replace(problem, return_to_base=True).return_to_base
+    task = Task("t", (0, 0), {"ground": 2.0})  # an integral float is a count
+    assert dataclasses.replace(task, duration=3).requires == (("ground", 2),)
     with pytest.raises(ConfigError):
         dataclasses.replace(problem.robots[0], speed=-1)

@@ -127,3 +127,15 @@ def test_cli_rejects_bad_options_before_running(tmp_path, capsys):
     tiny.write_text("[world]\nwidth_m = 10.0\nheight_m = 10.0\n")
     assert main(["sim", "run", str(tiny), "--no-progress"]) == 2
     assert "tiny.toml: key 'world.obstacle_radius_m'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "3", True])
+def test_simulator_rejects_bad_seeds(seed):
+    from robotics_adapter.simulator import Simulator
+
+    small = load_scenario(next(p for p in MISSIONS if p.name == "small.toml"))
+    with pytest.raises(ConfigError, match="seed"):
+        Simulator(small, seed=seed)
+    sim = Simulator(small, seed=0)
+    with pytest.raises(ConfigError, match="seed"):
+        sim.reset(seed=seed)
