@@ -79,6 +79,10 @@ def test_file_errors_name_the_file_and_key(tmp_path):
     broken.write_text("team = [\n")
     with pytest.raises(ConfigError, match=r"broken\.toml: not valid TOML"):
         load_scenario(broken)
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"\xff\xfe\x00team")  # was a UnicodeDecodeError traceback
+    with pytest.raises(ConfigError, match=r"binary\.toml: not valid TOML: not UTF-8"):
+        load_scenario(binary)
 
 
 def test_a_partial_robot_type_keeps_the_other_defaults():
