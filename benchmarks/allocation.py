@@ -51,7 +51,10 @@ def gap_table(instances: int) -> str:
         ga = allocate(problem, seed=k)
         infeasible += not ga.feasible
         gossip += bool(problem.disconnected)
-        gaps.append((ga.cost - exact.cost) / exact.cost if exact.cost > 0 else 0.0)
+        if exact.cost > 0:
+            gaps.append((ga.cost - exact.cost) / exact.cost)
+        else:  # a zero optimum: any positive GA cost is an unbounded gap, not none
+            gaps.append(0.0 if ga.cost <= 0 else np.inf)
     g = np.array(gaps) * 100
     lines = [
         f"optimality gap of allocate() vs solve_exact(), {instances} instances, <= 3 robots, <= 5 tasks "
