@@ -26,6 +26,7 @@ import numpy as np
 
 __all__ = [
     "weighted_voronoi",
+    "voronoi_membership",
     "voronoi_cells",
     "frontier_utility",
     "frontier_goal",
@@ -49,6 +50,23 @@ def weighted_voronoi(points: np.ndarray, positions: np.ndarray, weights: np.ndar
     return np.argmin(dist * np.asarray(weights, dtype=float)[None, :], axis=1)
 
 
+def voronoi_membership(points: np.ndarray, positions: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """``(F, N)`` booleans: point ``z`` lies in ``V_j`` exactly as the set is defined, so a point on a
+    boundary belongs to every cell meeting there (``weighted_voronoi`` picks one owner among them).
+
+    >>> voronoi_membership(np.array([[5.0, 0.0], [1.0, 0.0]]), np.array([[0.0, 0.0], [10.0, 0.0]]),
+    ...                    np.ones(2)).tolist()
+    [[True, True], [True, False]]
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    positions = np.asarray(positions, dtype=float).reshape(-1, 2)
+    if len(points) == 0:
+        return np.zeros((0, len(positions)), dtype=bool)
+    scaled = np.hypot(*(points[:, None, :] - positions[None, :, :]).transpose(2, 0, 1))
+    scaled = scaled * np.asarray(weights, dtype=float)[None, :]
+    return scaled <= scaled.min(axis=1, keepdims=True)
+
+
 def voronoi_cells(labels: np.ndarray, n_generators: int) -> list[np.ndarray]:
     """Indices of the points in each cell ``V_0 .. V_{N-1}``.
 
@@ -67,11 +85,19 @@ def frontier_utility(points: np.ndarray, labels: np.ndarray, generator: int, pos
                      delta: float, cost: CostFunction = euclidean_cost) -> np.ndarray:
     """``upsilon_z = h(f_z, c_j) + Delta * [f_z not in V_j]`` for every frontier point ``f_z``.
 
+    ``labels`` is either the owner index of each point (:func:`weighted_voronoi`: a boundary point
+    counts only for its lowest-index owner) or a boolean mask of the points in ``V_j`` (column ``j`` of
+    :func:`voronoi_membership`, the paper's definition).
+
     >>> pts = np.array([[1.0, 0.0], [3.0, 0.0]])
     >>> frontier_utility(pts, np.array([1, 0]), 0, np.zeros(2), delta=10.0).tolist()
     [11.0, 3.0]
+    >>> frontier_utility(pts, np.array([False, True]), 0, np.zeros(2), delta=10.0).tolist()
+    [11.0, 3.0]
     """
-    return cost(points, position) + delta * (np.asarray(labels) != generator)
+    labels = np.asarray(labels)
+    outside = ~labels if labels.dtype == bool else labels != generator
+    return cost(points, position) + delta * outside
 
 
 def frontier_goal(points: np.ndarray, positions: np.ndarray, weights: np.ndarray, generator: int,
@@ -85,8 +111,8 @@ def frontier_goal(points: np.ndarray, positions: np.ndarray, weights: np.ndarray
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(points) == 0:
         return None
-    labels = weighted_voronoi(points, positions, weights)
-    utility = frontier_utility(points, labels, generator, np.asarray(positions)[generator], delta, cost)
+    inside = voronoi_membership(points, positions, weights)[:, generator]  # boundary points are inside
+    utility = frontier_utility(points, inside, generator, np.asarray(positions)[generator], delta, cost)
     return int(np.argmin(utility))
 
 

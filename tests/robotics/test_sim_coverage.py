@@ -9,6 +9,7 @@ from robotics_adapter.coverage import (
     frontier_utility,
     meeting_point,
     voronoi_cells,
+    voronoi_membership,
     weighted_voronoi,
 )
 
@@ -20,12 +21,14 @@ def test_partition_matches_the_generalised_dirichlet_definition(seed, n, f):
     positions = rng.uniform(0, 50, size=(n, 2)).round(1)
     weights = rng.choice([0.5, 1.0, 1.5, 2.0], size=n)
     labels = weighted_voronoi(points, positions, weights)
+    member = voronoi_membership(points, positions, weights)
     cells = voronoi_cells(labels, n)
     assert sorted(np.concatenate(cells).tolist()) == list(range(f))
     for z, point in enumerate(points):
         scaled = [weights[k] * np.hypot(*(point - positions[k])) for k in range(n)]
-        owners = [j for j in range(n) if all(scaled[j] <= scaled[k] + 1e-9 for k in range(n) if k != j)]
+        owners = [j for j in range(n) if all(scaled[j] <= scaled[k] for k in range(n) if k != j)]
         assert labels[z] == min(owners)  # V_ij as in the paper; ties to the lowest index
+        assert np.flatnonzero(member[z]).tolist() == owners  # membership: every V_ij holding the point
 
 
 def test_utility_penalises_points_outside_the_cell_and_goal_is_its_argmin():
@@ -48,3 +51,14 @@ def test_goal_uses_any_cost_and_accepts_belief_positions():
 
 def test_meeting_point_is_the_mean():
     assert meeting_point(np.array([[0.0, 0.0], [4.0, 0.0], [2.0, 6.0]])).tolist() == [2.0, 2.0]
+
+
+def test_a_boundary_point_is_in_both_cells_and_penalised_in_neither():
+    # robots at (5, 4) and (4, 5), equal weights: the diagonal is the boundary of both cells
+    positions = np.array([[5.0, 4.0], [4.0, 5.0]])
+    points = np.array([[6.25, 6.25], [5.5, 3.0]])  # on the boundary; inside cell 0 only
+    member = voronoi_membership(points, positions, np.ones(2))
+    assert member.tolist() == [[True, True], [True, False]]
+    u1 = frontier_utility(points, member[:, 1], 1, positions[1], delta=100.0)
+    assert u1[0] == np.hypot(2.25, 1.25) and u1[1] > 100  # the paper's V_ij: no Delta on the boundary
+    assert frontier_goal(points, positions, np.ones(2), 1, delta=100.0) == 0
