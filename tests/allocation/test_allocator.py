@@ -153,9 +153,10 @@ def test_exact_solver_refuses_large_instances():
 
 
 def test_public_api_is_re_exported():
-    # ``Task`` is left out: robotics_adapter also exports the simulator's Task under that name.
-    for name in ("Robot", "AllocationProblem", "allocate", "solve_exact", "evaluate", "Allocation"):
+    # the simulator's task type is MissionTask, so Task is the allocation's (issue 6's entry points)
+    for name in ("Robot", "Task", "AllocationProblem", "allocate", "solve_exact", "evaluate", "Allocation"):
         assert getattr(robotics_adapter, name) is getattr(robotics_adapter.allocation, name)
+        assert name in robotics_adapter.__all__
 
 
 def test_a_custom_travel_time_equal_to_the_default_gives_the_same_allocation():
