@@ -91,6 +91,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"epiplan {args.command}: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "),
               file=sys.stderr)
         return EXIT_BAD_INPUT
+    except MemoryError:
+        print(f"epiplan {args.command}: error: out of memory: the input is too large for this machine",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 if __name__ == "__main__":  # pragma: no cover
