@@ -23,7 +23,7 @@ import numpy as np
 from robotics_adapter.controller import Command, Controller, MissionInfo, RobotView
 from robotics_adapter.coverage import euclidean_cost, frontier_goal
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
-from robotics_adapter.tasks import can_staff
+from robotics_adapter.tasks import can_staff, staffed_slots
 
 __all__ = ["ReferenceController"]
 
@@ -92,16 +92,19 @@ class ReferenceController(Controller):
                     and self.skip_until[v.id].get(task.id, -np.inf) <= time_s]
             xy = np.asarray(task.position)
             free.sort(key=lambda v: (float(np.hypot(*(v.position - xy))), v.id))
+            # nearest first, each robot taken only if it fills one more slot (a robot with several
+            # capabilities fills one slot, as the task tracker counts it)
             chosen: list[RobotView] = []
-            for cap, count in sorted(task.requires.items()):
-                have = sum(cap in v.capabilities for v in staff + chosen)
-                for v in free:
-                    if have >= count:
-                        break
-                    if cap in v.capabilities and v not in chosen:
-                        chosen.append(v)
-                        have += 1
-            if can_staff(task.requires, [v.capabilities for v in staff + chosen]):
+            slots = sum(task.requires.values())
+            filled = staffed_slots(task.requires, [v.capabilities for v in staff])
+            for v in free:
+                if filled >= slots:
+                    break
+                more = staffed_slots(task.requires, [u.capabilities for u in staff + chosen] + [v.capabilities])
+                if more > filled:
+                    chosen.append(v)
+                    filled = more
+            if filled >= slots:
                 for v in chosen:
                     self.commit[v.id] = task.id
                     self.arrived_at[v.id] = None

@@ -18,7 +18,7 @@ import numpy as np
 
 from robotics_adapter.config import FaultConfig
 
-__all__ = ["MissionTask", "Fault", "TaskTracker", "can_staff", "draw_faults"]
+__all__ = ["MissionTask", "Fault", "TaskTracker", "can_staff", "staffed_slots", "draw_faults"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -45,10 +45,17 @@ def can_staff(requires: Mapping[str, int], capabilities: Iterable[Iterable[str]]
 
     A bipartite matching of slots to robots by augmenting paths (Kuhn's algorithm).
     """
+    return staffed_slots(requires, capabilities) == sum(requires.values())
+
+
+def staffed_slots(requires: Mapping[str, int], capabilities: Iterable[Iterable[str]]) -> int:
+    """How many of the required slots the robots can fill at once (a maximum matching).
+
+    >>> staffed_slots({"aerial": 1, "ground": 1}, [{"aerial", "ground"}])
+    1
+    """
     slots = [cap for cap, n in sorted(requires.items()) for _ in range(n)]
     robots = [frozenset(c) for c in capabilities]
-    if len(slots) > len(robots):
-        return False
     owner: dict[int, int] = {}  # robot -> slot
 
     def augment(slot: int, seen: set[int]) -> bool:
@@ -60,7 +67,7 @@ def can_staff(requires: Mapping[str, int], capabilities: Iterable[Iterable[str]]
                     return True
         return False
 
-    return all(augment(s, set()) for s in range(len(slots)))
+    return sum(augment(s, set()) for s in range(len(slots)))
 
 
 class TaskTracker:

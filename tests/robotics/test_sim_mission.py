@@ -146,3 +146,19 @@ def test_the_plug_in_example_runs(capsys):
     assert example["main"]([str(SMALL), "--seed", "1"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert "nearest-frontier" in lines[1] and "reference" in lines[2] and " completed" in lines[2]
+
+
+def test_a_robot_with_two_capabilities_fills_one_slot_and_the_task_gets_staffed():
+    # the reference controller used to count such a robot for both slots, never commit anyone,
+    # and leave every task undone
+    from robotics_adapter.config import scenario_from_dict
+
+    scenario = scenario_from_dict({
+        "team": ["uav", "ugv"], "time_limit_s": 120.0, "comms": {"global": True},
+        "robot_types": {"uav": {"capabilities": ["aerial", "ground"]}},
+        "world": {"width_m": 20.0, "height_m": 20.0, "obstacles_min": 2, "obstacles_max": 4,
+                  "obstacle_radius_m": [1.0, 2.5], "base_xy_m": [3.0, 3.0], "base_radius_m": 2.5},
+        "tasks": {"count": 2, "min_base_distance_m": 6.0, "requirements": [{"aerial": 1, "ground": 1}]},
+    })
+    result = run_mission(scenario, ReferenceController(), seed=1)
+    assert all(t.completed_at_s is not None for t in result.tasks) and result.completed

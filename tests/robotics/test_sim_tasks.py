@@ -8,7 +8,7 @@ import pytest
 from robotics_adapter.config import FaultConfig, Scenario, WorldConfig
 from robotics_adapter.controller import Command
 from robotics_adapter.simulator import Simulator
-from robotics_adapter.tasks import Fault, MissionTask, TaskTracker, can_staff, draw_faults
+from robotics_adapter.tasks import Fault, MissionTask, TaskTracker, can_staff, draw_faults, staffed_slots
 
 GROUND, AERIAL, BOTH = frozenset({"ground"}), frozenset({"aerial"}), frozenset({"ground", "aerial"})
 
@@ -26,6 +26,14 @@ GROUND, AERIAL, BOTH = frozenset({"ground"}), frozenset({"aerial"}), frozenset({
 )
 def test_can_staff(requires, robots, ok):
     assert can_staff(requires, robots) is ok
+    assert (staffed_slots(requires, robots) == sum(requires.values())) is ok
+
+
+def test_staffed_slots_counts_the_largest_matching():
+    assert staffed_slots({"aerial": 1, "ground": 1}, [BOTH]) == 1
+    assert staffed_slots({"ground": 2}, [GROUND, AERIAL, GROUND, GROUND]) == 2
+    assert staffed_slots({"aerial": 2, "ground": 1}, [GROUND, BOTH]) == 2
+    assert staffed_slots({"ground": 1}, []) == 0
 
 
 def test_task_needs_the_team_together_for_the_whole_duration():
