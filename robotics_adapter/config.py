@@ -152,6 +152,9 @@ class MappingConfig:
         _positive("mapping.clamp_log_odds", self.clamp_log_odds)
         if self.clamp_log_odds > 100:
             raise ConfigError(f"key 'mapping.clamp_log_odds': at most 100, got {self.clamp_log_odds!r}")
+        if math.log(self.p_known / (1 - self.p_known)) > self.clamp_log_odds:
+            raise ConfigError("key 'mapping.p_known': its log-odds exceed clamp_log_odds, so no cell could "
+                              "ever become known")
 
 
 @dataclass(frozen=True, slots=True)
@@ -273,6 +276,9 @@ class Scenario:
         if self.faults.count > len(self.team):
             raise ConfigError("key 'faults.count': more faults than robots")
         samples = int(self.sensing.lidar_range_m / (self.world.cell_m * self.sensing.sample_step_cells))
+        if samples < 1:
+            raise ConfigError("key 'sensing.lidar_range_m': shorter than one ray sample step "
+                              "(sample_step_cells x world.cell_m)")
         if self.sensing.rays * samples > MAX_RAY_SAMPLES:
             raise ConfigError(f"key 'sensing.rays': {self.sensing.rays} rays x {samples} samples per ray "
                               f"(lidar_range_m / (cell_m * sample_step_cells)) exceed {MAX_RAY_SAMPLES}")

@@ -63,6 +63,10 @@ def test_paper_default_file_equals_the_dataclass_defaults():
         ({"world": {"obstacle_radius_m": [0.0, 0.0]}}, "world.obstacle_radius_m"),
         ({"sensing": {"rays": 10**8}}, "sensing.rays"),
         ({"mapping": {"clamp_log_odds": 1e300}}, "mapping.clamp_log_odds"),
+        # a ray with no sample crashed the ray caster; a cell that can never be known stalls the mission
+        ({"sensing": {"lidar_range_m": 0.1}}, "sensing.lidar_range_m"),
+        ({"sensing": {"lidar_range_m": 1.0, "sample_step_cells": 10.0}}, "sensing.lidar_range_m"),
+        ({"mapping": {"p_known": 0.999}}, "mapping.p_known"),
     ],
 )
 def test_bad_keys_and_values_name_the_key(data, key):
