@@ -64,6 +64,10 @@ class ActionModel:
             raise ActionError(f"action {name!r} needs at least one event")
         if len(set(self.events)) != len(self.events):
             raise ActionError(f"action {name!r} has duplicate events")
+        bad = [e for e in self.events if not isinstance(e, str) or not e.isidentifier() or not e.isascii()]
+        if bad:
+            raise ActionError(f"action {name!r}: event names must be identifiers [A-Za-z_][A-Za-z0-9_]* "
+                              f"(they are written [{name}:event] in formulas), got {bad[0]!r}")
         self._index = {e: i for i, e in enumerate(self.events)}
         m = len(self.events)
         self._pre = [TOP] * m
@@ -246,7 +250,7 @@ def trivial_action(name: str = "skip") -> ActionModel:
 def compose(first: ActionModel, second: ActionModel, name: str | None = None) -> ActionModel:
     """The action "``first``, then ``second``": updating by it equals updating by one, then the other.
 
-    Events are pairs ``e1.e2``; ``pre = pre1 & [first:e1] pre2``; an atom assigned by ``second`` gets
+    Events are pairs ``e1_e2``; ``pre = pre1 & [first:e1] pre2``; an atom assigned by ``second`` gets
     ``[first:e1] post2``, else ``post1`` (van Ditmarsch, van der Hoek and Kooi, sec. 6.4); relations are
     products; plausibility ranks follow action priority (the later action first).
     """
@@ -254,7 +258,9 @@ def compose(first: ActionModel, second: ActionModel, name: str | None = None) ->
     if first.name == second.name:
         raise ActionError("compose needs two actions with different names (their events are referred to by name)")
     pairs = [(i, j) for i in range(len(first.events)) for j in range(len(second.events))]
-    events = [f"{first.events[i]}.{second.events[j]}" for i, j in pairs]
+    events = [f"{first.events[i]}_{second.events[j]}" for i, j in pairs]
+    if len(set(events)) < len(events):  # e.g. a_b + c and a + b_c: number them
+        events = [f"{e}_{k}" for k, e in enumerate(events)]
     pre: dict[str, Formula] = {}
     post: dict[str, dict[Atom, Formula]] = {}
     for (i, j), event in zip(pairs, events, strict=True):
@@ -275,8 +281,8 @@ def compose(first: ActionModel, second: ActionModel, name: str | None = None) ->
     for agent in set(first._ranks) | set(second._ranks):
         r1 = first.plausibility(agent)
         r2 = second.plausibility(agent)
-        r1 = np.zeros(len(first.events), np.int64) if r1 is None else r1 - r1.min()
-        r2 = np.zeros(len(second.events), np.int64) if r2 is None else r2 - r2.min()
+        r1 = np.zeros(len(first.events), np.int64) if r1 is None else np.unique(r1, return_inverse=True)[1]
+        r2 = np.zeros(len(second.events), np.int64) if r2 is None else np.unique(r2, return_inverse=True)[1]
         ranks[agent] = r2[j_of] * (int(r1.max()) + 1) + r1[i_of]
     designated = [events[k] for k, (i, j) in enumerate(pairs)
                   if i in first.designated_indices and j in second.designated_indices]
@@ -394,8 +400,7 @@ def action_to_dict(action: ActionModel) -> dict[str, Any]:
     if action.others is not None:
         relations["others"] = relation_to_data(action.others, names)
     data["relations"] = relations
-    ranks = {a: {e: int(r) for e, r in zip(names, action.plausibility(a).tolist(), strict=True)}
-             for a in action.agents if action.plausibility(a) is not None}
+    ranks = {a: {e: int(r) for e, r in zip(names, vec.tolist(), strict=True)} for a, vec in action._ranks.items()}
     if ranks:
         data["plausibility"] = ranks
     return data

@@ -5,6 +5,9 @@ block splits while its worlds differ in the set of blocks they reach through som
 relations respected are every agent's knowledge relation, its explicit belief relation, and -- for
 plausibility ranks -- the order "at least as plausible, within the same knowledge cell" (the
 plausibility bisimulation of Baltag and Smets, which preserves conditional belief, hence ``[!f] B[a] g``).
+For an agent whose knowledge is not a partition, what is respected is each world's successors together
+with their order (the dense rank of their ranks among that world's successors); contraction also asks
+bisimilar worlds to have the same dense rank, so the quotient can carry one rank per class.
 A signature is a 128-bit sum of random block weights; after convergence the partition is checked to
 be exactly stable and refined again (new weights) in the astronomically unlikely case it is not.
 
@@ -41,6 +44,28 @@ class _Edges:
     src: np.ndarray | None = None
     dst: np.ndarray | None = None
     labels: np.ndarray | None = None
+    levels: np.ndarray | None = None  # per edge: the target's plausibility level among the source's successors
+
+    def reached(self, ids: np.ndarray) -> np.ndarray:
+        """Per edge, what the source reaches: the target's block (and level)."""
+        assert self.dst is not None
+        if self.levels is None:
+            return ids[self.dst]
+        return ids[self.dst] * (int(self.levels.max(initial=0)) + 1) + self.levels
+
+
+def _levels(src: np.ndarray, dst: np.ndarray, ranks: np.ndarray) -> np.ndarray:
+    """For each edge, the dense rank of ``ranks[dst]`` among the ranks of its source's successors."""
+    if not src.size:
+        return np.zeros(0, dtype=np.int64)
+    order = np.lexsort((ranks[dst], src))
+    s, r = src[order], ranks[dst][order]
+    new_source = np.r_[True, s[1:] != s[:-1]]
+    distinct = np.cumsum(np.r_[True, new_source[1:] | (r[1:] != r[:-1])]) - 1
+    first = distinct[np.flatnonzero(new_source)]
+    levels = np.empty_like(distinct)
+    levels[order] = distinct - np.repeat(first, np.diff(np.r_[np.flatnonzero(new_source), s.size]))
+    return levels.astype(np.int64)
 
 
 def _structure(model: KripkeModel, *, plausibility_order: bool = True) -> list[_Edges]:
@@ -58,10 +83,13 @@ def _structure(model: KripkeModel, *, plausibility_order: bool = True) -> list[_
             src, dst = explicit.pairs()
             found.append(_Edges("belief", agent, src, dst))
         elif ranks is not None:
-            if plausibility_order:
+            if plausibility_order and k.is_partition():
                 src, dst = k.pairs()
                 keep = ranks[dst] <= ranks[src]
                 found.append(_Edges("plausibility", agent, src[keep], dst[keep]))
+            elif plausibility_order:
+                src, dst = k.pairs()
+                found.append(_Edges("plausibility", agent, src, dst, levels=_levels(src, dst, ranks)))
             else:
                 src, dst = model.belief(agent).pairs()
                 found.append(_Edges("belief", agent, src, dst))
@@ -80,14 +108,26 @@ def _unique_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np
     return keys // width, keys % width
 
 
-def _valuation_classes(model: KripkeModel) -> np.ndarray:
+def _ranked_off_partition(model: KripkeModel) -> list[str]:
+    """Agents with plausibility ranks whose knowledge is not a partition (their ranks must match)."""
+    return [a for a in model.agents if model.plausibility(a) is not None and not model.knowledge(a).is_partition()]
+
+
+def _valuation_classes(model: KripkeModel, *, equal_ranks: bool = False) -> np.ndarray:
+    """Initial classes: same valuation (and, with ``equal_ranks``, same dense rank for the agents of
+    :func:`_ranked_off_partition`, so that a quotient can carry one rank per class)."""
     atoms = sorted(model.atoms, key=str)
-    if not atoms:
-        return np.zeros(model.size, dtype=np.int64)
-    packed = np.packbits(np.stack([model.truth(a) for a in atoms], axis=1), axis=1)
-    rows = np.ascontiguousarray(packed).view(np.dtype((np.void, packed.shape[1]))).reshape(-1)
-    _, ids = np.unique(rows, return_inverse=True)
-    return ids.reshape(-1).astype(np.int64)
+    ids = np.zeros(model.size, dtype=np.int64)
+    if atoms:
+        packed = np.packbits(np.stack([model.truth(a) for a in atoms], axis=1), axis=1)
+        rows = np.ascontiguousarray(packed).view(np.dtype((np.void, packed.shape[1]))).reshape(-1)
+        ids = np.unique(rows, return_inverse=True)[1].reshape(-1).astype(np.int64)
+    for agent in _ranked_off_partition(model) if equal_ranks else []:
+        ranks = model.plausibility(agent)
+        assert ranks is not None
+        dense = np.unique(ranks, return_inverse=True)[1].reshape(-1)
+        ids = np.unique(_pair_keys(ids, dense), return_inverse=True)[1].reshape(-1).astype(np.int64)
+    return ids
 
 
 def _signature(edges: _Edges, ids: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -101,8 +141,8 @@ def _signature(edges: _Edges, ids: np.ndarray, weights: np.ndarray) -> np.ndarra
     assert edges.src is not None and edges.dst is not None
     result = np.zeros(n, dtype=np.uint64)
     if edges.src.size:
-        sources, blocks = _unique_pairs(edges.src, ids[edges.dst])
-        np.add.at(result, sources, weights[blocks])
+        sources, reached = _unique_pairs(edges.src, edges.reached(ids))
+        np.add.at(result, sources, weights[reached])
     return result
 
 
@@ -137,7 +177,7 @@ def _stable(structure: list[_Edges], ids: np.ndarray) -> bool:
             if not edges.src.size:
                 continue
             # distinct (source world, reached block) pairs, then counted per (source block, reached block)
-            sources, reached = _unique_pairs(edges.src, ids[edges.dst])
+            sources, reached = _unique_pairs(edges.src, edges.reached(ids))
             pair_first, pair_second = ids[sources], reached
             weights = np.ones(sources.size, dtype=np.int64)
         if not pair_first.size:
@@ -160,8 +200,9 @@ def _refine(structure: list[_Edges], initial: np.ndarray, rng: np.random.Generat
         count = int(ids.max()) + 1
         columns = [ids.astype(np.uint64)]
         for edges in structure:
+            width = count if edges.levels is None else count * (int(edges.levels.max(initial=0)) + 1)
             for _ in range(2):  # two independent 64-bit weights: a 128-bit signature
-                weights = rng.integers(0, np.iinfo(np.uint64).max, size=count, dtype=np.uint64, endpoint=True)
+                weights = rng.integers(0, np.iinfo(np.uint64).max, size=width, dtype=np.uint64, endpoint=True)
                 columns.append(_signature(edges, ids, weights))
         table = np.ascontiguousarray(np.stack(columns, axis=1))
         rows = table.view(np.dtype((np.void, table.shape[1] * 8))).reshape(-1)
@@ -175,9 +216,14 @@ def _refine(structure: list[_Edges], initial: np.ndarray, rng: np.random.Generat
         history.append(ids)
 
 
-def bisimulation_classes(model: KripkeModel) -> np.ndarray:
-    """The coarsest bisimulation as a block id per world (ids numbered in order of first appearance)."""
-    history = _refine(_structure(model), _valuation_classes(model), np.random.default_rng(0))
+def bisimulation_classes(model: KripkeModel, *, equal_ranks: bool = False) -> np.ndarray:
+    """The coarsest bisimulation as a block id per world (ids numbered in order of first appearance).
+
+    ``equal_ranks`` (used by contraction) also separates worlds of different dense rank for agents whose
+    knowledge is not a partition.
+    """
+    history = _refine(_structure(model), _valuation_classes(model, equal_ranks=equal_ranks),
+                      np.random.default_rng(0))
     ids = history[-1]
     _, first = np.unique(ids, return_index=True)
     order = np.argsort(first)
@@ -205,7 +251,7 @@ def bisimulation_contraction(model: KripkeModel) -> KripkeModel:
     Each class is named after its first world; plausibility ranks become, per class, the number of
     classes at least as plausible within its cell (which preserves the order the bisimulation respects).
     """
-    ids = bisimulation_classes(model)
+    ids = bisimulation_classes(model, equal_ranks=True)
     size = int(ids.max()) + 1
     _, representatives = np.unique(ids, return_index=True)
     names = _Subsequence(model.worlds, representatives)
@@ -217,6 +263,9 @@ def bisimulation_contraction(model: KripkeModel) -> KripkeModel:
     for agent in model.agents:
         ranks = model.plausibility(agent)
         if ranks is None:
+            continue
+        if not model.knowledge(agent).is_partition():  # classes share one rank (see _valuation_classes)
+            plausibility[agent] = ranks[representatives]
             continue
         src, dst = model.knowledge(agent).pairs()
         keep = ranks[dst] <= ranks[src]
@@ -283,34 +332,31 @@ def distinguishing_formula(first: KripkeModel, first_world: str, second: KripkeM
             return None
         raise ModelError("the worlds differ only in the plausibility order; no formula of M/Bd and atoms "
                          "separates them (use [!f] B[a] g)")
-    if len(history) > 500:
-        raise ModelError(f"the worlds are told apart only after {len(history)} refinement rounds; "
-                         "the distinguishing formula would be too deep to build")
     successors = _successor_lists(union, structure)
     atoms = sorted(union.atoms, key=str)
-    memo: dict[tuple[int, int, int], Formula] = {}
-
-    def level_of(x: int, y: int) -> int:
-        return next(k for k, ids in enumerate(history) if ids[x] != ids[y])
-
-    def separate(x: int, y: int) -> Formula:
-        # recursion depth is at most the number of refinement rounds (checked below)
-        k = level_of(x, y)
-        key = (x, y, k)
-        if key in memo:
-            return memo[key]
+    memo: dict[tuple[int, int], Formula] = {}
+    stack = [(w, v)]
+    while stack:  # explicit stack: the depth of the formula is the number of refinement rounds
+        x, y = stack[-1]
+        if (x, y) in memo:
+            stack.pop()
+            continue
+        k = next(k for k, ids in enumerate(history) if ids[x] != ids[y])
         if k == 0:
-            for atom in atoms:
-                tx, ty = union.truth(atom)[x], union.truth(atom)[y]
-                if tx != ty:
-                    result: Formula = atom if tx else Not(atom)
-                    break
-        else:
-            result = _separate_by_step(x, y, history[k - 1], successors, separate)
-        memo[key] = result
-        return result
-
-    return separate(w, v)
+            atom = next(a for a in atoms if union.truth(a)[x] != union.truth(a)[y])
+            memo[(x, y)] = atom if union.truth(atom)[x] else Not(atom)
+            stack.pop()
+            continue
+        modality, agent, negate, pairs = _separating_step(x, y, history[k - 1], successors)
+        missing = [pair for pair in pairs if pair not in memo]
+        if missing:
+            stack.extend(missing)
+            continue
+        inner = conjunction([memo[pair] for pair in pairs]) if pairs else TOP
+        formula = modality(agent, inner)
+        memo[(x, y)] = Not(formula) if negate else formula
+        stack.pop()
+    return memo[(w, v)]
 
 
 def _successor_lists(model: KripkeModel, structure: list[_Edges]) -> list[tuple[str, str, list[list[int]]]]:
@@ -331,8 +377,15 @@ def _successor_lists(model: KripkeModel, structure: list[_Edges]) -> list[tuple[
     return lists
 
 
-def _separate_by_step(x: int, y: int, previous: np.ndarray, successors, separate) -> Formula:
-    """x and y agree up to the previous round but reach different previous-round blocks somewhere."""
+def _separating_step(x: int, y: int, previous: np.ndarray, successors
+                     ) -> tuple[type, str, bool, list[tuple[int, int]]]:
+    """x and y agree up to the previous round but reach different previous-round blocks somewhere.
+
+    Returns ``(modality, agent, negate, pairs)``: the formula is ``modality(agent, AND of the pairs'
+    formulas)``, negated if ``negate``. If x reaches a block y does not (through successor u), the pairs
+    are (u, t) for every successor t of y: "a successor like u" holds at x and not at y. Otherwise y
+    reaches a block x does not (through t), the pairs are (t, u) for every successor u of x, negated.
+    """
     for kind, agent, succ in successors:
         modality = Possible if kind == "knowledge" else BelievesPossible
         blocks_x = {int(previous[u]) for u in succ[x]}
@@ -340,11 +393,9 @@ def _separate_by_step(x: int, y: int, previous: np.ndarray, successors, separate
         if blocks_x == blocks_y:
             continue
         extra = blocks_x - blocks_y
-        if extra:  # x reaches a block y does not: <a> (a world there, unlike every successor of y)
+        if extra:
             u = next(u for u in succ[x] if int(previous[u]) in extra)
-            return modality(agent, conjunction([separate(u, t) for t in succ[y]]) if succ[y] else TOP)
-        # y reaches a block x does not: ~<a> (like that successor of y), i.e. true at x, false at y
+            return modality, agent, False, [(u, t) for t in dict.fromkeys(succ[y])]
         t = next(t for t in succ[y] if int(previous[t]) in blocks_y - blocks_x)
-        return Not(modality(agent, conjunction([separate(t, u) for u in succ[x]]) if succ[x] else TOP))
+        return modality, agent, True, [(t, u) for u in dict.fromkeys(succ[x])]
     raise ModelError("internal error: the refinement round did not split these worlds")  # pragma: no cover
-

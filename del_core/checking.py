@@ -66,6 +66,7 @@ def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[s
     if unknown:
         raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "
                                 f"the model's agents are {', '.join(model.agents)}")
+    _check_well_founded(actions)
     for f in formulas:
         missing = sorted(s.actions_of(f) - set(actions))
         if missing:
@@ -78,6 +79,19 @@ def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[s
                     action.event_index(node.event)  # raises ActionError naming the events
                 for agent in model.agents:
                     action.relation(agent)  # raises ActionError if the action says nothing of an agent
+
+
+def _check_well_founded(actions: Mapping[str, ActionModel]) -> None:
+    """An action whose pre/postconditions mention itself (directly or through others) has no meaning."""
+    from graphlib import CycleError, TopologicalSorter
+
+    graph = {name: {used for f in action.formulas() for used in s.actions_of(f) if used in actions}
+             for name, action in actions.items()}
+    try:
+        tuple(TopologicalSorter(graph).static_order())
+    except CycleError as exc:
+        cycle = " -> ".join(exc.args[1])
+        raise ActionError(f"actions refer to themselves through their pre/postconditions: {cycle}") from None
 
 
 def _with_requirements(actions: Mapping[str, ActionModel]) -> dict[str, ActionModel]:

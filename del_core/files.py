@@ -39,6 +39,7 @@ from del_core.syntax import Atom
 __all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "read_document", "write_document",
            "SchemaReader", "relation_to_data"]
 
+MAX_RANK = 2**40  # ranks only order worlds; this bound keeps every rank computation in int64
 _MODEL_KEYS = {"agents", "designated", "worlds", "knowledge", "plausibility", "belief"}
 
 
@@ -176,6 +177,8 @@ class SchemaReader:
                 raise self.fail(f"{key}.{name}", f"unknown {what} {name!r}")
             if isinstance(rank, bool) or not isinstance(rank, int):
                 raise self.fail(f"{key}.{name}", f"a rank must be an integer, got {_kind(rank)} {rank!r}")
+            if abs(rank) > MAX_RANK:
+                raise self.fail(f"{key}.{name}", f"rank {rank} is out of range (|rank| <= {MAX_RANK})")
             ranks[index[name]] = rank
         missing = [name for name in index if name not in table]
         if missing:

@@ -84,6 +84,14 @@ def grammar_text() -> str:
     return (Path(__file__).resolve().parent.parent / "grammars" / GRAMMAR_FILE).read_text(encoding="utf-8")
 
 
+class _MisplacedKeyword(Exception):
+    """Raised inside the parser when a keyword stands where an atom would; carries the token."""
+
+    def __init__(self, token: Token) -> None:
+        super().__init__(str(token))
+        self.token = token
+
+
 class _Builder(Transformer):  # type: ignore[type-arg]
     """Turns each reduction into an AST node; equal nodes of one parse are shared."""
 
@@ -96,8 +104,11 @@ class _Builder(Transformer):  # type: ignore[type-arg]
 
     # leaves
     def atom(self, items: list[Any]) -> s.Formula:
+        name = items[0]
+        if str(name) in s.KEYWORDS or s.is_operator_form(str(name)):  # the lexer read an operator word as a name
+            raise _MisplacedKeyword(name)
         args = tuple(items[1]) if len(items) > 1 else ()
-        return self._share(s.Atom(str(items[0]), args))
+        return self._share(s.Atom(str(name), args))
 
     def arguments(self, items: list[Token]) -> tuple[s.Arg, ...]:
         return tuple(int(t) if t.type == "INT" else str(t) for t in items)
@@ -208,7 +219,7 @@ def _describe_expected(names: set[str] | frozenset[str]) -> tuple[str, ...]:
 
 
 def _snippet(text: str, line: int, column: int) -> str:
-    lines = text.splitlines() or [""]
+    lines = text.split("\n")  # Lark counts lines by \n only; other breaks show as '?' 
     source = lines[line - 1] if 0 < line <= len(lines) else ""
     start = max(0, column - 1 - _SNIPPET_WIDTH // 2)
     shown = "".join(c if c.isprintable() else " " if c == "\t" else "?" for c in source[start:start + _SNIPPET_WIDTH])
@@ -279,6 +290,12 @@ def _run(text: object, start: str) -> Any:
             return parser.parse(source, start=start)
         except UnexpectedInput as exc:
             raise _translate(exc, source) from None
+        except _MisplacedKeyword as exc:
+            line, column = exc.token.line or 1, exc.token.column or 1
+            expected = ("a formula",) if start == "start" else ("a name",)
+            raise FormulaSyntaxError(f"unexpected operator word {str(exc.token)!r}; expected {expected[0]}", line=line,
+                                     column=column, found=repr(str(exc.token)), expected=expected,
+                                     snippet=_snippet(source, line, column)) from None
         except LarkError as exc:  # any other parser failure is still the user's input
             raise FormulaSyntaxError(f"cannot parse formula: {exc}", line=1, column=1,
                                      found=source[:1]) from None

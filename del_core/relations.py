@@ -241,12 +241,13 @@ class BlockRelation(Relation):
     def frame_properties(self) -> FrameProperties:
         if self.targets is None:
             return FrameProperties(True, True, True, True, True)
-        # Blocks where every member is a target are equivalence blocks; otherwise not reflexive/symmetric.
-        has_target = np.bincount(self.labels[self.targets], minlength=self.block_count) > 0
-        all_targets = bool(self.targets.all())
-        serial = bool(has_target[self.labels].all())
-        return FrameProperties(reflexive=all_targets, symmetric=all_targets, transitive=True, euclidean=True,
-                               serial=serial)
+        # w R v iff same block and v a target: symmetric iff every block is all targets or none.
+        targets = np.bincount(self.labels, weights=self.targets, minlength=self.block_count)
+        members = np.bincount(self.labels, minlength=self.block_count)
+        used = members > 0
+        symmetric = bool(np.all((targets[used] == 0) | (targets[used] == members[used])))
+        return FrameProperties(reflexive=bool(self.targets.all()), symmetric=symmetric, transitive=True,
+                               euclidean=True, serial=bool((targets[self.labels] > 0).all()))
 
 
 class EdgeRelation(Relation):

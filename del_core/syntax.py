@@ -78,6 +78,11 @@ def _check_name(name: object, what: str) -> None:
         raise InvalidFormulaError(f"{what} must be an identifier [A-Za-z_][A-Za-z0-9_]*, got {name!r}")
 
 
+def is_operator_form(name: str) -> bool:
+    """Whether a name is read as the operator ``K_agent`` or ``B_agent``."""
+    return bool(_OPERATOR_FORM.match(name))
+
+
 def _check_atom(name: object, args: object) -> None:
     _check_name(name, "an atom name")
     assert isinstance(name, str)

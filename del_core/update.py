@@ -69,6 +69,13 @@ def _product_relation(relation: Relation, event_relation: Relation, world_of: np
     return EdgeRelation.from_pairs(np.concatenate(sources), np.concatenate(targets), size)
 
 
+def _dense(ranks: np.ndarray | None, size: int) -> np.ndarray:
+    """Ranks renumbered 0, 1, 2... in the same order (so lexicographic products cannot overflow)."""
+    if ranks is None:
+        return np.zeros(size, dtype=np.int64)
+    return np.unique(ranks, return_inverse=True)[1].reshape(-1).astype(np.int64)
+
+
 def _event_belief(action: ActionModel, agent: str) -> Relation:
     relation = action.relation(agent)
     ranks = action.plausibility(agent)
@@ -117,8 +124,8 @@ def product_update_with_origins(
         if explicit is not None:
             belief[agent] = _product_relation(explicit, _event_belief(action, agent), world_of, event_of, pair_index)
         elif world_ranks is not None or event_ranks is not None:
-            wr = np.zeros(n, np.int64) if world_ranks is None else world_ranks - world_ranks.min()
-            er = np.zeros(m, np.int64) if event_ranks is None else event_ranks - event_ranks.min()
+            wr = _dense(world_ranks, n)
+            er = _dense(event_ranks, m)
             plausibility[agent] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
 
     designated_world = np.zeros(n, dtype=bool)
