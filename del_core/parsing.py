@@ -219,7 +219,7 @@ def _describe_expected(names: set[str] | frozenset[str]) -> tuple[str, ...]:
 
 
 def _snippet(text: str, line: int, column: int) -> str:
-    lines = text.split("\n")  # Lark counts lines by \n only; other breaks show as '?' 
+    lines = text.split("\n")  # Lark counts lines by \n only; other breaks show as '?'
     source = lines[line - 1] if 0 < line <= len(lines) else ""
     start = max(0, column - 1 - _SNIPPET_WIDTH // 2)
     shown = "".join(c if c.isprintable() else " " if c == "\t" else "?" for c in source[start:start + _SNIPPET_WIDTH])
