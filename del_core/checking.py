@@ -58,7 +58,8 @@ class _Context:
 
 def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[str, ActionModel]) -> None:
     """Unknown agents, actions and events are errors before any work is done."""
-    formulas = [formula] + [f for action in actions.values() for f in action.formulas()]
+    used = _used_actions(formula, actions)
+    formulas = [formula] + [f for name in used for f in actions[name].formulas()]
     agents: set[str] = set()
     for f in formulas:
         agents |= s.agents_of(f)
@@ -66,7 +67,7 @@ def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[s
     if unknown:
         raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "
                                 f"the model's agents are {', '.join(model.agents)}")
-    _check_well_founded(actions)
+    _check_well_founded({name: actions[name] for name in used})
     for f in formulas:
         missing = sorted(s.actions_of(f) - set(actions))
         if missing:
@@ -79,6 +80,19 @@ def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[s
                     action.event_index(node.event)  # raises ActionError naming the events
                 for agent in model.agents:
                     action.relation(agent)  # raises ActionError if the action says nothing of an agent
+
+
+def _used_actions(formula: s.Formula, actions: Mapping[str, ActionModel]) -> list[str]:
+    """The actions the formula uses, directly or through their pre/postconditions (unknown names skipped)."""
+    seen: dict[str, None] = {}
+    stack = sorted(s.actions_of(formula))
+    while stack:
+        name = stack.pop()
+        if name in seen or name not in actions:
+            continue
+        seen[name] = None
+        stack.extend(sorted(a for f in actions[name].formulas() for a in s.actions_of(f)))
+    return list(seen)
 
 
 def _check_well_founded(actions: Mapping[str, ActionModel]) -> None:
@@ -95,14 +109,16 @@ def _check_well_founded(actions: Mapping[str, ActionModel]) -> None:
 
 
 def _with_requirements(actions: Mapping[str, ActionModel]) -> dict[str, ActionModel]:
-    found: dict[str, ActionModel] = {}
-    stack = list(actions.items())
+    found: dict[str, ActionModel] = dict(actions)
+    stack = [item for action in actions.values() for item in action.requires.items()]
     while stack:
         name, action = stack.pop()
-        if name not in found:
-            found[name] = action
-            stack.extend(action.requires.items())
-    found.update(actions)  # explicitly given names win
+        if name in found:
+            if found[name] is not action:
+                raise ActionError(f"two different actions are named {name!r} (one is needed by a composed action)")
+            continue
+        found[name] = action
+        stack.extend(action.requires.items())
     return found
 
 

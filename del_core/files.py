@@ -39,7 +39,7 @@ from del_core.syntax import Atom
 __all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "read_document", "write_document",
            "SchemaReader", "relation_to_data"]
 
-MAX_RANK = 2**40  # ranks only order worlds; this bound keeps every rank computation in int64
+MAX_RANK = 2**63 - 1  # ranks are stored as int64 (they only order worlds: updates renumber them densely)
 _MODEL_KEYS = {"agents", "designated", "worlds", "knowledge", "plausibility", "belief"}
 
 

@@ -444,6 +444,8 @@ class ModelBuilder:
         for agent, table in self._ranks.items():
             vec = np.zeros(n, dtype=np.int64)
             for w, r in table.items():
+                if isinstance(r, bool) or not isinstance(r, int | np.integer) or abs(int(r)) > 2**63 - 1:
+                    raise ModelError(f"plausibility of {agent!r}: rank {r!r} of {w!r} must be a 64-bit integer")
                 vec[idx(w, f"plausibility of {agent}")] = r
             ranks[agent] = vec
         designated = [idx(w, "designated") for w in self._designated]

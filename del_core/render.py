@@ -42,21 +42,27 @@ def _check_size(model: KripkeModel) -> None:
                          "(draw a generated or restricted submodel)")
 
 
+def _dot_escape(text: str) -> str:
+    """Text for a DOT double-quoted string."""
+    return text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+
+
 def model_to_dot(model: KripkeModel) -> str:
     """The model as Graphviz DOT text."""
     _check_size(model)
     designated = set(model.designated_indices.tolist())
     lines = ["digraph kripke {", '  node [shape=ellipse, fontname="Helvetica"];']
     for i in range(model.size):
-        label = _label(model, i).replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+        label = _dot_escape(_label(model, i))
         shape = ", peripheries=2" if i in designated else ""
         lines.append(f'  w{i} [label="{label}"{shape}];')
     for k, agent in enumerate(model.agents):
         pairs, undirected = _links(model, agent)
         colour = _PALETTE[k % len(_PALETTE)]
         style = ", dir=none" if undirected else ""
+        name = _dot_escape(agent)
         for s, d in pairs:
-            lines.append(f'  w{s} -> w{d} [label="{agent}", color="{colour}", fontcolor="{colour}"{style}];')
+            lines.append(f'  w{s} -> w{d} [label="{name}", color="{colour}", fontcolor="{colour}"{style}];')
     lines.append("}")
     return "\n".join(lines) + "\n"
 

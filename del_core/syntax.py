@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from del_core.errors import InvalidFormulaError
@@ -156,7 +156,10 @@ class Formula:
         return result if result is NotImplemented else not result
 
     def __reduce__(self) -> tuple[Any, ...]:
-        return (type(self), tuple(getattr(self, f.name) for f in fields(self)))  # type: ignore[arg-type]
+        # Pickle and copy through the canonical text: exact (parse(str(f)) == f) and safe at any depth.
+        from del_core.parsing import parse
+
+        return (parse, (str(self),))
 
     def __str__(self) -> str:
         from del_core.printing import to_text
