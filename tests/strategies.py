@@ -5,10 +5,13 @@ Everything is drawn from small fixed vocabularies so that random formulas and ra
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from hypothesis import strategies as st
 
 from del_core import syntax as s
 
+BASIC_MODEL = Path(__file__).resolve().parent.parent / "examples" / "models" / "basic.toml"  # the schema example
 AGENTS = ("a", "b", "c")
 ATOMS = (s.Atom("p"), s.Atom("q"), s.Atom("r"), s.Atom("status", ("ugv1", "exploring")), s.Atom("track", ("u", 2)))
 ACTIONS = ("act",)

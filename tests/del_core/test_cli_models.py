@@ -5,20 +5,9 @@ import json
 import pytest
 
 from del_core.cli import main
+from tests.strategies import BASIC_MODEL
 
-MODEL = """
-agents = ["a", "b"]
-designated = ["w1"]
-[worlds]
-w1 = ["p", "status(ugv1, exploring)"]
-w2 = ["p"]
-w3 = []
-[knowledge]
-a = [["w1", "w2"], ["w3"]]
-b = { edges = [["w1", "w2"], ["w2", "w2"], ["w3", "w3"], ["w1", "w1"]] }
-[plausibility]
-a = { w1 = 0, w2 = 1, w3 = 0 }
-"""
+MODEL = BASIC_MODEL.read_text()
 
 
 @pytest.fixture

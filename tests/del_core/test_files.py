@@ -9,21 +9,10 @@ from hypothesis import HealthCheck, given, settings
 from del_core import ModelFileError
 from del_core.files import load_model, model_from_dict, model_to_dict, save_model
 from del_core.puzzles import muddy_children, three_cards
-from tests.strategies import formulas, kripke_models
+from tests.strategies import BASIC_MODEL, formulas, kripke_models
 
-EXAMPLE = """
-agents = ["a", "b"]
-designated = ["w1"]
-[worlds]
-w1 = ["p", "status(ugv1,exploring)"]
-w2 = ["p"]
-w3 = []
-[knowledge]
-a = [["w1", "w2"], ["w3"]]
-b = { edges = [["w1", "w2"], ["w2", "w2"], ["w3", "w3"], ["w1", "w1"]] }
-[plausibility]
-a = { w1 = 0, w2 = 1, w3 = 0 }
-"""
+# The schema's example file, with the atom written without a space (atoms are normalised).
+EXAMPLE = BASIC_MODEL.read_text().replace("status(ugv1, exploring)", "status(ugv1,exploring)")
 
 
 def test_load_example_toml(tmp_path):
