@@ -40,7 +40,8 @@ class ActionModel:
     relations: ``{agent: Relation over events}``.
     designated: designated event names.
     postconditions: ``{event: {atom: formula}}``.
-    plausibility: ``{agent: int rank per event}``, lower is more plausible.
+    plausibility: ``{agent: int rank per event}``, lower is more plausible; the key ``"others"`` ranks the
+        events for every agent that uses the ``others`` relation.
     others: the relation of every agent not in ``relations`` (``None``: such agents are an error).
     name: the action's name (used by ``[name] phi`` and by :func:`compose`).
     requires: actions that the pre/postconditions refer to by name (filled by :func:`compose`).
@@ -87,7 +88,7 @@ class ActionModel:
         if others is not None and (not isinstance(others, Relation) or others.size != m):
             raise ActionError(f"action {name!r}: the 'others' relation must be over its {m} events")
         self._others = others
-        self._ranks: dict[str, np.ndarray] = {}
+        self._ranks: dict[str, np.ndarray] = {}  # "others" holds the ranks of the agents using `others`
         for agent, ranks in (plausibility or {}).items():
             vec = np.asarray(ranks)
             if vec.shape != (m,) or not np.issubdtype(vec.dtype, np.integer):
@@ -140,7 +141,15 @@ class ActionModel:
         return found
 
     def plausibility(self, agent: str) -> np.ndarray | None:
-        return self._ranks.get(agent)
+        """The agent's event ranks (its own, or those of ``others`` if it uses that relation)."""
+        if agent in self._ranks and (agent in self._relations or agent != "others"):
+            return self._ranks[agent]
+        return self._ranks.get("others") if agent not in self._relations else None
+
+    @property
+    def ranked(self) -> tuple[str, ...]:
+        """Names with their own event ranks (``"others"`` for the agents using the others relation)."""
+        return tuple(self._ranks)
 
     def formulas(self) -> tuple[Formula, ...]:
         """Every pre- and postcondition (distinct), evaluated in the model before the update."""
@@ -191,15 +200,19 @@ def announce_whether(phi: Formula | str, name: str = "announce_whether") -> Acti
     return ActionModel(["yes", "no"], {"yes": f, "no": Not(f)}, {}, ["yes", "no"], others=_identity(2), name=name)
 
 
-def private_announcement(phi: Formula | str, group: Iterable[str], name: str = "announce_private") -> ActionModel:
+def private_announcement(phi: Formula | str, group: Iterable[str], name: str = "announce_private", *,
+                         soft: bool = False) -> ActionModel:
     """The group learns ``phi`` (commonly, among themselves); every other agent believes nothing happened.
 
-    Events ``e`` (pre phi, designated) and ``skip`` (pre true). Group members tell them apart; the
-    others take both to ``skip`` (a KD45 relation: they may end up with false beliefs).
+    Events ``e`` (pre phi, designated) and ``skip`` (pre true). Group members tell them apart. The
+    others, by default, take both to ``skip`` (the textbook KD45 relation: afterwards their ``K`` is a
+    belief and may be false). With ``soft=True`` the others cannot tell the events apart (their knowledge
+    stays S5 and true) but find ``skip`` more plausible: ``B`` says nothing happened, ``K`` only that
+    something might have.
     """
-    group = list(group)
     return ActionModel(["e", "skip"], {"e": phi}, {a: _identity(2) for a in group}, ["e"],
-                       others=_everyone_thinks_skip(2, 1), name=name)
+                       others=_blind(2) if soft else _everyone_thinks_skip(2, 1),
+                       plausibility={"others": [1, 0]} if soft else None, name=name)
 
 
 def semi_private_announcement(phi: Formula | str, group: Iterable[str],
@@ -216,30 +229,33 @@ def public_assignment(assignment: Mapping[Atom | str, Formula | str], name: str 
 
 
 def private_assignment(assignment: Mapping[Atom | str, Formula | str], group: Iterable[str],
-                       name: str = "assign_private") -> ActionModel:
-    """Ontic change seen only by the group; every other agent believes nothing changed."""
+                       name: str = "assign_private", *, soft: bool = False) -> ActionModel:
+    """Ontic change seen only by the group; every other agent believes nothing changed
+    (``soft`` as for :func:`private_announcement`)."""
     return ActionModel(["e", "skip"], {}, {a: _identity(2) for a in group}, ["e"],
-                       postconditions={"e": assignment}, others=_everyone_thinks_skip(2, 1), name=name)
+                       postconditions={"e": assignment}, others=_blind(2) if soft else _everyone_thinks_skip(2, 1),
+                       plausibility={"others": [1, 0]} if soft else None, name=name)
 
 
-def perceive(agent: str, phi: Formula | str, name: str = "perceive") -> ActionModel:
+def perceive(agent: str, phi: Formula | str, name: str = "perceive", *, soft: bool = False) -> ActionModel:
     """The paper's ``i:perceive(phi)``: robot ``agent`` observes ``phi`` (a task, a teammate, a particle).
 
     Only ``agent`` learns ``phi``; the other robots' knowledge is unchanged and ``agent`` does not come
-    to believe that they know it (a private announcement to ``[agent]``).
+    to believe that they know it (a private announcement to ``[agent]``; ``soft`` as there).
     """
-    return private_announcement(phi, [agent], name=name)
+    return private_announcement(phi, [agent], name=name, soft=soft)
 
 
 def announce(group: Iterable[str], facts: Iterable[Formula | str] | Formula | str,
-             name: str = "announce") -> ActionModel:
+             name: str = "announce", *, soft: bool = False) -> ActionModel:
     """The paper's ``announce(Omega)``: a connected team shares its dispositions.
 
     The conjunction of ``facts`` (e.g. every member's ``status(...)``) becomes common knowledge in the
-    team; robots outside the team are unaware that anything happened.
+    team; robots outside the team are unaware that anything happened (``soft`` as for
+    :func:`private_announcement`).
     """
     items = [facts] if isinstance(facts, str | Formula) else list(facts)
-    return private_announcement(conjunction([as_formula(f) for f in items]), group, name=name)
+    return private_announcement(conjunction([as_formula(f) for f in items]), group, name=name, soft=soft)
 
 
 def trivial_action(name: str = "skip") -> ActionModel:
@@ -278,16 +294,24 @@ def compose(first: ActionModel, second: ActionModel, name: str | None = None) ->
     if first.others is not None and second.others is not None:
         others = _pair_relation(first.others, second.others, i_of, j_of)
     ranks = {}
-    for agent in set(first._ranks) | set(second._ranks):
-        r1 = first.plausibility(agent)
-        r2 = second.plausibility(agent)
+    for agent in sorted(set(first.ranked) | set(second.ranked) | (agents & _ranked_by_others(first, second))):
+        r1 = first._ranks.get("others") if agent == "others" else first.plausibility(agent)
+        r2 = second._ranks.get("others") if agent == "others" else second.plausibility(agent)
+        if r1 is None and r2 is None:
+            continue
         r1 = np.zeros(len(first.events), np.int64) if r1 is None else np.unique(r1, return_inverse=True)[1]
         r2 = np.zeros(len(second.events), np.int64) if r2 is None else np.unique(r2, return_inverse=True)[1]
-        ranks[agent] = r2[j_of] * (int(r1.max()) + 1) + r1[i_of]
+        ranks[agent] = r2[j_of] * (int(r1.max()) + 1) + r1[i_of]  # action priority: the later action first
     designated = [events[k] for k, (i, j) in enumerate(pairs)
                   if i in first.designated_indices and j in second.designated_indices]
     requires = {**first.requires, **second.requires, first.name: first}
     return ActionModel(events, pre, relations, designated, post, ranks, others, name=name, requires=requires)
+
+
+def _ranked_by_others(first: ActionModel, second: ActionModel) -> set[str]:
+    """Agents with their own relation in one action but ranked through ``others`` in the other."""
+    return {a for a in set(first.agents) | set(second.agents)
+            if first.plausibility(a) is not None or second.plausibility(a) is not None}
 
 
 def _pair_relation(r1: Relation, r2: Relation, i_of: np.ndarray, j_of: np.ndarray) -> Relation:

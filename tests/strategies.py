@@ -138,13 +138,17 @@ def action_models(draw: st.DrawFn, *, max_events: int = 3, agents: tuple[str, ..
             changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
             post[e] = {a: draw(formulas(atoms, agents, max_leaves=2, announcements=False)) for a in changed}
     relations = {a: draw(relations_over(m, kind)) for a in agents}
+    others = None
+    if draw(st.booleans()):  # the last agent uses the `others` relation instead of its own
+        del relations[agents[-1]]
+        others = draw(relations_over(m, kind))
     plausibility = {}
     if ranks:
-        for a in agents:
+        for a in [*relations, *(["others"] if others is not None else [])]:
             if draw(st.booleans()):
                 plausibility[a] = np.array(draw(st.lists(st.integers(0, 2), min_size=m, max_size=m)), dtype=np.int64)
     designated = draw(st.lists(st.sampled_from(events), min_size=1, max_size=m, unique=True))
-    return ActionModel(events, pre, relations, designated, post, plausibility, name=name)
+    return ActionModel(events, pre, relations, designated, post, plausibility, others, name=name)
 
 
 def relations_over(size: int, kind: str | None = None):

@@ -45,11 +45,13 @@ def test_load_action(files):
 
 
 @pytest.mark.parametrize("suffix", [".toml", ".json"])
-def test_action_round_trip(tmp_path, suffix):
-    action = private_announcement("p & q", ["a"])
+@pytest.mark.parametrize("soft", [False, True])
+def test_action_round_trip(tmp_path, suffix, soft):
+    action = private_announcement("p & q", ["a"], soft=soft)
     save_action(action, tmp_path / f"x{suffix}")
     again = load_action(tmp_path / f"x{suffix}")
     assert action_to_dict(again) == action_to_dict(action)
+    assert (again.plausibility("zed") is not None) == soft
 
 
 @pytest.mark.parametrize(("change", "key", "problem"), [

@@ -167,6 +167,15 @@ def test_private_announcement_others_believe_nothing_happened():
     assert after.holds("K[a] p & ~K[b] p & ~K[b] K[a] p & B[b] ~K[a] p")
 
 
+def test_soft_private_announcement_keeps_knowledge_s5_and_moves_belief():
+    m = two_worlds()
+    after = product_update(m, private_announcement("p", ["a"], soft=True))
+    assert after.frame_properties("b").logic == "S5"
+    assert after.holds("K[a] p & ~K[b] p & B[b] ~K[a] p & M[b] K[a] p & ~K[b] ~K[a] p")
+    seen = product_update(m, perceive("a", "p", soft=True))
+    assert seen.holds("K[a] p & K[a] ~K[b] p & B[b] ~K[a] p")
+
+
 def test_semi_private_announcement_others_know_that_the_group_knows_whether():
     m = two_worlds()
     after = product_update(m, semi_private_announcement("p", ["a"]))
