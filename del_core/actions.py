@@ -53,7 +53,7 @@ class ActionModel:
         preconditions: Mapping[str, Formula | str],
         relations: Mapping[str, Relation],
         designated: Iterable[str],
-        postconditions: Mapping[str, Mapping[Atom | str, Formula | str]] | None = None,
+        postconditions: Mapping[str, Mapping[Any, Formula | str]] | None = None,
         plausibility: Mapping[str, Sequence[int] | np.ndarray] | None = None,
         others: Relation | None = None,
         name: str = "action",
@@ -71,7 +71,7 @@ class ActionModel:
                               f"(they are written [{name}:event] in formulas), got {bad[0]!r}")
         self._index = {e: i for i, e in enumerate(self.events)}
         m = len(self.events)
-        self._pre = [TOP] * m
+        self._pre: list[Formula] = [TOP] * m
         for event, formula in preconditions.items():
             self._pre[self.event_index(event)] = as_formula(formula)
         self._post: list[dict[Atom, Formula]] = [{} for _ in range(m)]
@@ -153,7 +153,7 @@ class ActionModel:
 
     def formulas(self) -> tuple[Formula, ...]:
         """Every pre- and postcondition (distinct), evaluated in the model before the update."""
-        found = dict.fromkeys(self._pre)
+        found: dict[Formula, None] = dict.fromkeys(self._pre)
         for post in self._post:
             found.update(dict.fromkeys(post.values()))
         return tuple(found)
@@ -223,12 +223,13 @@ def semi_private_announcement(phi: Formula | str, group: Iterable[str],
                        others=_blind(2), name=name)
 
 
-def public_assignment(assignment: Mapping[Atom | str, Formula | str], name: str = "assign_public") -> ActionModel:
+def public_assignment(assignment: Mapping[Atom, Formula] | Mapping[str, str], name: str = "assign_public"
+                      ) -> ActionModel:
     """Ontic change seen by everyone: each ``atom := formula`` (formulas read in the old world)."""
     return ActionModel(["e"], {}, {}, ["e"], postconditions={"e": assignment}, others=_identity(1), name=name)
 
 
-def private_assignment(assignment: Mapping[Atom | str, Formula | str], group: Iterable[str],
+def private_assignment(assignment: Mapping[Atom, Formula] | Mapping[str, str], group: Iterable[str],
                        name: str = "assign_private", *, soft: bool = False) -> ActionModel:
     """Ontic change seen only by the group; every other agent believes nothing changed
     (``soft`` as for :func:`private_announcement`)."""

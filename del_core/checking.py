@@ -255,10 +255,11 @@ class _Evaluator:
             action = self.actions[name]
             truth = {f: self._value(f, ctx) for f in action.formulas()}
             assert ctx.model is not None
-            model, alive = ctx.model, ctx.alive
+            model: KripkeModel | None = ctx.model
+            alive = ctx.alive
             if alive is not None:  # materialise the announcements' submodel before updating it
                 kept = np.flatnonzero(alive)
-                model = model.restrict(alive) if kept.size else None
+                model = ctx.model.restrict(alive) if kept.size else None
                 truth = {f: v[kept] for f, v in truth.items()}
             result = None if model is None else product_update_with_origins(model, action, truth=truth)
             if result is not None and alive is not None:

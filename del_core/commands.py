@@ -91,7 +91,7 @@ def _cmd_show(args: argparse.Namespace) -> int:
     from del_core.files import load_model
 
     model = load_model(args.model)
-    info = {
+    info: dict[str, Any] = {
         "worlds": model.size,
         "agents": list(model.agents),
         "atoms": sorted(str(a) for a in model.atoms),

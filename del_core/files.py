@@ -269,7 +269,7 @@ def model_to_dict(model: KripkeModel) -> dict[str, Any]:
         "worlds": worlds,
         "knowledge": {a: relation_to_data(model.knowledge(a), names) for a in model.agents},
     }
-    ranks = {a: model.plausibility(a) for a in model.agents if model.plausibility(a) is not None}
+    ranks = {a: vec for a in model.agents if (vec := model.plausibility(a)) is not None}
     if ranks:
         data["plausibility"] = {a: {names[i]: int(r) for i, r in enumerate(vec.tolist())} for a, vec in ranks.items()}
     belief = {a: model.explicit_belief(a) for a in model.agents if model.explicit_belief(a) is not None}

@@ -57,7 +57,7 @@ class KripkeModel:
         self,
         worlds: Sequence[str],
         agents: Sequence[str],
-        valuation: Mapping[Atom | str, np.ndarray],
+        valuation: Mapping[Atom, np.ndarray] | Mapping[str, np.ndarray],
         knowledge: Mapping[str, Relation],
         designated: Iterable[int],
         plausibility: Mapping[str, np.ndarray] | None = None,
@@ -213,7 +213,7 @@ class KripkeModel:
     def extension(self, formula: Formula | str, actions: Mapping[str, Any] | None = None) -> frozenset[str]:
         """The names of the worlds where the formula holds."""
         vector = self.truth_vector(formula, actions)
-        return frozenset(self._worlds[i] for i in np.flatnonzero(vector))
+        return frozenset(self._worlds[int(i)] for i in np.flatnonzero(vector))
 
     def holds(self, formula: Formula | str, world: str | Iterable[str] | None = None,
               actions: Mapping[str, Any] | None = None) -> bool:
@@ -332,9 +332,10 @@ class _Subsequence(Sequence[str]):
 
     def __init__(self, names: Sequence[str], indices: np.ndarray) -> None:
         if isinstance(names, _Subsequence):  # flatten chains of restrictions
-            names, indices = names._names, names._indices[indices]
-        self._names = names
-        self._indices = indices
+            indices = names._indices[indices]
+            names = names._names
+        self._names: Sequence[str] = names
+        self._indices: np.ndarray = indices
 
     def __len__(self) -> int:
         return int(self._indices.size)

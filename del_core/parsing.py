@@ -248,7 +248,8 @@ def _acceptable(error: UnexpectedInput, fallback: set[str] | frozenset[str]) -> 
 def _translate(error: UnexpectedInput, text: str) -> FormulaSyntaxError:
     if isinstance(error, UnexpectedCharacters):
         line, column = error.line, error.column
-        found = repr(text[error.pos_in_stream]) if 0 <= error.pos_in_stream < len(text) else "end of input"
+        pos = error.pos_in_stream
+        found = repr(text[pos]) if pos is not None and 0 <= pos < len(text) else "end of input"
         expected = _describe_expected(_acceptable(error, error.allowed or set()))
         reason = f"unexpected character {found}"
     elif isinstance(error, UnexpectedToken) and error.token.type != "$END":

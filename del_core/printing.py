@@ -75,7 +75,7 @@ def _render(formula: s.Formula, sym: Symbols) -> str:
             right_assoc = kind in _RIGHT_ASSOCIATIVE
             left_bracket = _level(node.left) < level or (right_assoc and _level(node.left) == level)
             right_bracket = _level(node.right) < level or (not right_assoc and _level(node.right) == level)
-            op = {s.And: sym.and_, s.Or: sym.or_, s.Implies: sym.implies, s.Iff: sym.iff}[kind]
+            op = {s.And: sym.and_, s.Or: sym.or_, s.Implies: sym.implies, s.Iff: sym.iff}[type(node)]
             pieces = [(node.left, left_bracket), op, (node.right, right_bracket)]
         elif isinstance(node, s.Atom):
             text = node.name if not node.args else f"{node.name}({', '.join(str(a) for a in node.args)})"

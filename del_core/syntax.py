@@ -183,20 +183,17 @@ class Formula:
         return Implies(self, other)
 
 
-_node = dataclass(frozen=True, slots=True, eq=False, repr=False)
-
-
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Top(Formula):
     """The constant ``true``."""
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Bottom(Formula):
     """The constant ``false``."""
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Atom(Formula):
     """A ground atom: a proposition ``p`` or a predicate ``status(ugv1, exploring)``.
 
@@ -214,7 +211,7 @@ class Atom(Formula):
         return (self.name, self.args)
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Not(Formula):
     """Negation ``~f``."""
 
@@ -243,7 +240,7 @@ class BinaryOperator(Formula):
         return type(self)(left, right)  # type: ignore[call-arg]
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class And(BinaryOperator):
     """Conjunction ``f & g``."""
 
@@ -251,7 +248,7 @@ class And(BinaryOperator):
     right: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Or(BinaryOperator):
     """Disjunction ``f | g``."""
 
@@ -259,7 +256,7 @@ class Or(BinaryOperator):
     right: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Implies(BinaryOperator):
     """Implication ``f -> g``."""
 
@@ -267,7 +264,7 @@ class Implies(BinaryOperator):
     right: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Iff(BinaryOperator):
     """Equivalence ``f <-> g``."""
 
@@ -297,7 +294,7 @@ class AgentOperator(Formula):
         return (self.agent,)
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Knows(AgentOperator):
     """``K[a] f``: f holds in every world agent a considers possible."""
 
@@ -305,7 +302,7 @@ class Knows(AgentOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Believes(AgentOperator):
     """``B[a] f``: f holds in the most plausible worlds agent a considers possible."""
 
@@ -313,7 +310,7 @@ class Believes(AgentOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Possible(AgentOperator):
     """``M[a] f``, the dual of knowledge: ``~K[a] ~f``."""
 
@@ -321,7 +318,7 @@ class Possible(AgentOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class BelievesPossible(AgentOperator):
     """``Bd[a] f``, the dual of belief: ``~B[a] ~f``."""
 
@@ -329,7 +326,7 @@ class BelievesPossible(AgentOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class KnowsWhether(AgentOperator):
     """``Kw[a] f``: ``K[a] f | K[a] ~f``."""
 
@@ -362,7 +359,7 @@ class GroupOperator(Formula):
         return (self.group,)
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Everybody(GroupOperator):
     """``E[a,b] f``: every agent of the group knows f."""
 
@@ -370,7 +367,7 @@ class Everybody(GroupOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Common(GroupOperator):
     """``C[a,b] f``: f is common knowledge in the group."""
 
@@ -378,7 +375,7 @@ class Common(GroupOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Distributed(GroupOperator):
     """``D[a,b] f``: f is distributed knowledge (intersection of the group's relations)."""
 
@@ -386,7 +383,7 @@ class Distributed(GroupOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class CommonBelief(GroupOperator):
     """``CB[a,b] f``: f is common belief in the group."""
 
@@ -394,7 +391,7 @@ class CommonBelief(GroupOperator):
     operand: Formula
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Announce(Formula):
     """``[!announced] operand``: after every truthful public announcement of ``announced``, operand."""
 
@@ -409,7 +406,7 @@ class Announce(Formula):
         return Announce(announced, operand)
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class AnnounceDual(Formula):
     """``<!announced> operand``: announced is true and, after announcing it, operand."""
 
@@ -424,7 +421,7 @@ class AnnounceDual(Formula):
         return AnnounceDual(announced, operand)
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class ActionBox(Formula):
     """``[act] f`` or ``[act:e] f``: after every execution of the named action (event), f."""
 
@@ -449,7 +446,7 @@ class ActionBox(Formula):
         return (self.action, self.event)
 
 
-@_node
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class ActionDiamond(Formula):
     """``<act> f`` or ``<act:e> f``: some execution of the named action (event) is possible and then f."""
 
