@@ -27,7 +27,12 @@ __all__ = ["register", "run_command"]
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``epiplan sim run`` to the command line."""
     sim = subparsers.add_parser("sim", help="run simulated robot missions")
-    sim.set_defaults(handler=lambda args: (sim.print_help(), 2)[1])
+
+    def show_help(args: argparse.Namespace) -> int:
+        sim.print_help()
+        return 2
+
+    sim.set_defaults(handler=show_help)
     commands = sim.add_subparsers(dest="sim_command", metavar="SIM_COMMAND")
     run = commands.add_parser("run", help="run one mission with the reference controller",
                               description="Run one seeded mission and print its summary.")

@@ -374,7 +374,7 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
     origin = typing.get_origin(hint)
     args = typing.get_args(hint)
     if dataclasses.is_dataclass(hint):
-        return _build(hint, value, where)
+        return _build(typing.cast(type, hint), value, where)  # is_dataclass narrows to class-or-instance
     if hint is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"key {where!r}: expected true or false, got {value!r}")

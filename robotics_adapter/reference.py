@@ -21,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from robotics_adapter.controller import Command, Controller, MissionInfo, RobotView
-from robotics_adapter.coverage import euclidean_cost, frontier_goal
+from robotics_adapter.coverage import CostFunction, euclidean_cost, frontier_goal
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
 from robotics_adapter.tasks import can_staff, staffed_slots
 
@@ -68,7 +68,8 @@ class ReferenceController(Controller):
 
     def decide(self, time_s: float, views: Sequence[RobotView]) -> list[Command]:
         for view in views:
-            task = view.tasks.get(self.commit[view.id]) if self.commit[view.id] is not None else None
+            committed = self.commit[view.id]
+            task = view.tasks.get(committed) if committed is not None else None
             if task is not None and task.completed:
                 self._release(view.id)
         for members in sorted({v.component for v in views}):
@@ -113,12 +114,14 @@ class ReferenceController(Controller):
     # -- per robot --------------------------------------------------------------------------------
     def _command(self, time_s: float, view: RobotView, views: Sequence[RobotView]) -> Command:
         r = view.id
-        if self.commit[r] is not None:
-            task = view.tasks[self.commit[r]]
+        committed = self.commit[r]
+        if committed is not None:
+            task = view.tasks[committed]
             here = np.hypot(*(view.position - np.asarray(task.position))) <= self.info.task_radius_m
             if here and self.arrived_at[r] is None:
                 self.arrived_at[r] = time_s
-            if self.arrived_at[r] is not None and time_s - self.arrived_at[r] > self.wait_limit_s:
+            arrived = self.arrived_at[r]
+            if arrived is not None and time_s - arrived > self.wait_limit_s:
                 self.skip_until[r][task.id] = time_s + self.wait_limit_s
                 self._release(r)
             else:
@@ -146,10 +149,11 @@ class ReferenceController(Controller):
             return None
         points = grid.centers(cells[:, 0], cells[:, 1])
         explorers, positions = self._explorers(view, views)
-        cost = euclidean_cost
+        cost: CostFunction = euclidean_cost
         if goal is not None and self.stickiness > 0:
-            def cost(pts: np.ndarray, position: np.ndarray, previous: np.ndarray = goal) -> np.ndarray:
+            def sticky_cost(pts: np.ndarray, position: np.ndarray, previous: np.ndarray = goal) -> np.ndarray:
                 return euclidean_cost(pts, position) + self.stickiness * euclidean_cost(pts, previous)
+            cost = sticky_cost
         pick = frontier_goal(points, positions, self.weights[explorers], explorers.index(r), self.delta, cost)
         self.goal[r] = points[pick]
         self.goal_time[r] = time_s

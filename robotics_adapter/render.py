@@ -9,6 +9,7 @@ red: discovered, green: done) and communication links. Only the Agg canvas is us
 from __future__ import annotations
 
 import logging
+import typing
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -123,7 +124,7 @@ def write_animation(path: str | Path, world: World, frames: Sequence[Frame], sce
         ax.clear()
         draw_frame(ax, world, frame, scenario)
         fig.canvas.draw()
-        rgba = np.asarray(fig.canvas.buffer_rgba())
+        rgba = np.asarray(typing.cast(FigureCanvasAgg, fig.canvas).buffer_rgba())  # _figure attaches an Agg canvas
         images.append(Image.fromarray(rgba[..., :3]).quantize(colors=64, method=Image.Quantize.MEDIANCUT))
     images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0,
                    optimize=True)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import logging
 import time
+import typing
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -320,7 +321,7 @@ class Simulator:
 
     def known_fraction(self) -> float:
         """Share of the true free cells known to at least one robot."""
-        known = (np.abs(self.maps.log_odds) >= self.maps.view(0).known_threshold).any(axis=0)
+        known = typing.cast(np.ndarray, (np.abs(self.maps.log_odds) >= self.maps.view(0).known_threshold).any(axis=0))
         return self.world.free_fraction_known(known)
 
     def _record_coverage(self) -> None:

@@ -101,7 +101,7 @@ class TaskTracker:
         for k, task in enumerate(self.tasks):
             if self.completed_at[k] is not None:
                 continue
-            present = [capabilities[r] for r in np.flatnonzero(near[k])]
+            present = [capabilities[int(r)] for r in np.flatnonzero(near[k])]
             if present and can_staff(task.requires, present):
                 self.progress_s[k] += dt
                 if self.progress_s[k] >= task.duration_s - 1e-9:

@@ -104,8 +104,8 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
     capabilities = np.array([[c in r.capabilities for c in caps] for r in robots], dtype=bool).reshape(n, len(caps))
     requires = np.zeros((m, len(caps)), dtype=np.int64)
     for t, task in enumerate(tasks):
-        for c, count in task.requires:
-            requires[t, cap_index[c]] = count
+        for cap, count in task.requires:
+            requires[t, cap_index[cap]] = count
     gossip = [(j, b) for j, r in enumerate(robots) for b in range(len(r.particles))]
     n_columns = m + len(gossip)
     target = np.array([-1] * m + [j for j, _ in gossip], dtype=np.int64)

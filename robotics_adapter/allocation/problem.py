@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import typing
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -60,8 +61,9 @@ def _number(value: object, what: str) -> float:
 def _count(value: object, what: str) -> int:
     """A non-negative integer count (not a bool; an integral float such as ``2.0`` is accepted)."""
     if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value):
-        if float(value).is_integer() and value >= 0:
-            return int(value)
+        number = typing.cast(float, value)  # numbers.Real's stubs lack __ge__ and __int__
+        if float(number).is_integer() and number >= 0:
+            return int(number)
     raise ConfigError(f"{what} must be a non-negative whole number, got {value!r}")
 
 
