@@ -316,16 +316,11 @@ def _ranked_by_others(first: ActionModel, second: ActionModel) -> set[str]:
 
 
 def _pair_relation(r1: Relation, r2: Relation, i_of: np.ndarray, j_of: np.ndarray) -> Relation:
-    """``(e1, e2) R (f1, f2)`` iff ``e1 R1 f1`` and ``e2 R2 f2``, on the listed pairs."""
-    m = i_of.size
-    if r1.is_partition() and r2.is_partition():
-        assert isinstance(r1, BlockRelation) and isinstance(r2, BlockRelation)
-        return BlockRelation(r1.labels[i_of] * r2.block_count + r2.labels[j_of])
-    a1 = r1.to_sparse().toarray()
-    a2 = r2.to_sparse().toarray()
-    both = a1[np.ix_(i_of, i_of)] & a2[np.ix_(j_of, j_of)]
-    src, dst = np.nonzero(both)
-    return EdgeRelation.from_pairs(src, dst, m)
+    """``(e1, e2) R (f1, f2)`` iff ``e1 R1 f1`` and ``e2 R2 f2``: the product update's relation product."""
+    from del_core.update import product_relation
+
+    pair_index = np.arange(i_of.size, dtype=np.int64).reshape(r1.size, r2.size)
+    return product_relation(r1, r2, i_of, j_of, pair_index)
 
 
 # -- files ----------------------------------------------------------------------------------------

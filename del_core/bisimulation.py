@@ -27,7 +27,7 @@ from scipy import sparse
 from scipy.sparse import csgraph
 
 from del_core.errors import ModelError
-from del_core.models import KripkeModel, _Subsequence
+from del_core.models import KripkeModel, SubsetNames
 from del_core.relations import BlockRelation, EdgeRelation, Relation
 from del_core.syntax import TOP, BelievesPossible, Formula, Not, Possible, conjunction
 
@@ -254,7 +254,7 @@ def bisimulation_contraction(model: KripkeModel) -> KripkeModel:
     ids = bisimulation_classes(model, equal_ranks=True)
     size = int(ids.max()) + 1
     _, representatives = np.unique(ids, return_index=True)
-    names = _Subsequence(model.worlds, representatives)
+    names = SubsetNames(model.worlds, representatives)
     valuation = {a: model.truth(a)[representatives] for a in model.atoms}
     knowledge = {a: _quotient_relation(model.knowledge(a), ids, size) for a in model.agents}
     belief = {a: _quotient_relation(r, ids, size) for a in model.agents

@@ -29,7 +29,7 @@ from del_core.syntax import Atom, Formula
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["KripkeModel", "ModelBuilder", "partition_from_blocks", "relation_from_edges"]
+__all__ = ["KripkeModel", "ModelBuilder", "SubsetNames", "partition_from_blocks", "relation_from_edges"]
 
 
 class KripkeModel:
@@ -253,7 +253,7 @@ class KripkeModel:
             raise ModelError("cannot restrict a model to no worlds")
         designated = np.searchsorted(kept, self._designated[mask[self._designated]])
         return KripkeModel(
-            worlds=_Subsequence(self._worlds, kept),
+            worlds=SubsetNames(self._worlds, kept),
             agents=self._agents,
             valuation={a: v[kept] for a, v in self._valuation.items()},
             knowledge={a: r.restrict(kept) for a, r in self._knowledge.items()},
@@ -327,11 +327,11 @@ class KripkeModel:
                 f"designated={list(self.designated)[:5]}{'...' if len(self._designated) > 5 else ''})")
 
 
-class _Subsequence(Sequence[str]):
-    """The names of a restricted model, without copying the parent's names."""
+class SubsetNames(Sequence[str]):
+    """The names of some of a model's worlds (a restriction, a quotient), without copying them."""
 
     def __init__(self, names: Sequence[str], indices: np.ndarray) -> None:
-        if isinstance(names, _Subsequence):  # flatten chains of restrictions
+        if isinstance(names, SubsetNames):  # flatten chains of restrictions
             indices = names._indices[indices]
             names = names._names
         self._names: Sequence[str] = names

@@ -184,12 +184,18 @@ class BlockRelation(Relation):
         decided = (count == 0) | (count == members)
         return decided[self.labels]
 
+    @staticmethod
+    def compact(labels: Index) -> Index:
+        """Labels renumbered densely when their range is much wider than their number (keeps per-block
+        arrays proportional to the model after restrictions and products)."""
+        if labels.size and labels.size * 4 < int(labels.max()) + 1:
+            return np.unique(labels, return_inverse=True)[1].reshape(-1)
+        return labels
+
     def restrict(self, keep: Index) -> BlockRelation:
-        labels = self.labels[keep]
-        if labels.size * 4 < self.block_count:  # keep label ranges proportional to the model
-            _, labels = np.unique(labels, return_inverse=True)
         pairs = True if self._pairs else None  # blocks only shrink
-        return BlockRelation(labels.reshape(-1), None if self.targets is None else self.targets[keep], pairs=pairs)
+        targets = None if self.targets is None else self.targets[keep]
+        return BlockRelation(self.compact(self.labels[keep]), targets, pairs=pairs)
 
     def most_plausible(self, ranks: Index, alive: Mask | None = None) -> BlockRelation:
         candidates = _and_masks(self.targets, alive)

@@ -128,6 +128,8 @@ class Formula:
                 raise InvalidFormulaError(f"{type(self).__name__} needs formulas, got {type(child).__name__}")
 
     def __post_init__(self) -> None:
+        if type(self) in _BASES:
+            raise TypeError(f"{type(self).__name__} is a base class; build one of its subclasses")
         self._validate()
         child_hashes = tuple(c._hash for c in self.children())
         object.__setattr__(self, "_hash", hash((type(self).__name__, self._label(), child_hashes)))
@@ -225,10 +227,10 @@ class Not(Formula):
         return Not(operand)
 
 
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class BinaryOperator(Formula):
     """Base of the binary connectives (``left``, ``right``)."""
 
-    __slots__ = ()
     left: Formula
     right: Formula
 
@@ -244,38 +246,26 @@ class BinaryOperator(Formula):
 class And(BinaryOperator):
     """Conjunction ``f & g``."""
 
-    left: Formula
-    right: Formula
-
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Or(BinaryOperator):
     """Disjunction ``f | g``."""
-
-    left: Formula
-    right: Formula
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Implies(BinaryOperator):
     """Implication ``f -> g``."""
 
-    left: Formula
-    right: Formula
-
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Iff(BinaryOperator):
     """Equivalence ``f <-> g``."""
 
-    left: Formula
-    right: Formula
 
-
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class AgentOperator(Formula):
     """Base of the one-agent modalities (``agent``, ``operand``)."""
 
-    __slots__ = ()
     agent: str
     operand: Formula
 
@@ -298,46 +288,31 @@ class AgentOperator(Formula):
 class Knows(AgentOperator):
     """``K[a] f``: f holds in every world agent a considers possible."""
 
-    agent: str
-    operand: Formula
-
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Believes(AgentOperator):
     """``B[a] f``: f holds in the most plausible worlds agent a considers possible."""
-
-    agent: str
-    operand: Formula
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Possible(AgentOperator):
     """``M[a] f``, the dual of knowledge: ``~K[a] ~f``."""
 
-    agent: str
-    operand: Formula
-
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class BelievesPossible(AgentOperator):
     """``Bd[a] f``, the dual of belief: ``~B[a] ~f``."""
-
-    agent: str
-    operand: Formula
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class KnowsWhether(AgentOperator):
     """``Kw[a] f``: ``K[a] f | K[a] ~f``."""
 
-    agent: str
-    operand: Formula
 
-
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class GroupOperator(Formula):
     """Base of the group modalities (``group``: a tuple of agents as written, ``operand``)."""
 
-    __slots__ = ()
     group: tuple[str, ...]
     operand: Formula
 
@@ -363,32 +338,20 @@ class GroupOperator(Formula):
 class Everybody(GroupOperator):
     """``E[a,b] f``: every agent of the group knows f."""
 
-    group: tuple[str, ...]
-    operand: Formula
-
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Common(GroupOperator):
     """``C[a,b] f``: f is common knowledge in the group."""
-
-    group: tuple[str, ...]
-    operand: Formula
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Distributed(GroupOperator):
     """``D[a,b] f``: f is distributed knowledge (intersection of the group's relations)."""
 
-    group: tuple[str, ...]
-    operand: Formula
-
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class CommonBelief(GroupOperator):
     """``CB[a,b] f``: f is common belief in the group."""
-
-    group: tuple[str, ...]
-    operand: Formula
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
@@ -471,6 +434,7 @@ class ActionDiamond(Formula):
         return (self.action, self.event)
 
 
+_BASES = (BinaryOperator, AgentOperator, GroupOperator)
 TOP = Top()
 BOTTOM = Bottom()
 

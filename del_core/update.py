@@ -45,15 +45,15 @@ class _PairNames(Sequence[str]):
         return world if self._single else f"{world}:{self._events[int(self._event_of[i])]}"
 
 
-def _product_relation(relation: Relation, event_relation: Relation, world_of: np.ndarray, event_of: np.ndarray,
-                      pair_index: np.ndarray) -> Relation:
+def product_relation(relation: Relation, event_relation: Relation, world_of: np.ndarray, event_of: np.ndarray,
+                     pair_index: np.ndarray) -> Relation:
+    """``(w, e) R (v, f)`` iff ``w R v`` and ``e R' f``, over the listed pairs (``pair_index[w, e]`` is the
+    index of pair ``(w, e)``, or -1). Also composes action models (pairs of events)."""
     size = world_of.size
     if relation.is_partition() and event_relation.is_partition():
         assert isinstance(relation, BlockRelation) and isinstance(event_relation, BlockRelation)
         labels = relation.labels[world_of] * event_relation.block_count + event_relation.labels[event_of]
-        if labels.size * 4 < int(labels.max()) + 1:
-            _, labels = np.unique(labels, return_inverse=True)
-        return BlockRelation(labels.reshape(-1))
+        return BlockRelation(BlockRelation.compact(labels))
     # General case: every world edge (w, v) times every event edge (e, f), kept when both pairs exist.
     src_w, dst_w = relation.pairs()
     src_e, dst_e = event_relation.pairs()
@@ -113,7 +113,7 @@ def product_update_with_origins(
                 vec[at_e] = truth[post][world_of[at_e]]
         valuation[atom] = vec
 
-    knowledge = {a: _product_relation(model.knowledge(a), action.relation(a), world_of, event_of, pair_index)
+    knowledge = {a: product_relation(model.knowledge(a), action.relation(a), world_of, event_of, pair_index)
                  for a in model.agents}
     belief = {}
     plausibility = {}
@@ -122,7 +122,7 @@ def product_update_with_origins(
         world_ranks = model.plausibility(agent)
         event_ranks = action.plausibility(agent)
         if explicit is not None:
-            belief[agent] = _product_relation(explicit, _event_belief(action, agent), world_of, event_of, pair_index)
+            belief[agent] = product_relation(explicit, _event_belief(action, agent), world_of, event_of, pair_index)
         elif world_ranks is not None or event_ranks is not None:
             wr = _dense(world_ranks, n)
             er = _dense(event_ranks, m)

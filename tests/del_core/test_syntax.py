@@ -97,3 +97,10 @@ def test_walk_visits_distinct_subformulas_children_first(f):
         assert all(child in seen for child in node.children())
         seen.append(node)
     assert seen[-1] == f and len(seen) == len(set(seen))
+
+
+@pytest.mark.parametrize("build", [lambda: s.BinaryOperator(p, q), lambda: s.AgentOperator("a", p),
+                                   lambda: s.GroupOperator(("a",), p)])
+def test_base_classes_are_not_formulas_of_their_own(build):
+    with pytest.raises(TypeError, match="base class"):
+        build()
