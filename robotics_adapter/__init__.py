@@ -5,6 +5,7 @@ from robotics_adapter.allocation import *  # noqa: F403  (re-exported public API
 from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.config import (
     CommsConfig,
+    EpistemicConfig,
     FaultConfig,
     MappingConfig,
     MotionConfig,
@@ -14,18 +15,21 @@ from robotics_adapter.config import (
     TaskConfig,
     WorldConfig,
     load_scenario,
+    robot_names,
     scenario_from_dict,
 )
 from robotics_adapter.controller import Command, Controller, KnownTask, MissionInfo, RobotView, Sighting
 from robotics_adapter.coverage import frontier_goal, frontier_utility, meeting_point, weighted_voronoi
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.mapping import OccupancyGrid, TeamMaps, frontier_mask
+from robotics_adapter.methods import METHODS, EpistemicController, make_controller
+from robotics_adapter.missions import run_mission
 from robotics_adapter.navigation import Navigator
 from robotics_adapter.planning import astar, smooth_path
 from robotics_adapter.reference import ReferenceController
 from robotics_adapter.results import MissionResult
 from robotics_adapter.sensing import cast_rays, visible
-from robotics_adapter.simulator import Frame, Simulator, StepResult, run_mission
+from robotics_adapter.simulator import Frame, Simulator, StepResult
 from robotics_adapter.tasks import Fault, MissionTask
 from robotics_adapter.world import World, generate_world
 
@@ -39,4 +43,5 @@ __all__ += [
     "astar", "smooth_path", "Navigator", "comm_adjacency", "components",
     "Controller", "Command", "RobotView", "KnownTask", "Sighting", "MissionInfo", "ReferenceController",
     "Simulator", "StepResult", "Frame", "run_mission", "MissionResult",
+    "METHODS", "EpistemicController", "make_controller", "robot_names", "EpistemicConfig",
 ]

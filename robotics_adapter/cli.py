@@ -1,9 +1,10 @@
 """The ``epiplan sim`` sub-commands (registered through the ``epiplan.commands`` entry point).
 
-``epiplan sim run [SCENARIO.toml] [--seed N] [--team uav,ugv,ugv] [--gif OUT.gif] [--json OUT.json]``
-runs one mission with the reference controller (the paper's defaults without a scenario file),
-prints a summary, and exits 0 once the mission has run (whether or not it completed: see
-``completed`` in the JSON); bad input exits 2 with a one-line message.
+``epiplan sim run [SCENARIO.toml] [--method proposed] [--seed N] [--team uav,ugv,ugv] [--ask "uav1@42: F"]
+[--gif OUT.gif] [--json OUT.json]`` runs one mission (the paper's defaults without a scenario file),
+prints a summary and one ``true``/``false`` line per question, and exits 0 when the mission completed,
+1 when it did not; bad input (a scenario key, an unknown robot or a bad formula in ``--ask``, a time
+outside the mission) exits 2 with a one-line message.
 """
 
 from __future__ import annotations
@@ -17,8 +18,10 @@ from pathlib import Path
 from tqdm import tqdm
 
 from del_core.errors import ConfigError
-from robotics_adapter.config import Scenario, load_scenario
-from robotics_adapter.reference import ReferenceController
+from del_core.parsing import parse
+from del_core.syntax import Formula
+from robotics_adapter.config import Scenario, load_scenario, robot_names
+from robotics_adapter.methods import METHODS, make_controller
 from robotics_adapter.simulator import Simulator
 
 __all__ = ["register", "run_command"]
@@ -34,9 +37,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
     sim.set_defaults(handler=show_help)
     commands = sim.add_subparsers(dest="sim_command", metavar="SIM_COMMAND")
-    run = commands.add_parser("run", help="run one mission with the reference controller",
-                              description="Run one seeded mission and print its summary.")
+    run = commands.add_parser("run", help="run one mission (default method: proposed)",
+                              description="Run one seeded mission, print its summary and answer questions.")
     run.add_argument("scenario", nargs="?", type=Path, help="scenario TOML file (default: the paper's values)")
+    run.add_argument("--method", default="proposed", choices=sorted(METHODS),
+                     help="the team's strategy (default: proposed, the paper's epistemic method)")
+    run.add_argument("--ask", action="append", default=[], metavar="ROBOT@TIME: FORMULA",
+                     help="ask a formula of ROBOT's epistemic state at TIME s (repeatable), "
+                          "e.g. 'uav1@42: B[uav1] track(ugv2, 2)'")
+    run.add_argument("-v", "--verbose", action="count", default=0, help="log the mission's events")
     run.add_argument("--seed", type=int, help="random seed (default: the scenario's)")
     run.add_argument("--team", help="comma-separated robot types, e.g. uav,ugv,ugv")
     run.add_argument("--faults", type=int, choices=(0, 1, 2), help="number of faults (default: the scenario's)")
@@ -77,9 +86,32 @@ def _check_output(option: str, path: Path) -> None:
         raise ConfigError(f"{option}: directory {path.parent} does not exist")
 
 
+def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formula]:
+    """``"uav1@42: B[uav1] track(ugv2, 2)"`` -> ``("uav1", 42.0, formula)``; errors are one line.
+
+    >>> parse_question("uav1@4.5: K[uav1] present(tau1)", ("uav1", "ugv1"))[:2]
+    ('uav1', 4.5)
+    """
+    head, sep, formula_text = text.partition(":")
+    robot, at, time_text = head.partition("@")
+    if not sep or not at:
+        raise ConfigError(f"--ask: expected ROBOT@TIME: FORMULA, got {text!r}")
+    robot = robot.strip()
+    if robot not in names:
+        raise ConfigError(f"--ask: unknown robot {robot!r} (the team is {', '.join(names)})")
+    try:
+        time_s = float(time_text)
+    except ValueError:
+        raise ConfigError(f"--ask: the time must be a number of seconds, got {time_text.strip()!r}") from None
+    if not math.isfinite(time_s) or time_s < 0:
+        raise ConfigError(f"--ask: the time must be a finite number >= 0, got {time_text.strip()!r}")
+    return robot, time_s, parse(formula_text)
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     scenario = _scenario(args)
+    questions = [parse_question(q, robot_names(scenario.team)) for q in args.ask]
     if args.gif is not None:
         from robotics_adapter.render import check_animation_path  # matplotlib only when drawing
 
@@ -95,10 +127,12 @@ def run_command(args: argparse.Namespace) -> int:
         raise ConfigError(f"{args.scenario}: {exc}" if args.scenario else str(exc)) from None
     with tqdm(total=round(scenario.time_limit_s), unit="sim s", disable=True if args.no_progress else None,
               desc=f"{scenario.name} seed {scenario.seed}", file=sys.stderr, leave=False) as bar:
-        result = sim.run(ReferenceController(), progress=lambda t: bar.update(round(t) - bar.n))
+        result = sim.run(make_controller(args.method), progress=lambda t: bar.update(round(t) - bar.n))
+    result = dataclasses.replace(result, method=args.method)
+    answers = [result.ask(robot, time_s, formula) for robot, time_s, formula in questions]
     done = sum(t.completed_at_s is not None for t in result.tasks)
     out = sys.stderr if args.json is not None and str(args.json) == "-" else sys.stdout
-    print(f"scenario {scenario.name}, seed {result.seed}, team {','.join(result.team)}: "
+    print(f"scenario {scenario.name}, method {args.method}, seed {result.seed}, team {','.join(result.team)}: "
           f"{'completed' if result.completed else 'not completed'} in {result.mission_time_s:.1f} s simulated "
           f"({done}/{len(result.tasks)} tasks, coverage {result.coverage[-1][1]:.0%}, "
           f"{result.wall_time_s:.1f} s wall)", file=out)
@@ -113,4 +147,9 @@ def run_command(args: argparse.Namespace) -> int:
 
         write_animation(args.gif, sim.world, sim.frames, scenario)
         print(f"wrote {args.gif} ({len(sim.frames)} frames)", file=out)
-    return 0
+    if args.verbose:
+        for event in result.events:
+            print(f"  t={event.time_s:7.1f}  {event.action:12s} {','.join(event.robots):18s} {event.text}", file=out)
+    for (robot, time_s, formula), answer in zip(questions, answers, strict=True):
+        print(f"{robot}@{time_s:g}: {formula}: {'true' if answer else 'false'}", file=out)
+    return 0 if result.completed else 1

@@ -10,7 +10,7 @@ an unknown key or a badly typed value raises :class:`~del_core.errors.ConfigErro
 Traceback (most recent call last):
 ...
 del_core.errors.ConfigError: key 'world.cell': unknown key (expected one of: base_radius_m, base_xy_m, \
-cell_m, height_m, obstacle_radius_m, obstacles_max, obstacles_min, width_m)
+cell_m, height_m, obstacle_radius_m, obstacles, obstacles_max, obstacles_min, starts_m, width_m)
 """
 
 from __future__ import annotations
@@ -38,10 +38,14 @@ __all__ = [
     "TaskConfig",
     "FaultConfig",
     "MotionConfig",
+    "EpistemicConfig",
+    "PlacedTask",
+    "PlacedFault",
     "Scenario",
     "load_scenario",
     "scenario_from_dict",
     "default_robot_types",
+    "robot_names",
 ]
 
 
@@ -65,6 +69,8 @@ class WorldConfig:
     obstacle_radius_m: tuple[float, float] = (2.0, 5.0)
     base_xy_m: tuple[float, float] = (5.0, 5.0)
     base_radius_m: float = 3.0
+    obstacles: tuple[tuple[tuple[float, float], ...], ...] = ()
+    starts_m: tuple[tuple[float, float], ...] = ()
 
     def validate(self) -> None:
         _positive("world.width_m", self.width_m)
@@ -87,6 +93,12 @@ class WorldConfig:
         if not (0 < x < self.width_m and 0 < y < self.height_m):
             raise ConfigError("key 'world.base_xy_m': the base must lie inside the world")
         _positive("world.base_radius_m", self.base_radius_m)
+        for k, polygon in enumerate(self.obstacles):
+            if len(polygon) < 3:
+                raise ConfigError(f"key 'world.obstacles[{k}]': a polygon needs at least 3 vertices [x, y]")
+        for k, (x, y) in enumerate(self.starts_m):
+            if not (0 < x < self.width_m and 0 < y < self.height_m):
+                raise ConfigError(f"key 'world.starts_m[{k}]': the start must lie inside the world")
 
 
 @dataclass(frozen=True, slots=True)
@@ -170,6 +182,15 @@ class CommsConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class PlacedTask:
+    """A task fixed in the scenario file (scripted missions): where, what it needs, how long."""
+
+    position: tuple[float, float]
+    requires: Mapping[str, int]
+    duration_s: float = 3.0
+
+
+@dataclass(frozen=True, slots=True)
 class TaskConfig:
     """Tasks at unknown places: how many, their radius ``r_c``, durations and possible requirements."""
 
@@ -182,10 +203,17 @@ class TaskConfig:
         {"ground": 2},
         {"ground": 1},
     )
+    placed: tuple[PlacedTask, ...] = ()
 
     def validate(self) -> None:
         if self.count < 0:
             raise ConfigError("key 'tasks.count': must be >= 0")
+        for k, task in enumerate(self.placed):
+            req = task.requires
+            if not req or any(not isinstance(n, int) or isinstance(n, bool) or n < 1 for n in req.values()):
+                raise ConfigError(f"key 'tasks.placed[{k}].requires': needs capability = count pairs, counts >= 1")
+            if task.duration_s < 0:
+                raise ConfigError(f"key 'tasks.placed[{k}].duration_s': must be >= 0")
         _positive("tasks.radius_m", self.radius_m)
         _interval("tasks.duration_s", self.duration_s)
         if self.min_base_distance_m < 0:
@@ -198,16 +226,32 @@ class TaskConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class PlacedFault:
+    """A fault fixed in the scenario file: robot (by name, e.g. ``ugv2``), time and remaining speed factor."""
+
+    robot: str
+    time_s: float
+    factor: float
+
+
+@dataclass(frozen=True, slots=True)
 class FaultConfig:
-    """Faults at seeded random times that scale a robot's speed (0.6 and 0.2: the paper's particles)."""
+    """Faults at seeded random times that scale a robot's speed (0.6 and 0.2: the paper's particles),
+    or ``placed`` faults at fixed times (scripted missions; ``count`` is then ignored)."""
 
     count: int = 0
     speed_factors: tuple[float, ...] = (0.6, 0.2)
     window_s: tuple[float, float] = (5.0, 60.0)
+    placed: tuple[PlacedFault, ...] = ()
 
     def validate(self) -> None:
         if not 0 <= self.count <= 2:
             raise ConfigError("key 'faults.count': must be 0, 1 or 2")
+        for k, fault in enumerate(self.placed):
+            if not 0 <= fault.factor < 1:
+                raise ConfigError(f"key 'faults.placed[{k}].factor': must lie in [0, 1)")
+            if fault.time_s < 0:
+                raise ConfigError(f"key 'faults.placed[{k}].time_s': must be >= 0")
         if not self.speed_factors or any(not 0 <= f < 1 for f in self.speed_factors):
             raise ConfigError("key 'faults.speed_factors': each factor must lie in [0, 1)")
         _interval("faults.window_s", self.window_s)
@@ -236,6 +280,54 @@ class MotionConfig:
 
 
 @dataclass(frozen=True, slots=True)
+class EpistemicConfig:
+    """The epistemic layer: belief/empathy particles and the gossip search (the ``[epistemic]`` table).
+
+    ``speed_factors`` are the particles' speeds as fractions of the robot's top speed, most likely
+    first (the paper: 1.0, 0.6, 0.2); ``particles`` must equal their number. A robot perceives that a
+    teammate is not at a particle once within ``comms.range_m - perception_margin_m`` of it; a robot is
+    *tracking* particle b while within ``track_tolerance_m`` of it.
+    """
+
+    particles: int = 3
+    speed_factors: tuple[float, ...] = (1.0, 0.6, 0.2)
+    perception_margin_m: float = 2.0
+    track_tolerance_m: float = 1.5
+    meeting_wait_s: float = 30.0
+    reassign_s: float = 2.0
+
+    def validate(self) -> None:
+        if not 1 <= self.particles <= 6:
+            raise ConfigError(f"key 'epistemic.particles': must be between 1 and 6, got {self.particles}")
+        if len(self.speed_factors) != self.particles:
+            raise ConfigError(f"key 'epistemic.speed_factors': needs one factor per particle ({self.particles}), "
+                              f"got {len(self.speed_factors)}")
+        if any(not 0 < f <= 1 for f in self.speed_factors):
+            raise ConfigError("key 'epistemic.speed_factors': each factor must lie in (0, 1]")
+        if list(self.speed_factors) != sorted(self.speed_factors, reverse=True) or self.speed_factors[0] != 1.0:
+            raise ConfigError("key 'epistemic.speed_factors': must start at 1.0 and decrease (most likely first)")
+        if self.perception_margin_m < 0:
+            raise ConfigError("key 'epistemic.perception_margin_m': must be >= 0")
+        _positive("epistemic.track_tolerance_m", self.track_tolerance_m)
+        _positive("epistemic.meeting_wait_s", self.meeting_wait_s)
+        _positive("epistemic.reassign_s", self.reassign_s)
+
+
+def robot_names(team: tuple[str, ...] | list[str]) -> tuple[str, ...]:
+    """The agents' names in formulas: type and 1-based index within the type, as in the paper.
+
+    >>> robot_names(("uav", "ugv", "ugv"))
+    ('uav1', 'ugv1', 'ugv2')
+    """
+    seen: dict[str, int] = {}
+    names = []
+    for kind in team:
+        seen[kind] = seen.get(kind, 0) + 1
+        names.append(f"{kind}{seen[kind]}")
+    return tuple(names)
+
+
+@dataclass(frozen=True, slots=True)
 class Scenario:
     """A whole mission: world, team (names of robot types), sensors, comms, tasks, faults, clock, seed."""
 
@@ -252,6 +344,7 @@ class Scenario:
     tasks: TaskConfig = field(default_factory=TaskConfig)
     faults: FaultConfig = field(default_factory=FaultConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
+    epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
 
     def __post_init__(self) -> None:
         self.validate()
@@ -271,8 +364,19 @@ class Scenario:
                                   f"{', '.join(sorted(self.robot_types))})")
         for name, kind in self.robot_types.items():
             kind.validate(name)
-        for part in (self.world, self.sensing, self.mapping, self.comms, self.tasks, self.faults, self.motion):
+        for part in (self.world, self.sensing, self.mapping, self.comms, self.tasks, self.faults, self.motion,
+                     self.epistemic):
             part.validate()
+        names = robot_names(self.team)
+        for k, fault in enumerate(self.faults.placed):
+            if fault.robot not in names:
+                raise ConfigError(f"key 'faults.placed[{k}].robot': unknown robot {fault.robot!r} "
+                                  f"(the team is {', '.join(names)})")
+        if self.world.starts_m and len(self.world.starts_m) != len(self.team):
+            raise ConfigError(f"key 'world.starts_m': needs one start per robot ({len(self.team)}), "
+                              f"got {len(self.world.starts_m)}")
+        if len(names) != len(set(names)) or any(not n.isidentifier() for n in names):
+            raise ConfigError("key 'team': robot type names must be identifiers (they name agents in formulas)")
         if self.faults.count > len(self.team):
             raise ConfigError("key 'faults.count': more faults than robots")
         samples = int(self.sensing.lidar_range_m / (self.world.cell_m * self.sensing.sample_step_cells))

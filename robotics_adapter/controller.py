@@ -1,30 +1,34 @@
 """The strategy-agnostic interface: what a robot knows (:class:`RobotView`), what it may ask for
 (:class:`Command`), and the :class:`Controller` that turns the one into the other.
 
-The simulator hands each robot's view to the controller every step; a controller must decide for
-robot ``i`` from ``views[i]`` alone, plus the views of robots in ``views[i].component`` (they are in
-communication, so anything they know they can tell). ``communicate`` is the hook called once per
-connected component per step, after the simulator has merged the members' maps and task lists.
+The seam is structural: every step the simulator calls ``decide`` once per connected component
+with the views of that component's members only (a mapping robot index -> view), so a controller
+cannot read the view of a robot it is not in communication with. ``communicate`` is called once per
+component of two or more robots, after the simulator has merged the members' maps and task lists.
+A controller that keeps epistemic states returns a :class:`MissionLog` from ``log()``.
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 import numpy as np
 
-from robotics_adapter.config import RobotType
+from robotics_adapter.config import EpistemicConfig, RobotType
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.mapping import OccupancyGrid
 
-__all__ = ["KnownTask", "Sighting", "RobotView", "Command", "MissionInfo", "Controller"]
+__all__ = ["KnownTask", "Sighting", "RobotView", "Command", "MissionInfo", "Controller", "Event", "MissionLog",
+           "BeliefTimeline", "Group", "Overlay"]
 
 
 @dataclass(frozen=True, slots=True)
 class KnownTask:
-    """A task as a robot knows it: where, what it needs, how long, when first seen, and whether done."""
+    """A task as a robot knows it: where, what it needs, how long, when first seen, whether done, and its
+    name in formulas (``tau1``, ``tau2``, ... in the order the team first discovered the tasks)."""
 
     id: int
     position: tuple[float, float]
@@ -32,6 +36,7 @@ class KnownTask:
     duration_s: float
     discovered_at_s: float
     completed: bool = False
+    name: str = ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,6 +65,7 @@ class RobotView:
     teammates: Mapping[int, Sighting]
     component: tuple[int, ...]
     nav_status: str
+    name: str = ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -84,6 +90,58 @@ class MissionInfo:
     task_radius_m: float
     lidar_range_m: float
     comms_range_m: float
+    names: tuple[str, ...] = ()
+    epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
+    motion: Any = None
+    mapping: Any = None
+
+
+Group = Mapping[int, RobotView]
+"""The views of one connected component's members, by robot index."""
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """One step of a mission's epistemic story: at ``time_s`` the states of ``robots`` changed by ``action``
+    (``lose_contact``, ``perceive``, ``announce``, ``assign``, ``reset`` or ``allocate``); ``text`` is the formula
+    perceived or announced, the facts assigned (``atom := true, ...``) or the plan."""
+
+    time_s: float
+    robots: tuple[str, ...]
+    action: str
+    text: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"time_s": round(self.time_s, 3), "robots": list(self.robots), "action": self.action,
+                "text": self.text}
+
+
+class BeliefTimeline(Protocol):
+    """Each robot's epistemic state over time."""
+
+    def holds(self, robot: str, time_s: float, formula: Any) -> bool:
+        """Whether ``formula`` holds in ``robot``'s state after every event with ``time <= time_s``."""
+        ...
+
+
+@dataclass(frozen=True, slots=True)
+class Overlay:
+    """What a controller wants drawn on a frame: particles ``(N, N_b, 2)`` of the common belief (None
+    while everyone is connected), the meeting place, each robot's status, and one line per robot of
+    who it believes is where (e.g. ``uav1: ugv2@2 ugv1@1``)."""
+
+    particles: np.ndarray | None
+    meeting: np.ndarray | None
+    statuses: tuple[str, ...]
+    beliefs: tuple[str, ...]
+
+
+@dataclass(slots=True)
+class MissionLog:
+    """What an epistemic controller leaves behind: the event list and the belief timeline."""
+
+    events: list[Event] = field(default_factory=list)
+    beliefs: BeliefTimeline | None = None
 
 
 class Controller(ABC):
@@ -94,9 +152,28 @@ class Controller(ABC):
     def reset(self, info: MissionInfo) -> None:  # noqa: B027 - optional hook
         """Called once at the start of a mission."""
 
-    def communicate(self, time_s: float, members: tuple[int, ...], views: Sequence[RobotView]) -> None:  # noqa: B027
+    def communicate(self, time_s: float, group: Group) -> None:  # noqa: B027
         """Called once per connected component (two or more robots) per step: exchange messages."""
 
     @abstractmethod
-    def decide(self, time_s: float, views: Sequence[RobotView]) -> list[Command]:
-        """One command per robot, in robot order."""
+    def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
+        """One command for each member of the connected component ``group`` (and for no one else)."""
+
+    def log(self) -> MissionLog | None:
+        """The epistemic story of the mission so far (None: this controller keeps no beliefs)."""
+        return None
+
+    def overlay(self) -> Overlay | None:
+        """What to draw on top of the next frame (None: nothing)."""
+        return None
+
+
+def component_views(views: Sequence[RobotView]) -> list[Group]:
+    """Split a list of views into the groups ``decide`` receives (by ``component``).
+
+    Used by callers that drive :meth:`Simulator.step` themselves.
+    """
+    groups: dict[tuple[int, ...], dict[int, RobotView]] = {}
+    for view in views:
+        groups.setdefault(view.component, {})[view.id] = view
+    return [groups[key] for key in sorted(groups)]

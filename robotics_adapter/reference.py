@@ -16,11 +16,11 @@ sound with limited range, because every choice uses only what a robot knows:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping
 
 import numpy as np
 
-from robotics_adapter.controller import Command, Controller, MissionInfo, RobotView
+from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import CostFunction, euclidean_cost, frontier_goal
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
 from robotics_adapter.tasks import can_staff, staffed_slots
@@ -66,15 +66,14 @@ class ReferenceController(Controller):
         rows, cols = np.indices(info.grid.shape)
         self._centres = info.grid.centers(rows, cols)
 
-    def decide(self, time_s: float, views: Sequence[RobotView]) -> list[Command]:
-        for view in views:
+    def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
+        for view in group.values():
             committed = self.commit[view.id]
             task = view.tasks.get(committed) if committed is not None else None
             if task is not None and task.completed:
                 self._release(view.id)
-        for members in sorted({v.component for v in views}):
-            self._staff(time_s, [views[m] for m in members])
-        return [self._command(time_s, view, views) for view in views]
+        self._staff(time_s, [group[m] for m in sorted(group)])
+        return {m: self._command(time_s, view, group) for m, view in group.items()}
 
     # -- tasks ------------------------------------------------------------------------------------
     def _release(self, robot: int) -> None:
@@ -112,7 +111,7 @@ class ReferenceController(Controller):
                     self.goal[v.id] = None
 
     # -- per robot --------------------------------------------------------------------------------
-    def _command(self, time_s: float, view: RobotView, views: Sequence[RobotView]) -> Command:
+    def _command(self, time_s: float, view: RobotView, views: Group) -> Command:
         r = view.id
         committed = self.commit[r]
         if committed is not None:
@@ -132,7 +131,7 @@ class ReferenceController(Controller):
         self.goal[r] = None
         return Command(goal=(float(view.home[0]), float(view.home[1])))
 
-    def _frontier(self, time_s: float, view: RobotView, views: Sequence[RobotView]) -> np.ndarray | None:
+    def _frontier(self, time_s: float, view: RobotView, views: Group) -> np.ndarray | None:
         r = view.id
         grid = self.info.grid
         goal = self.goal[r]
@@ -159,10 +158,10 @@ class ReferenceController(Controller):
         self.goal_time[r] = time_s
         return self.goal[r]
 
-    def _explorers(self, view: RobotView, views: Sequence[RobotView]) -> tuple[list[int], np.ndarray]:
+    def _explorers(self, view: RobotView, views: Group) -> tuple[list[int], np.ndarray]:
         ids: list[int] = []
         positions: list[np.ndarray] = []
-        for j in range(len(views)):
+        for j in range(len(self.info.team)):
             if j in view.component:
                 if j != view.id and self.commit[j] is not None:
                     continue

@@ -3,7 +3,10 @@
 A frame shows the true obstacles, each robot's explored area shaded in its colour (the robot that
 first covered a cell), trails (solid) and planned routes (dotted), robots (triangles: aerial,
 squares: ground), frontier cells coloured by their weighted Voronoi owner, tasks (grey: unknown,
-red: discovered, green: done) and communication links. Only the Agg canvas is used: no window is ever opened.
+red: discovered, green: done) and communication links. With an epistemic controller it also draws
+the common-belief particles (particle b as a circle labelled b, fainter for less likely ones), the
+meeting place, faults (a robot's speed factor next to it), each robot's status and whom it believes
+where, and a legend of the robots. Only the Agg canvas is used: no window is ever opened.
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ from matplotlib.patches import Circle, Polygon
 from PIL import Image
 
 from del_core.errors import ConfigError
-from robotics_adapter.config import Scenario
+from robotics_adapter.config import Scenario, robot_names
+from robotics_adapter.controller import Overlay
 from robotics_adapter.simulator import Frame
 from robotics_adapter.world import World
 
@@ -69,12 +73,42 @@ def draw_frame(ax: Axes, world: World, frame: Frame, scenario: Scenario) -> None
         state = "green" if frame.completed[k] else ("red" if frame.discovered[k] else "0.6")
         ax.add_patch(Circle(task.position, task_radius_m, fill=False, color=state, linewidth=0.8))
         ax.plot(*task.position, marker="*", color=state, markersize=7)
+    names = robot_names(team)
+    for r, factor in enumerate(frame.speed_factors):
+        if factor < 1:
+            ax.annotate(f"{factor:.0%}", frame.positions[r], textcoords="offset points", xytext=(4, 4), fontsize=5,
+                        color="crimson")
+    overlay = frame.overlay
+    if overlay is not None:
+        _draw_overlay(ax, overlay, palette, width)
+    handles = [ax.plot([], [], marker="^" if "aerial" in scenario.robot_types[team[r]].capabilities else "s",
+                       color=palette[r], linestyle="", markeredgecolor="k", markeredgewidth=0.5, label=names[r])[0]
+               for r in range(len(team))]
+    if overlay is not None and overlay.particles is not None:
+        handles.append(ax.plot([], [], marker="o", fillstyle="none", color="0.3", linestyle="", label="particles")[0])
+    ax.legend(handles=handles, loc="upper right", fontsize=5, framealpha=0.7)
     ax.set_xlim(0, width)
     ax.set_ylim(0, height)
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])
     ax.set_title(f"t = {frame.time_s:.1f} s", fontsize=8)
+
+
+def _draw_overlay(ax: Axes, overlay: Overlay, palette: list[tuple[float, float, float, float]], width: float) -> None:
+    if overlay.particles is not None:
+        nb = overlay.particles.shape[1]
+        for r, colour in enumerate(palette):
+            for b in range(nb):
+                xy = overlay.particles[r, b]
+                alpha = 1.0 - 0.6 * b / max(nb - 1, 1)
+                ax.plot(*xy, marker="o", fillstyle="none", color=colour, alpha=alpha, markersize=5,
+                        markeredgewidth=0.8)
+                ax.annotate(str(b + 1), xy, fontsize=4, color=colour, alpha=alpha, ha="center", va="center")
+    if overlay.meeting is not None:
+        ax.plot(*overlay.meeting, marker="X", color="k", markersize=6)
+    ax.text(0.01, 0.01, "\n".join(overlay.beliefs), transform=ax.transAxes, fontsize=4.5, family="monospace",
+            va="bottom", ha="left", bbox={"facecolor": "white", "alpha": 0.7, "linewidth": 0})
 
 
 def _figure(size_in: float) -> tuple[Figure, Axes]:

@@ -17,10 +17,14 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["TaskRecord", "RobotRecord", "FaultRecord", "MissionResult"]
+from del_core.errors import ConfigError
+from del_core.parsing import as_formula
+from robotics_adapter.controller import BeliefTimeline, Event
+
+__all__ = ["TaskRecord", "RobotRecord", "FaultRecord", "FaultPlan", "MissionResult"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -45,14 +49,24 @@ class FaultRecord:
 
 
 @dataclass(frozen=True, slots=True)
+class FaultPlan:
+    """A planned fault (drawn or scripted): robot name, time and speed factor, also if after the end."""
+
+    robot: str
+    time_s: float
+    factor: float
+
+
+@dataclass(frozen=True, slots=True)
 class RobotRecord:
-    """One robot: type, distance travelled, faults, and whether it ended at the base."""
+    """One robot: type, distance travelled, faults, whether it ended at the base, and its agent name."""
 
     id: int
     type: str
     distance_m: float
     faults: tuple[FaultRecord, ...]
     at_base: bool
+    name: str = ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,6 +86,27 @@ class MissionResult:
     robots: tuple[RobotRecord, ...]
     coverage: tuple[tuple[float, float], ...]
     wall_time_s: float
+    method: str = ""
+    fault_plan: tuple[FaultPlan, ...] = ()
+    events: tuple[Event, ...] = ()
+    beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
+
+    def ask(self, robot: str, time_s: float, formula: Any) -> bool:
+        """Whether ``formula`` holds in ``robot``'s epistemic state after every event with time <= ``time_s``.
+
+        Errors (one line each): a formula that does not parse (:class:`~del_core.errors.FormulaSyntaxError`),
+        an unknown robot, a time outside the mission, an atom the robots do not use, or a method that keeps
+        no epistemic states (:class:`~del_core.errors.ConfigError` / ``UnknownAtomError``).
+        """
+        parsed = as_formula(formula)
+        names = [r.name for r in self.robots]
+        if robot not in names:
+            raise ConfigError(f"unknown robot {robot!r} (the team is {', '.join(names)})")
+        if not 0.0 <= float(time_s) <= self.mission_time_s + 1e-9:
+            raise ConfigError(f"time {time_s:g} s lies outside the mission (0 to {self.mission_time_s:g} s)")
+        if self.beliefs is None:
+            raise ConfigError(f"method {self.method or self.controller!r} keeps no epistemic states to ask")
+        return self.beliefs.holds(robot, float(time_s), parsed)
 
     def to_dict(self, reproducible: bool = False) -> dict[str, Any]:
         """Plain data for JSON (times in s rounded to ms, distances to mm, coverage to 4 digits)."""
@@ -79,6 +114,9 @@ class MissionResult:
             "seed": self.seed,
             "scenario": self.scenario,
             "controller": self.controller,
+            "method": self.method or self.controller,
+            "fault_plan": [{"robot": f.robot, "time_s": _ms(f.time_s), "factor": f.factor} for f in self.fault_plan],
+            "events": [e.to_dict() for e in self.events],
             "team": list(self.team),
             "completed": self.completed,
             "mission_time_s": _ms(self.mission_time_s),
@@ -100,6 +138,7 @@ class MissionResult:
             "robots": [
                 {
                     "id": r.id,
+                    "name": r.name,
                     "type": r.type,
                     "distance_m": _ms(r.distance_m),
                     "faults": [{"time_s": _ms(f.time_s), "speed_factor": f.speed_factor} for f in r.faults],

@@ -10,11 +10,15 @@ message hook. The mission ends when every task is done and every robot is at the
 Every random choice comes from one of four generators spawned from the seed (obstacles, tasks,
 faults, motion noise), so a seed fixes the whole mission.
 
+The simulator knows no strategy: ``run`` asks a :class:`Controller` for commands once per connected
+component, with that component's views only (``robotics_adapter.missions.run_mission`` picks a
+controller by method name).
+
 >>> from robotics_adapter.config import Scenario, WorldConfig
 >>> from robotics_adapter.reference import ReferenceController
 >>> scenario = Scenario(world=WorldConfig(width_m=20, height_m=20, obstacles_min=1, obstacles_max=2),
 ...                     time_limit_s=20.0)
->>> result = run_mission(scenario, ReferenceController(), seed=3)
+>>> result = Simulator(scenario, seed=3).run(ReferenceController())
 >>> result.seed, len(result.robots), result.mission_time_s <= 20.0
 (3, 3, True)
 """
@@ -32,18 +36,28 @@ import numpy as np
 
 from del_core.errors import ConfigError
 from robotics_adapter.comms import comm_adjacency, components, edges
-from robotics_adapter.config import Scenario
+from robotics_adapter.config import Scenario, robot_names
 from robotics_adapter.control import step_dynamics
-from robotics_adapter.controller import Command, Controller, KnownTask, MissionInfo, RobotView, Sighting
+from robotics_adapter.controller import (
+    Command,
+    Controller,
+    Group,
+    KnownTask,
+    MissionInfo,
+    MissionLog,
+    Overlay,
+    RobotView,
+    Sighting,
+)
 from robotics_adapter.coverage import weighted_voronoi
 from robotics_adapter.mapping import TeamMaps, frontier_mask, merge_log_odds
 from robotics_adapter.navigation import Navigator
-from robotics_adapter.results import FaultRecord, MissionResult, RobotRecord, TaskRecord
+from robotics_adapter.results import FaultPlan, FaultRecord, MissionResult, RobotRecord, TaskRecord
 from robotics_adapter.sensing import cast_rays, visible
-from robotics_adapter.tasks import Fault, TaskTracker, draw_faults
+from robotics_adapter.tasks import Fault, TaskTracker, plan_faults
 from robotics_adapter.world import World, generate_world
 
-__all__ = ["Simulator", "StepResult", "Frame", "run_mission", "PHASES"]
+__all__ = ["Simulator", "StepResult", "Frame", "PHASES"]
 
 log = logging.getLogger(__name__)
 
@@ -74,6 +88,8 @@ class Frame:
     routes: tuple[np.ndarray, ...]
     discovered: tuple[bool, ...]
     completed: tuple[bool, ...]
+    speed_factors: tuple[float, ...] = ()
+    overlay: Overlay | None = None
 
 
 @dataclass(slots=True)
@@ -100,9 +116,9 @@ class Simulator:
         Wall-clock seconds spent per phase (:data:`PHASES`) since the last reset; never part of
         the results, so they cannot break determinism.
     hooks
-        Callables ``hook(time_s, members, views)`` run once per connected component (two or more
-        robots) per step, after maps and task lists were merged; :meth:`run` installs the
-        controller's ``communicate``.
+        Callables ``hook(time_s, group)`` run once per connected component (two or more robots) per
+        step with the members' views, after maps and task lists were merged; :meth:`run` installs
+        the controller's ``communicate``.
 
     Robots know their own position exactly (localisation is not simulated); everything else they
     know comes from their own LiDAR, their own task sightings, and merges with connected teammates.
@@ -112,7 +128,8 @@ class Simulator:
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else _check_seed(seed)
         self.frame_every_s = frame_every_s
-        self.hooks: list[Callable[[float, tuple[int, ...], Sequence[RobotView]], None]] = []
+        self.hooks: list[Callable[[float, Group], None]] = []
+        self.overlay: Callable[[], Overlay | None] = lambda: None
         self.reset()
 
     # -- set-up -----------------------------------------------------------------------------------
@@ -126,7 +143,8 @@ class Simulator:
         )
         self.world: World = generate_world(sc, obstacles_rng, tasks_rng)
         n = len(sc.team)
-        self.faults: tuple[Fault, ...] = draw_faults(sc.faults, n, faults_rng)
+        self.names = robot_names(sc.team)
+        self.faults: tuple[Fault, ...] = plan_faults(sc.faults, self.names, faults_rng)
         grid = self.world.grid
         kinds = [sc.robot_types[name] for name in sc.team]
         self.capabilities = [frozenset(k.capabilities) for k in kinds]
@@ -141,6 +159,7 @@ class Simulator:
         self.tracker = TaskTracker(self.world.tasks, sc.tasks.radius_m)
         self.discovered_at: list[float | None] = [None] * len(self.world.tasks)
         self.discovered_by: list[int | None] = [None] * len(self.world.tasks)
+        self.task_names: list[str | None] = [None] * len(self.world.tasks)
         self.knowledge = [_Knowledge() for _ in range(n)]
         self._task_xy = np.array([t.position for t in self.world.tasks], dtype=float).reshape(-1, 2)
         self.steps = 0
@@ -157,7 +176,8 @@ class Simulator:
                                 team=tuple(sc.team), robot_types=MappingProxyType(dict(sc.robot_types)),
                                 starts=self.world.starts.copy(), dt_s=sc.dt_s, task_radius_m=sc.tasks.radius_m,
                                 lidar_range_m=sc.sensing.lidar_range_m,
-                                comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m)
+                                comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m,
+                                names=self.names, epistemic=sc.epistemic, motion=sc.motion, mapping=sc.mapping)
         self._sense()
         self._perceive_tasks()
         self._communicate()
@@ -255,9 +275,10 @@ class Simulator:
             if known is None:
                 if self.discovered_at[k] is None:
                     self.discovered_at[k], self.discovered_by[k] = self.time_s, int(r)
+                    self.task_names[k] = f"tau{sum(n is not None for n in self.task_names) + 1}"
                     log.info("t=%.1fs robot %d discovered task %d", self.time_s, r, task.id)
                 self.knowledge[r].tasks[task.id] = KnownTask(task.id, task.position, task.requires, task.duration_s,
-                                                             self.time_s, done)
+                                                             self.time_s, done, self.task_names[k] or "")
             elif done and not known.completed:
                 self.knowledge[r].tasks[task.id] = _completed(known)
         self.timings["sensing"] += time.perf_counter() - t0
@@ -286,8 +307,9 @@ class Simulator:
             views = self.views()
             for members in self.components:
                 if len(members) > 1:
+                    group = MappingProxyType({m: views[m] for m in members})
                     for hook in self.hooks:
-                        hook(now, members, views)
+                        hook(now, group)
         self.timings["comms"] += time.perf_counter() - t2
 
     # -- observations and bookkeeping -------------------------------------------------------------
@@ -311,6 +333,7 @@ class Simulator:
                 teammates=MappingProxyType(self.knowledge[r].teammates),
                 component=component_of.get(r, (r,)),
                 nav_status=self.navigators[r].status,
+                name=self.names[r],
             )
             for r in range(len(sc.team))
         ]
@@ -350,6 +373,8 @@ class Simulator:
             routes=tuple(n.route(p) for n, p in zip(self.navigators, self.positions, strict=True)),
             discovered=tuple(d is not None for d in self.discovered_at),
             completed=tuple(c is not None for c in self.tracker.completed_at),
+            speed_factors=tuple(float(f) for f in self.speed_factor),
+            overlay=self.overlay(),
         ))
 
     def run(self, controller: Controller, progress: Callable[[float], None] | None = None) -> MissionResult:
@@ -360,11 +385,12 @@ class Simulator:
         start = time.perf_counter()
         controller.reset(self.info)
         self.hooks = [controller.communicate]
+        self.overlay = controller.overlay
         views = self.views()
         per_second = max(int(round(1.0 / self.scenario.dt_s)), 1)
         while True:
             t0 = time.perf_counter()
-            commands = controller.decide(self.time_s, views)
+            commands = self.decisions(controller, views)
             self.timings["decision"] += time.perf_counter() - t0
             outcome = self.step(commands)
             views = outcome.views
@@ -372,9 +398,23 @@ class Simulator:
                 progress(self.time_s)
             if outcome.terminated or outcome.truncated:
                 break
-        return self.result(controller.name, wall_time_s=time.perf_counter() - start)
+        return self.result(controller.name, wall_time_s=time.perf_counter() - start, log=controller.log())
 
-    def result(self, controller: str = "", wall_time_s: float = 0.0) -> MissionResult:
+    def decisions(self, controller: Controller, views: Sequence[RobotView]) -> list[Command]:
+        """Ask ``controller`` once per connected component, with that component's views only."""
+        commands: list[Command | None] = [None] * len(views)
+        for members in self.components:
+            group = MappingProxyType({m: views[m] for m in members})
+            answer = controller.decide(self.time_s, group)
+            if set(answer) != set(members):
+                raise ValueError(f"controller {controller.name!r} must answer for exactly {members}, "
+                                 f"got {sorted(answer)}")
+            for m in members:
+                commands[m] = answer[m]
+        return [c if c is not None else Command() for c in commands]
+
+    def result(self, controller: str = "", wall_time_s: float = 0.0, log: MissionLog | None = None
+               ) -> MissionResult:
         """The results record of the mission so far."""
         sc = self.scenario
         at_base = self.at_base()
@@ -387,7 +427,7 @@ class Simulator:
             RobotRecord(r, sc.team[r], float(self.distance[r]),
                         tuple(FaultRecord(f.time_s, f.speed_factor) for f in self.faults[: self._fault_seen]
                               if f.robot == r),
-                        bool(at_base[r]))
+                        bool(at_base[r]), self.names[r])
             for r in range(len(sc.team))
         )
         return MissionResult(
@@ -396,6 +436,9 @@ class Simulator:
             mission_time_s=self.done_at if self.done_at is not None else self.time_s,
             time_limit_s=sc.time_limit_s, dt_s=sc.dt_s, steps=self.steps, tasks=tasks, robots=robots,
             coverage=tuple(self.coverage), wall_time_s=wall_time_s,
+            fault_plan=tuple(FaultPlan(self.names[f.robot], f.time_s, f.speed_factor) for f in self.faults),
+            events=tuple(log.events) if log is not None else (),
+            beliefs=log.beliefs if log is not None else None,
         )
 
 
@@ -410,7 +453,7 @@ def _xy(p: np.ndarray) -> tuple[float, float]:
 
 
 def _completed(task: KnownTask) -> KnownTask:
-    return KnownTask(task.id, task.position, task.requires, task.duration_s, task.discovered_at_s, True)
+    return KnownTask(task.id, task.position, task.requires, task.duration_s, task.discovered_at_s, True, task.name)
 
 
 def _merge_knowledge(group: list[_Knowledge]) -> None:
@@ -431,10 +474,3 @@ def _merge_knowledge(group: list[_Knowledge]) -> None:
         k.tasks.update(sorted(tasks.items()))
         k.teammates.clear()
         k.teammates.update(sorted(mates.items()))
-
-
-def run_mission(scenario: Scenario, controller: Controller, seed: int | None = None,
-                frame_every_s: float | None = None,
-                progress: Callable[[float], None] | None = None) -> MissionResult:
-    """Run a whole mission of ``scenario`` with ``controller`` (see :meth:`Simulator.run`)."""
-    return Simulator(scenario, seed=seed, frame_every_s=frame_every_s).run(controller, progress)

@@ -18,7 +18,7 @@ import numpy as np
 
 from robotics_adapter.config import FaultConfig
 
-__all__ = ["MissionTask", "Fault", "TaskTracker", "can_staff", "staffed_slots", "draw_faults"]
+__all__ = ["MissionTask", "Fault", "TaskTracker", "can_staff", "staffed_slots", "draw_faults", "plan_faults"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -120,8 +120,25 @@ def draw_faults(config: FaultConfig, n_robots: int, rng: np.random.Generator) ->
     >>> len({f.robot for f in faults}), all(5 <= f.time_s <= 60 for f in faults)
     (2, True)
     """
+    if config.placed:
+        raise ValueError("placed faults name robots: use placed_faults(config, names)")
     robots = rng.choice(n_robots, size=config.count, replace=False)
     times = rng.uniform(*config.window_s, size=config.count)
     factors = rng.choice(np.asarray(config.speed_factors, dtype=float), size=config.count)
     faults = [Fault(int(r), round(float(s), 2), float(f)) for r, s, f in zip(robots, times, factors, strict=True)]
     return tuple(sorted(faults, key=lambda f: (f.time_s, f.robot)))
+
+
+def plan_faults(config: FaultConfig, names: Sequence[str], rng: np.random.Generator) -> tuple[Fault, ...]:
+    """The mission's fault schedule: the ``placed`` faults (robots by name) if any, else :func:`draw_faults`.
+
+    >>> from robotics_adapter.config import PlacedFault
+    >>> plan_faults(FaultConfig(placed=(PlacedFault("ugv2", 4.0, 0.6),)), ["uav1", "ugv1", "ugv2"], None)
+    (Fault(robot=2, time_s=4.0, speed_factor=0.6),)
+    """
+    if config.placed:
+        index = {name: k for k, name in enumerate(names)}
+        faults = [Fault(index[f.robot], float(f.time_s), float(f.factor)) for f in config.placed]
+        return tuple(sorted(faults, key=lambda f: (f.time_s, f.robot)))
+    assert rng is not None
+    return draw_faults(config, len(names), rng)

@@ -100,6 +100,13 @@ def _random_obstacle(scenario: Scenario, rng: np.random.Generator) -> np.ndarray
 def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base: np.ndarray,
                  rng: np.random.Generator) -> tuple[MissionTask, ...]:
     cfg = scenario.tasks
+    if cfg.placed:
+        placed = tuple(MissionTask(k, (float(t.position[0]), float(t.position[1])), dict(t.requires), t.duration_s)
+                       for k, t in enumerate(cfg.placed))
+        for k, task in enumerate(placed):
+            if not grid.inside(np.asarray(task.position)) or occupied[grid.to_cell(np.asarray(task.position))]:
+                raise ConfigError(f"key 'tasks.placed[{k}].position': outside the world or inside an obstacle")
+        return placed
     if cfg.count == 0:
         return ()
     team_caps = [set(scenario.robot_types[name].capabilities) for name in scenario.team]
@@ -128,17 +135,28 @@ def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base:
     return tuple(tasks)
 
 
+def _counter_clockwise(polygon: np.ndarray) -> np.ndarray:
+    x, y = polygon[:, 0], polygon[:, 1]
+    area = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return polygon if area >= 0 else polygon[::-1].copy()
+
+
 def generate_world(scenario: Scenario, obstacle_rng: np.random.Generator, task_rng: np.random.Generator) -> World:
     """Build the true world of a scenario from two independent random streams."""
     w = scenario.world
     grid = GridSpec(int(round(w.height_m / w.cell_m)), int(round(w.width_m / w.cell_m)), w.cell_m)
     base = np.asarray(w.base_xy_m, dtype=float)
-    n_obstacles = int(obstacle_rng.integers(w.obstacles_min, w.obstacles_max + 1))
-    polygons = tuple(_random_obstacle(scenario, obstacle_rng) for _ in range(n_obstacles))
+    if w.obstacles:  # a scripted world: the polygons as given (made counter-clockwise)
+        polygons = tuple(_counter_clockwise(np.asarray(p, dtype=float)) for p in w.obstacles)
+    else:
+        n_obstacles = int(obstacle_rng.integers(w.obstacles_min, w.obstacles_max + 1))
+        polygons = tuple(_random_obstacle(scenario, obstacle_rng) for _ in range(n_obstacles))
     occupied = np.zeros(grid.shape, dtype=bool)
     for polygon in polygons:
         occupied |= rasterize_polygon(grid, polygon)
-    starts = start_positions(base, len(scenario.team))
+    starts = (np.asarray(w.starts_m, dtype=float) if w.starts_m else start_positions(base, len(scenario.team)))
+    if occupied[grid.to_cells(starts)].any():
+        raise ConfigError("key 'world.starts_m': a start position lies inside an obstacle")
     if not grid.inside(starts).all():
         raise ConfigError("key 'world.base_xy_m': the team's start positions leave the world")
     # A robot sent home stops within arrival_m of its start: it must still be inside the base then,

@@ -10,7 +10,7 @@ chance. Both see exactly the same seeded world.
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -34,16 +34,17 @@ class NearestFrontier(Controller):
     def reset(self, info: MissionInfo) -> None:
         self.grid = info.grid
 
-    def decide(self, time_s: float, views: Sequence[RobotView]) -> list[Command]:
-        commands = []
-        for view in views:
+    def decide(self, time_s: float, group: Mapping[int, RobotView]) -> dict[int, Command]:
+        """Called once per connected group with the members' views only."""
+        commands = {}
+        for robot, view in group.items():
             cells = np.argwhere(view.map.frontiers())
             if len(cells) == 0:
-                commands.append(Command(goal=(float(view.home[0]), float(view.home[1]))))
+                commands[robot] = Command(goal=(float(view.home[0]), float(view.home[1])))
                 continue
             points = self.grid.centers(cells[:, 0], cells[:, 1])
             nearest = points[np.argmin(np.hypot(*(points - view.position).T))]
-            commands.append(Command(goal=(float(nearest[0]), float(nearest[1]))))
+            commands[robot] = Command(goal=(float(nearest[0]), float(nearest[1])))
         return commands
 
 

@@ -9,8 +9,9 @@ import numpy as np
 from del_core.cli import main
 from robotics_adapter.config import load_scenario
 from robotics_adapter.controller import Command, Controller
+from robotics_adapter.missions import run_mission
 from robotics_adapter.reference import ReferenceController
-from robotics_adapter.simulator import Simulator, run_mission
+from robotics_adapter.simulator import Simulator
 
 SMALL = Path(__file__).parents[2] / "examples" / "missions" / "small.toml"
 
@@ -53,14 +54,15 @@ class _Recorder(Controller):
     def __init__(self, sim):
         self.sim = sim
 
-    def decide(self, time_s, views):
-        for view in views:
+    def decide(self, time_s, group):
+        for view in group.values():
             assert view.map.log_odds is self.sim.maps.log_odds[view.id] or np.shares_memory(
                 view.map.log_odds, self.sim.maps.log_odds[view.id])
             for task in view.tasks.values():
                 assert task.discovered_at_s <= time_s
             assert view.id in view.component
-        return [Command(velocity=(0.0, 1.0)) if v.id == 0 else Command() for v in views]
+            assert set(group) == set(view.component)  # structural: only the connected group's views
+        return {m: Command(velocity=(0.0, 1.0)) if m == 0 else Command() for m in group}
 
 
 def test_a_lone_robot_learns_nothing_from_out_of_range_teammates():

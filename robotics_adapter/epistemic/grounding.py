@@ -1,0 +1,632 @@
+"""Epistemic grounding of a robot team: each robot's beliefs as a factored set of small DEL models.
+
+A robot's epistemic state (:class:`EpistemicState`) is a *product* of small del_core
+:class:`~del_core.models.KripkeModel` components: one per subject robot ``j`` (atoms ``track(j, b)``,
+``b = 1..n_particles``, and ``status(j, s)``, ``s`` in :data:`STATUSES`) and one per task ``tauK``
+(atoms ``present(tauK)``, ``done(tauK)``). Every component has all robots as agents. The state changes
+only by del_core product updates (:func:`del_core.update.product_update`) with the default (KD45:
+"the others believe nothing happened") private actions of :mod:`del_core.actions`, each touching one
+component. Because pre- and postconditions mention only that component's atoms, a component update
+commutes with the product: the factored state equals the joint product model updated by the same
+sequence (:meth:`EpistemicState.joint_model` is that oracle).
+
+The paper's search over particles (design note, section 6):
+
+>>> s = EpistemicState("uav1", ["uav1", "ugv1", "ugv2"], n_particles=3)
+>>> s.reset({"uav1": "exploring", "ugv1": "exploring", "ugv2": "exploring"})
+>>> s.lose_contact(own_track=1)
+>>> s.holds("B[uav1] track(ugv2, 1) & ~K[uav1] track(ugv2, 1) & ~K[uav1] present(tau1)")
+True
+>>> s.perceive("~track(ugv2, 1)")
+>>> s.holds("K[uav1] ~track(ugv2, 1) & B[uav1] track(ugv2, 2) & K[uav1] B[ugv1] track(ugv2, 1)")
+True
+>>> s.sizes()["ugv2"]  # i's candidates {2, 3, none} and the common layer {1, 2, 3, none}
+7
+>>> s.announce(["uav1", "ugv2"], ["track(ugv2, 2)", "status(ugv1, tasking)"])
+['announce', 'assign']
+
+**Products.** The product of models over disjoint atoms has the pairs of worlds as worlds, each agent's
+relation the product of its relations (a partition when both are), the designated pairs of designated
+worlds, and as plausibility the **sum** of the factors' ranks (an agent without ranks in a factor counts
+0 there). Under the sum (as under any order built from per-factor keys), the most plausible part of a
+product cell is the product of the factors' most plausible parts, so ``B`` is exact; ``K`` and ``C``
+are exact because every agent's relation in every component stays serial (see :meth:`announce`).
+:meth:`EpistemicState.holds` and the oracle's initial product use this same construction.
+
+**Sizes.** With ``contract=True`` (default) every component is reduced by :func:`contract` (a
+plausibility-bisimulation quotient; truth of every formula is kept) after each update; without it,
+repeated ``lose_contact`` calls multiply the layers (18 worlds instead of 6 in a two-particle example).
+Measured and tested: after ``lose_contact``, any number of perceives keeps a component at most
+``2 * n_particles + 1`` worlds (the two layers: the owner's candidates and the common layer; within the
+design note's ``2 * (n_particles + 1)``), with or without contraction. Under random mixed sequences
+(3 robots, up to 80 actions of every kind, contraction on) subject components stayed at most
+``4 * (n_particles + 1)`` worlds (the owner's own at most ``3 * n_particles + 4``) and task components at
+most 8: private actions for different groups add views, which contraction merges once equal.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from math import prod
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse import csgraph
+
+from del_core.actions import ActionModel, private_announcement, private_assignment
+from del_core.actions import perceive as perceive_action
+from del_core.bisimulation import bisimulation_classes, bisimulation_contraction
+from del_core.errors import EpiplanError, ModelError, UnknownAgentError
+from del_core.models import KripkeModel, SubsetNames
+from del_core.parsing import as_formula
+from del_core.relations import BlockRelation, EdgeRelation, Relation
+from del_core.syntax import BOTTOM, TOP, And, Atom, Common, Formula, Not, agents_of, atoms_of, conjunction
+from del_core.update import product_update
+
+__all__ = [
+    "STATUSES",
+    "MAX_PRODUCT_WORLDS",
+    "UnknownAtomError",
+    "GroundingError",
+    "EpistemicState",
+    "product_model",
+]
+
+STATUSES: tuple[str, ...] = ("exploring", "gossiping", "tasking", "meeting", "returning", "failed")
+MAX_PRODUCT_WORLDS = 2_000_000
+
+_TASK = re.compile(r"tau[1-9][0-9]*\Z")
+
+Fact = str | Formula
+
+
+class UnknownAtomError(EpiplanError, KeyError):
+    """An atom (or component key) outside the grounding vocabulary; the message says what is known."""
+
+    def __str__(self) -> str:  # KeyError would otherwise quote the message
+        return str(self.args[0]) if self.args else ""
+
+
+class GroundingError(EpiplanError, ValueError):
+    """A fact that is not a literal, contradictory facts, an observation inconsistent with the state,
+    a group without the owner, or a product too large to build."""
+
+
+# -- products of models over disjoint atoms ----------------------------------------------------------
+
+
+class _ProductNames(Sequence[str]):
+    """World names ``a|b`` of a product, made on demand."""
+
+    def __init__(self, first: Sequence[str], second: Sequence[str]) -> None:
+        self._first, self._second = first, second
+        self._width = len(second)
+
+    def __len__(self) -> int:
+        return len(self._first) * self._width
+
+    def __getitem__(self, i: int) -> str:  # type: ignore[override]
+        i = int(i)
+        if not 0 <= i < len(self):
+            raise IndexError(i)
+        return f"{self._first[i // self._width]}|{self._second[i % self._width]}"
+
+
+def _relation_product(first: Relation, second: Relation, left: np.ndarray, right: np.ndarray) -> Relation:
+    """``(w1, w2) R (v1, v2)`` iff ``w1 R1 v1`` and ``w2 R2 v2`` (world ``(i, j)`` is ``i * n2 + j``)."""
+    if isinstance(first, BlockRelation) and isinstance(second, BlockRelation) \
+            and first.is_partition() and second.is_partition():
+        labels = first.labels[left] * second.block_count + second.labels[right]
+        return BlockRelation(BlockRelation.compact(labels))
+    return EdgeRelation.from_sparse(sparse.csr_array(sparse.kron(first.to_sparse(), second.to_sparse(),
+                                                                 format="csr")))
+
+
+def _product2(first: KripkeModel, second: KripkeModel) -> KripkeModel:
+    if set(first.agents) != set(second.agents):
+        raise ModelError(f"a product needs the same agents, got {list(first.agents)} and {list(second.agents)}")
+    shared = first.atoms & second.atoms
+    if shared:
+        raise ModelError(f"a product needs disjoint atoms, both factors have {', '.join(sorted(map(str, shared)))}")
+    n1, n2 = first.size, second.size
+    left = np.repeat(np.arange(n1, dtype=np.int64), n2)
+    right = np.tile(np.arange(n2, dtype=np.int64), n1)
+    valuation = {a: first.truth(a)[left] for a in first.atoms}
+    valuation.update({a: second.truth(a)[right] for a in second.atoms})
+    knowledge: dict[str, Relation] = {}
+    plausibility: dict[str, np.ndarray] = {}
+    for agent in first.agents:
+        if first.explicit_belief(agent) is not None or second.explicit_belief(agent) is not None:
+            raise ModelError(f"products of explicit belief relations are not supported (agent {agent!r})")
+        knowledge[agent] = _relation_product(first.knowledge(agent), second.knowledge(agent), left, right)
+        r1, r2 = first.plausibility(agent), second.plausibility(agent)
+        if r1 is not None or r2 is not None:
+            ranks = np.zeros(n1 * n2, dtype=np.int64)
+            if r1 is not None:
+                ranks += r1[left]
+            if r2 is not None:
+                ranks += r2[right]
+            plausibility[agent] = ranks
+    designated = (first.designated_indices[:, None] * n2 + second.designated_indices[None, :]).reshape(-1)
+    return KripkeModel(_ProductNames(first.worlds, second.worlds), first.agents, valuation, knowledge,
+                       designated, plausibility)
+
+
+def product_model(models: Sequence[KripkeModel], *, limit: int = MAX_PRODUCT_WORLDS) -> KripkeModel:
+    """The product of models over disjoint atoms (module docstring: relations multiply, ranks add).
+
+    Raises :class:`GroundingError` when it would have more than ``limit`` worlds.
+
+    >>> from del_core import ModelBuilder
+    >>> a = ModelBuilder(["x"]).world("p1", "p").world("p0").partition("x", [["p1", "p0"]]).designate("p1").build()
+    >>> b = ModelBuilder(["x"]).world("q1", "q").partition("x", [["q1"]]).designate("q1").build()
+    >>> m = product_model([a, b])
+    >>> m.size, m.holds("q & K[x] q & ~K[x] p")
+    (2, True)
+    """
+    if not models:
+        raise GroundingError("a product needs at least one model")
+    total = prod(m.size for m in models)
+    if total > limit:
+        raise GroundingError(f"the product of {len(models)} components would have {total:,} worlds, more than the "
+                             f"limit of {limit:,}: ask about fewer components at once")
+    result = models[0]
+    for model in models[1:]:
+        result = _product2(result, model)
+    return result
+
+
+def _commonly_known(model: KripkeModel, members: Sequence[str], formula: Formula) -> bool:
+    """Whether ``C[members] formula`` (and ``formula``) holds at every designated world: then a private
+    announcement or assignment of it to the group yields a bisimilar model (the members' part is a copy
+    of what they could already reach, the others go to the unchanged copy), so it can be skipped."""
+    common = And(formula, Common(tuple(members), formula))
+    return bool(model.truth_vector(common)[model.designated_indices].all())
+
+
+def _serial(relation: Relation) -> bool:
+    if isinstance(relation, BlockRelation):
+        if relation.targets is None:
+            return True
+        return relation.frame_properties().serial
+    assert isinstance(relation, EdgeRelation)
+    return bool(np.all(np.diff(relation.indptr) > 0))
+
+
+# -- contraction that lets plausibility-bisimilar worlds of different rank merge -------------------------
+
+
+def _class_ranks(relation: Relation, ranks: np.ndarray, ids: np.ndarray, size: int) -> np.ndarray | None:
+    """One rank per bisimulation class that orders every world's successor classes as ``ranks`` did (a
+    class counts with its most plausible member among the successors), or ``None`` if there is none.
+
+    Bisimilar worlds have the same successor classes at the same levels, so only different worlds can
+    disagree; then the caller falls back to del_core's contraction.
+    """
+    src, dst = relation.pairs()
+    cls, rank = ids[dst], ranks[dst]
+    order = np.lexsort((rank, cls, src))
+    src, cls, rank = src[order], cls[order], rank[order]
+    first_of_class = np.r_[True, (src[1:] != src[:-1]) | (cls[1:] != cls[:-1])]
+    src, cls, rank = src[first_of_class], cls[first_of_class], rank[first_of_class]  # per (world, class): min
+    order = np.lexsort((rank, src))
+    src, cls, rank = src[order], cls[order], rank[order]
+    same = src[1:] == src[:-1]  # consecutive successor classes of one world, in rank order
+    lower_cls, higher_cls = cls[:-1][same], cls[1:][same]
+    tie = (rank[1:] == rank[:-1])[same]
+    equal = sparse.coo_array((np.ones(int(tie.sum())), (lower_cls[tie], higher_cls[tie])), shape=(size, size))
+    groups, group = csgraph.connected_components(equal, directed=False)
+    lower, higher = group[lower_cls[~tie]], group[higher_cls[~tie]]
+    if np.any(lower == higher):
+        return None
+    level = np.zeros(groups, dtype=np.int64)
+    for _ in range(groups + 1):  # longest path in the "strictly more plausible" graph
+        new = level.copy()
+        np.maximum.at(new, higher, level[lower] + 1)
+        if np.array_equal(new, level):
+            return level[group]
+        level = new
+    return None  # a cycle
+
+
+def contract(model: KripkeModel) -> KripkeModel:
+    """The quotient by the coarsest plausibility bisimulation (truth of every formula, conditional
+    belief included, is kept).
+
+    Unlike :func:`del_core.bisimulation.bisimulation_contraction`, worlds with different ranks for an
+    agent whose knowledge is not a partition may merge: each class gets a rank that orders every world's
+    successors as before (falls back to del_core's contraction when no such ranks exist).
+    """
+    ids = bisimulation_classes(model)
+    size = int(ids.max()) + 1
+    if size == model.size:
+        return model
+    if any(model.explicit_belief(a) is not None for a in model.agents):
+        return bisimulation_contraction(model)
+    _, representatives = np.unique(ids, return_index=True)
+    knowledge: dict[str, Relation] = {}
+    plausibility: dict[str, np.ndarray] = {}
+    for agent in model.agents:
+        relation = model.knowledge(agent)
+        ranks = model.plausibility(agent)
+        if isinstance(relation, BlockRelation) and relation.is_partition():
+            graph = sparse.coo_array((np.ones(ids.size), (ids, size + relation.labels)),
+                                     shape=(size + relation.block_count,) * 2)
+            knowledge[agent] = BlockRelation(csgraph.connected_components(graph, directed=False)[1][:size])
+            if ranks is not None:  # as del_core: the number of classes at least as plausible in the cell
+                src, dst = relation.pairs()
+                keep = ranks[dst] <= ranks[src]
+                pairs = np.unique(np.stack([ids[src[keep]], ids[dst[keep]]], axis=1), axis=0)
+                plausibility[agent] = np.bincount(pairs[:, 0], minlength=size).astype(np.int64)
+            continue
+        src, dst = relation.pairs()
+        knowledge[agent] = EdgeRelation.from_pairs(ids[src], ids[dst], size)
+        if ranks is not None:
+            found = _class_ranks(relation, ranks, ids, size)
+            if found is None:
+                return bisimulation_contraction(model)
+            plausibility[agent] = found
+    valuation = {a: model.truth(a)[representatives] for a in model.atoms}
+    designated = np.unique(ids[model.designated_indices])
+    return KripkeModel(SubsetNames(model.worlds, representatives), model.agents, valuation, knowledge,
+                       designated, plausibility)
+
+
+# -- the factored state ------------------------------------------------------------------------------
+
+
+class EpistemicState:
+    """One robot's (the ``owner``'s) factored epistemic state; see the module docstring.
+
+    Starts as after ``reset`` with every robot exploring on its particle 1 and no task heard of.
+    ``contract`` reduces every component by bisimulation after each update (keeps them small under
+    repeated ``lose_contact``; truth of every formula is unchanged).
+    """
+
+    def __init__(self, owner: str, robots: Sequence[str], n_particles: int = 3, *, contract: bool = True) -> None:
+        names = tuple(robots)
+        if not names or len(set(names)) != len(names):
+            raise GroundingError(f"robots must be distinct and non-empty, got {list(names)}")
+        for name in names:
+            if not isinstance(name, str) or not name.isidentifier() or _TASK.match(name):
+                raise GroundingError(f"a robot name must be an identifier and not a task name, got {name!r}")
+        if owner not in names:
+            raise UnknownAgentError(f"owner {owner!r} is not one of the robots {', '.join(names)}")
+        if isinstance(n_particles, bool) or not isinstance(n_particles, int) or n_particles < 1:
+            raise GroundingError(f"n_particles must be a positive integer, got {n_particles!r}")
+        self.owner = owner
+        self.robots: tuple[str, ...] = names
+        self.n_particles = n_particles
+        self.contract = contract
+        self._components: dict[str, KripkeModel] = {}
+        self._initial: dict[str, KripkeModel] = {}
+        self._log: list[tuple[str, ActionModel]] = []
+        self._priors: dict[str, KripkeModel] = {}
+        self._products: dict[tuple[str, ...], tuple[tuple[KripkeModel, ...], KripkeModel]] = {}
+        self._blocks_one = {a: BlockRelation(np.zeros(1, dtype=np.int64)) for a in names}
+        self.reset({r: "exploring" for r in names})
+
+    # -- vocabulary ------------------------------------------------------------------------------
+    def _vocabulary(self) -> str:
+        return (f"known atoms: track(j, b) for j in {{{', '.join(self.robots)}}} and 1 <= b <= {self.n_particles}; "
+                f"status(j, s) for s in {{{', '.join(STATUSES)}}}; present(tauK), done(tauK) for K >= 1")
+
+    def _key_of(self, atom: Atom) -> str:
+        """The component an atom belongs to (a robot or a task name), or :class:`UnknownAtomError`."""
+        args = atom.args
+        if atom.name == "track" and len(args) == 2 and args[0] in self.robots and isinstance(args[1], int) \
+                and 1 <= args[1] <= self.n_particles:
+            return str(args[0])
+        if atom.name == "status" and len(args) == 2 and args[0] in self.robots and args[1] in STATUSES:
+            return str(args[0])
+        if atom.name in ("present", "done") and len(args) == 1 and isinstance(args[0], str) and _TASK.match(args[0]):
+            return args[0]
+        raise UnknownAtomError(f"unknown atom {atom}: {self._vocabulary()}")
+
+    def _track(self, robot: str, b: int) -> Atom:
+        return Atom("track", (robot, b))
+
+    def _status(self, robot: str, status: str) -> Atom:
+        return Atom("status", (robot, status))
+
+    def _literal(self, fact: Fact) -> tuple[str, Atom, bool]:
+        """``(component, atom, positive)`` of a literal ``atom`` or ``~atom``."""
+        formula = as_formula(fact)
+        positive = True
+        if isinstance(formula, Not):
+            formula, positive = formula.operand, False
+        if not isinstance(formula, Atom):
+            raise GroundingError(f"a fact must be a literal (an atom or its negation), got {as_formula(fact)}")
+        return self._key_of(formula), formula, positive
+
+    def _by_component(self, facts: Iterable[Fact]) -> dict[str, list[tuple[Atom, bool]]]:
+        items = [facts] if isinstance(facts, str | Formula) else list(facts)
+        if not items:
+            raise GroundingError("no facts given")
+        grouped: dict[str, list[tuple[Atom, bool]]] = {}
+        for fact in items:
+            key, atom, positive = self._literal(fact)
+            grouped.setdefault(key, []).append((atom, positive))
+        return grouped
+
+    def _group(self, group: Iterable[str]) -> tuple[str, ...]:
+        members = tuple(dict.fromkeys([group] if isinstance(group, str) else group))
+        unknown = [a for a in members if a not in self.robots]
+        if unknown:
+            raise UnknownAgentError(f"unknown robot(s) {', '.join(map(repr, unknown))} in a group; "
+                                    f"the robots are {', '.join(self.robots)}")
+        if self.owner not in members:
+            raise GroundingError(f"the group {list(members)} must contain the state's owner {self.owner!r}")
+        return members
+
+    def _completion(self, key: str, literals: list[tuple[Atom, bool]]) -> dict[Atom, Formula]:
+        """The assignment for literals of one component: status and track are one-hot (a positive
+        literal sets its siblings false); negative track literals without a positive one mean "tracks
+        nothing"; any other literal sets just its atom."""
+        explicit: dict[Atom, bool] = {}
+        for atom, positive in literals:
+            if explicit.get(atom, positive) != positive:
+                raise GroundingError(f"contradictory facts about {atom}")
+            explicit[atom] = positive
+        values: dict[Atom, bool] = {}
+        if key in self.robots:
+            statuses = [a for a, v in explicit.items() if a.name == "status" and v]
+            tracks = [a for a, v in explicit.items() if a.name == "track" and v]
+            if len(statuses) > 1 or len(tracks) > 1:
+                raise GroundingError(f"contradictory facts about {key}: {', '.join(map(str, statuses + tracks))} "
+                                     "(status and track are one-hot)")
+            if statuses:
+                values.update({self._status(key, s): self._status(key, s) == statuses[0] for s in STATUSES})
+            if tracks or any(a.name == "track" for a in explicit):
+                values.update({self._track(key, b): self._track(key, b) in tracks
+                               for b in range(1, self.n_particles + 1)})
+        for atom, value in explicit.items():
+            if values.setdefault(atom, value) != value:
+                raise GroundingError(f"contradictory facts about {key}: {atom} is both true and false")
+        return {atom: TOP if value else BOTTOM for atom, value in values.items()}
+
+    # -- components ------------------------------------------------------------------------------
+    def _prior(self, task: str) -> KripkeModel:
+        """A task never heard of: present / ~present, done false, nobody can tell, both designated."""
+        found = self._priors.get(task)
+        if found is None:
+            blocks = {a: BlockRelation(np.zeros(2, dtype=np.int64)) for a in self.robots}
+            valuation = {Atom("present", (task,)): np.array([True, False]),
+                         Atom("done", (task,)): np.array([False, False])}
+            found = self._priors[task] = KripkeModel(["present", "absent"], self.robots, valuation, blocks, [0, 1])
+        return found
+
+    def _single_world(self, name: str, valuation: Mapping[Atom, bool]) -> KripkeModel:
+        return KripkeModel([name], self.robots, {a: np.array([v]) for a, v in valuation.items()},
+                           self._blocks_one, [0])
+
+    def component(self, key: str) -> KripkeModel:
+        """The component of a robot (its track and status) or of a task (its prior if never heard of)."""
+        if key in self.robots:
+            return self._components[key]
+        if isinstance(key, str) and _TASK.match(key):
+            return self._components.get(key) or self._prior(key)
+        raise UnknownAtomError(f"unknown component {key!r}: the components are the robots "
+                               f"{', '.join(self.robots)} and the tasks tauK (K >= 1)")
+
+    def sizes(self) -> dict[str, int]:
+        """Worlds per component (robots, then the tasks heard of)."""
+        return {key: self._components[key].size for key in self._keys()}
+
+    def _keys(self) -> list[str]:
+        tasks = sorted((k for k in self._components if k not in self.robots), key=lambda t: int(t[3:]))
+        return [*self.robots, *tasks]
+
+    def _store(self, key: str, action: ActionModel, updated: KripkeModel) -> None:
+        self._answers: dict[str | Formula, bool] = {}
+        self._components[key] = contract(updated) if self.contract else updated
+        self._log.append((key, action))
+
+    def _apply(self, key: str, action: ActionModel) -> None:
+        self._store(key, action, product_update(self.component(key), action))
+
+    # -- actions ---------------------------------------------------------------------------------
+    def reset(self, statuses: Mapping[str, str], tracks: Mapping[str, int | None] | None = None,
+              present: Iterable[str] = (), done: Iterable[str] = ()) -> None:
+        """The global announcement ``announce(Omega)``: every component becomes one world, known to all.
+
+        Robot ``j``: ``status(j, statuses[j])`` and ``track(j, tracks[j])`` (default 1; ``None``: tracks
+        nothing). Each task in ``present`` (or ``done``: a done task is present) is present, done iff in
+        ``done``; every other task goes back to its prior. Clears the action log (a new epoch).
+        """
+        missing = [r for r in self.robots if r not in statuses]
+        if missing:
+            raise GroundingError(f"reset needs a status for every robot, missing {', '.join(missing)}")
+        extra = sorted(set(statuses) - set(self.robots)) + sorted(set(tracks or {}) - set(self.robots))
+        if extra:
+            raise UnknownAgentError(f"reset names unknown robot(s) {', '.join(map(repr, extra))}; "
+                                    f"the robots are {', '.join(self.robots)}")
+        tracks = tracks or {}
+        components: dict[str, KripkeModel] = {}
+        for robot in self.robots:
+            status = statuses[robot]
+            self._key_of(self._status(robot, status))  # UnknownAtomError for a bad status
+            track = tracks.get(robot, 1)
+            if track is not None:
+                self._key_of(self._track(robot, track))
+            valuation = {self._status(robot, s): s == status for s in STATUSES}
+            valuation.update({self._track(robot, b): b == track for b in range(1, self.n_particles + 1)})
+            components[robot] = self._single_world(robot, valuation)
+        done_set = set(done)
+        for task in dict.fromkeys([*present, *done]):
+            self._key_of(Atom("present", (task,)))
+            components[task] = self._single_world(task, {Atom("present", (task,)): True,
+                                                         Atom("done", (task,)): task in done_set})
+        self._components = components
+        self._initial = dict(components)
+        self._log = []
+        self._products = {}
+        self._answers = {}
+
+    def _lose_contact_action(self, robot: str, own_track: int | None, owner_component: bool,
+                             first: int = 1) -> ActionModel:
+        n = self.n_particles
+        tracks = list(range(first, n + 1))
+        events = [f"e{b}" for b in tracks] + ["e_none"]
+        post = {f"e{k}": {self._track(robot, b): TOP if b == k else BOTTOM for b in range(1, n + 1)}
+                for k in tracks}
+        post["e_none"] = {self._track(robot, b): BOTTOM for b in range(1, n + 1)}
+        ranks = list(range(len(events)))  # particle order from ``first``: b - first, none last
+        designated = ([f"e{own_track}" if own_track is not None else "e_none"] if owner_component else events)
+        return ActionModel(events, {}, {robot: BlockRelation(np.arange(len(events)))}, designated,
+                           postconditions=post, plausibility={"others": ranks, robot: ranks},
+                           others=BlockRelation(np.zeros(len(events), dtype=np.int64)), name="lose_contact")
+
+    def lose_contact(self, own_track: int | None = 1, robots: Iterable[str] | None = None,
+                     first: Mapping[str, int] | None = None) -> None:
+        """The team disconnects: each robot ``j`` comes to be near one of its particles (or none); ``j``
+        knows which, the others believe particle 1, then 2, ... (every component, the owner's too, where
+        the designated event is the owner's current track ``own_track``, ``None``: tracks nothing).
+
+        ``robots`` limits this to some subjects (contact lost with teammates met in a local group), and
+        ``first`` gives, per subject, the particle it announced: the candidates are that one (most
+        plausible), the later ones, or none (search indices only increase within an epoch)."""
+        if own_track is not None:
+            self._key_of(self._track(self.owner, own_track))
+        chosen = list(self.robots if robots is None else robots)
+        for robot in chosen:
+            if robot not in self.robots:
+                raise UnknownAgentError(f"unknown robot {robot!r}")
+            start = (first or {}).get(robot, 1)
+            if not 1 <= start <= self.n_particles:
+                raise GroundingError(f"lose_contact: particle {start} of {robot} is out of range")
+            action = self._lose_contact_action(robot, own_track, robot == self.owner, start)
+            self._apply(robot, action)
+
+    def perceive(self, fact: Fact) -> None:
+        """The owner privately observes a literal (``~track(j, b)``, ``present(tau)``...):
+        :func:`del_core.actions.perceive` on the one component the literal is about.
+
+        Raises :class:`GroundingError` if the literal is false at every designated world (the owner
+        was sure of the opposite: an inconsistent observation).
+        """
+        key, atom, positive = self._literal(fact)
+        literal: Formula = atom if positive else Not(atom)
+        model = self.component(key)
+        if not np.any(model.truth(atom)[model.designated_indices] == positive):
+            raise GroundingError(f"inconsistent observation: {self.owner} perceives {literal}, but it is false at "
+                                 f"every world {self.owner} takes as actual in component {key!r}")
+        self._apply(key, perceive_action(self.owner, literal))
+
+    def announce(self, group: Iterable[str], facts: Iterable[Fact]) -> list[str]:
+        """The connected group (the owner in it) shares literals: they become common knowledge in the
+        group, outsiders are unaware. Returns the kind of action used per component touched.
+
+        Per component: a private announcement of the conjunction of its literals when it holds at some
+        designated world *and* leaves every member's relation serial; otherwise (the owner did not know
+        of the change, or the owner thinks some member is sure of the opposite -- announcing would leave
+        that member with no possible world) a private assignment of the literals (one-hot completed, as
+        for :meth:`assign`): a relayed fact.
+        """
+        members = self._group(group)
+        grouped = self._by_component(facts)
+        completions = {key: self._completion(key, literals) for key, literals in grouped.items()}
+        kinds: list[str] = []
+        for key, literals in grouped.items():
+            model = self.component(key)
+            conj = conjunction([a if positive else Not(a) for a, positive in literals])
+            if _commonly_known(model, members, conj):
+                kinds.append("known")  # already common knowledge in the group: the update is the identity
+                continue                # up to bisimulation, so it is skipped
+            if model.truth_vector(conj)[model.designated_indices].any():
+                action = private_announcement(conj, members, name="announce")
+                updated = product_update(model, action)
+                if all(_serial(updated.knowledge(a)) for a in members):
+                    self._store(key, action, updated)
+                    kinds.append("announce")
+                    continue
+            self._apply(key, private_assignment(completions[key], members, name="relay"))
+            kinds.append("assign")
+        return kinds
+
+    def assign(self, group: Iterable[str], facts: Iterable[Fact]) -> None:
+        """A private ontic change seen by ``group`` (the owner in it): a fault ``track(ugv2, 2)``, a new
+        status, ``done(tau1)``. Status and track are one-hot; ``~track(j, b)`` alone: tracks nothing."""
+        members = self._group(group)
+        grouped = self._by_component(facts)
+        completions = {key: self._completion(key, literals) for key, literals in grouped.items()}
+        for key, assignment in completions.items():
+            model = self.component(key)
+            conj = conjunction([a if f == TOP else Not(a) for a, f in assignment.items()])
+            if _commonly_known(model, members, conj):
+                continue  # nothing changes for the group, and the others believe nothing happened anyway
+            self._apply(key, private_assignment(assignment, members, name="assign"))
+
+    # -- queries ---------------------------------------------------------------------------------
+    def _product_of(self, keys: Sequence[str]) -> KripkeModel:
+        models = tuple(self.component(k) for k in keys)
+        if not models:
+            return KripkeModel(["w"], self.robots, {}, self._blocks_one, [0])
+        if len(models) == 1:
+            return models[0]
+        cached = self._products.get(tuple(keys))
+        if cached is not None and all(a is b for a, b in zip(cached[0], models, strict=True)):
+            return cached[1]
+        result = product_model(models)
+        if len(self._products) > 64:
+            self._products.clear()
+        self._products[tuple(keys)] = (models, result)
+        return result
+
+    def holds(self, formula: str | Formula) -> bool:
+        """Truth at every designated world, on the product of just the components the formula mentions.
+
+        Answers are remembered until the next update (a controller asks the same questions every step)."""
+        answers: dict[str | Formula, bool] = self.__dict__.setdefault("_answers", {})
+        if formula in answers:
+            return answers[formula]
+        answer = self._holds(formula)
+        answers[formula] = answer
+        return answer
+
+    def _holds(self, formula: str | Formula) -> bool:
+        f = as_formula(formula)
+        unknown = sorted(agents_of(f) - set(self.robots))
+        if unknown:
+            raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "
+                                    f"the robots are {', '.join(self.robots)}")
+        keys = {self._key_of(a) for a in atoms_of(f)}
+        order = {k: i for i, k in enumerate(self._keys())}
+        ordered = sorted(keys, key=lambda k: (order.get(k, len(order)), int(k[3:]) if k not in self.robots else 0))
+        return self._product_of(ordered).holds(f)
+
+    def joint_model(self, tasks: Iterable[str] = ()) -> KripkeModel:
+        """The test oracle: the product of the components right after the last reset (and the priors of
+        the tasks heard of since, and of ``tasks``), updated by every logged action in order, uncontracted.
+
+        A task never heard of is not in the joint model unless named in ``tasks`` (its atoms are then
+        false everywhere, while :meth:`holds` uses its prior).
+        """
+        keys = self._keys()
+        for task in tasks:
+            self._key_of(Atom("present", (task,)))
+            if task not in keys:
+                keys.append(task)
+        joint = product_model([self._initial.get(k) or self._prior(k) for k in keys])
+        for _, action in self._log:
+            joint = product_update(joint, action)
+        return joint
+
+    @property
+    def log(self) -> tuple[tuple[str, ActionModel], ...]:
+        """``(component, action)`` for every update since the last reset, in order."""
+        return tuple(self._log)
+
+    def copy(self) -> EpistemicState:
+        """An independent copy (cheap: models are immutable and shared)."""
+        new = object.__new__(EpistemicState)
+        new.__dict__.update(self.__dict__)
+        new._components = dict(self._components)
+        new._log = list(self._log)
+        new._products = {}
+        new._answers = {}
+        return new
+
+    def __repr__(self) -> str:
+        return f"EpistemicState(owner={self.owner!r}, sizes={self.sizes()})"

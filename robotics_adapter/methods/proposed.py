@@ -1,0 +1,666 @@
+"""The paper's proposed method: robots that reason with del_core while disconnected.
+
+Each robot has a :class:`Mind`: its own epistemic state (a factored del_core model,
+:class:`~robotics_adapter.epistemic.grounding.EpistemicState`), its search indices over its teammates'
+particles, its plan, and the common-belief epoch it took part in. The controller hands a mind only the
+views of its connected group, so nothing outside the group can leak into a decision.
+
+One step for a connected group S:
+
+* **Global link** (S is the whole team): the dispositions are announced to all (``reset``: every
+  component rebuilt as common knowledge), search indices go back to 1, and the snapshot for the next
+  epoch is kept. Exploration uses the merged map and true positions; with no frontier and no open task
+  the robots go home.
+* **Contact lost**: the epoch is built from the last global snapshot (:class:`CommonEpoch`) and every
+  robot applies ``lose_contact`` (each teammate may now be on any of its particles).
+* **Local meeting** (S changed): the members announce their statuses, tracks and tasks
+  (``announce(S, Omega)``, relayed changes by group ``assign``), reset their search indices for the
+  members, and re-run the allocator.
+* **Perception**: a new task is ``perceive(i, present(tau))`` and triggers an allocation; a teammate
+  not found at its particle (within ``comms.range_m - perception_margin_m`` of it, no link) is
+  ``perceive(i, ~track(j, b))`` and the search moves to particle b + 1; after the last, j is lost.
+* **Faults**: a robot whose speed factor drops to f tracks its most likely particle it can follow,
+  ``min{b : f_b <= f}`` (``assign(i, track(i, b))``); at zero speed it is ``failed``.
+* **Allocation**: the group's lowest-index member runs :func:`~robotics_adapter.allocation.allocate` on
+  what it believes: members at their positions, disconnected teammates as their remaining particles, in
+  order, travel times from shortest paths on its own map. Every member follows the announced plan
+  (gossip: intercept the sought robot's particles in order; task: go there and stay until done).
+* **Otherwise** a disconnected robot tracks its empathy particle, which follows the common belief.
+
+Decisions read the epistemic state by formulas (``K[i] ~track(j, b)``, ``B[i] track(j, b)``); the
+search index is the least b that i does not know to be wrong.
+"""
+
+from __future__ import annotations
+
+import bisect
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from robotics_adapter.allocation import (
+    Allocation,
+    AllocationProblem,
+    Gossip,
+    PerformTask,
+    ReturnToBase,
+    Robot,
+    Task,
+    allocate,
+)
+from robotics_adapter.controller import (
+    Command,
+    Controller,
+    Event,
+    Group,
+    KnownTask,
+    MissionInfo,
+    MissionLog,
+    Overlay,
+    RobotView,
+)
+from robotics_adapter.coverage import frontier_goal
+from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
+from robotics_adapter.epistemic.grounding import EpistemicState
+from robotics_adapter.epistemic.travel import GridTravelTimes
+from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
+from robotics_adapter.planning import inflate
+
+__all__ = ["EpistemicController", "Mind", "BeliefHistory", "PlanStep"]
+
+
+@dataclass(frozen=True, slots=True)
+class PlanStep:
+    """One step of a robot's plan: ``gossip`` a robot, do a ``task`` (by its name), or ``return`` home."""
+
+    kind: str
+    target: str = ""
+
+
+class BeliefHistory:
+    """Every robot's epistemic state after each of its events (answers ``MissionResult.ask``)."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        self._times: dict[str, list[float]] = {n: [] for n in names}
+        self._states: dict[str, list[EpistemicState]] = {n: [] for n in names}
+
+    def record(self, robot: str, time_s: float, state: EpistemicState) -> None:
+        times = self._times[robot]
+        if times and times[-1] == time_s:
+            self._states[robot][-1] = state.copy()
+            return
+        times.append(time_s)
+        self._states[robot].append(state.copy())
+
+    def state_at(self, robot: str, time_s: float) -> EpistemicState:
+        """``robot``'s state after every event with time <= ``time_s``."""
+        k = bisect.bisect_right(self._times[robot], time_s + 1e-9) - 1
+        return self._states[robot][max(k, 0)]
+
+    def holds(self, robot: str, time_s: float, formula: Any) -> bool:
+        return self.state_at(robot, time_s).holds(formula)
+
+
+class Mind:
+    """Robot ``index``'s own beliefs and intentions (see the module docstring)."""
+
+    def __init__(self, index: int, info: MissionInfo) -> None:
+        self.index = index
+        self.info = info
+        self.name = info.names[index]
+        self.n = len(info.names)
+        self.nb = info.epistemic.particles
+        self.state = EpistemicState(self.name, info.names, self.nb)
+        self.status = "exploring"
+        self.track: int | None = 1
+        self.factor = 1.0
+        self.plan: list[PlanStep] = []
+        self.epoch: CommonEpoch | None = None
+        self.group: tuple[int, ...] = ()
+        self.tasks: dict[str, KnownTask] = {}   # tasks this robot has heard of, by name
+        self.done: set[str] = set()
+        self.heard: dict[int, tuple[float, str]] = {}  # teammate -> (time, status) learned at a meeting
+        self.met_track: dict[int, int | None] = {}     # teammate -> the particle it announced at the meeting
+        self.arrived_at: float | None = None
+        self.meeting_since: float | None = None
+        self.fallback = False  # gave up waiting at the meeting place
+        self.goal: np.ndarray | None = None
+        self.goal_time = -np.inf
+        self.dead = np.zeros(info.grid.shape, dtype=bool)
+
+    # -- asking the epistemic state ---------------------------------------------------------------
+    def search_index(self, j: int) -> int | None:
+        """The most plausible particle (1-based) of teammate j that this robot does not know to be
+        wrong: the least b with ``~K[i] ~track(j, b)``; None when it knows j is on none (lost)."""
+        me, other = self.name, self.info.names[j]
+        for b in range(1, self.nb + 1):
+            if not self.state.holds(f"K[{me}] ~track({other}, {b})"):
+                return b
+        return None
+
+    def open_tasks(self) -> list[KnownTask]:
+        return [t for name, t in sorted(self.tasks.items(), key=lambda kv: int(kv[0][3:]))
+                if name not in self.done]
+
+
+class EpistemicController(Controller):
+    """``--method proposed``: belief and empathy particles, perceive/announce, gossip, the GA in the loop.
+
+    Parameters
+    ----------
+    delta
+        The Voronoi penalty ``Delta`` (metres) for frontier points outside a robot's cell.
+    wait_limit_s
+        How long a robot waits at a task for its partners before it gives the step up.
+    """
+
+    name = "proposed"
+
+    def __init__(self, delta: float = 25.0, wait_limit_s: float = 60.0) -> None:
+        self.delta = delta
+        self.wait_limit_s = wait_limit_s
+
+    def reset(self, info: MissionInfo) -> None:
+        self.info = info
+        self.minds = [Mind(i, info) for i in range(len(info.team))]
+        self.history = BeliefHistory(info.names)
+        self.events: list[Event] = []
+        self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] | None = None
+        self._epochs: dict[float, CommonEpoch] = {}
+        self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
+        self.top_speeds = np.array([info.robot_types[t].speed_mps for t in info.team], dtype=float)
+        self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
+        rows, cols = np.indices(info.grid.shape)
+        self._centres = info.grid.centers(rows, cols)
+        self._perceive_radius = max(info.comms_range_m - info.epistemic.perception_margin_m, 0.0) \
+            if np.isfinite(info.comms_range_m) else np.inf
+
+    def log(self) -> MissionLog:
+        return MissionLog(events=self.events, beliefs=self.history)
+
+    def overlay(self) -> Overlay:
+        epoch = next((m.epoch for m in self.minds if m.epoch is not None), None)
+        lines = []
+        for m in self.minds:
+            if m.epoch is None:
+                lines.append(f"{m.name} [{m.status}]: all connected")
+                continue
+            parts = []
+            for j in range(m.n):
+                if j == m.index:
+                    continue
+                b = m.search_index(j)
+                parts.append(f"{self.info.names[j]}@{b if b is not None else 'lost'}")
+            lines.append(f"{m.name} [{m.status}] p{m.track or '-'}: B " + " ".join(parts))
+        return Overlay(particles=epoch.particles() if epoch is not None else None,
+                       meeting=None if epoch is None or epoch.meeting is None else epoch.meeting.copy(),
+                       statuses=tuple(m.status for m in self.minds), beliefs=tuple(lines))
+
+    # -- bookkeeping ------------------------------------------------------------------------------
+    def _event(self, time_s: float, minds: list[Mind], action: str, text: str = "") -> None:
+        self.events.append(Event(time_s, tuple(m.name for m in minds), action, text))
+        for m in minds:
+            self.history.record(m.name, time_s, m.state)
+
+    # -- the step ---------------------------------------------------------------------------------
+    def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
+        members = tuple(sorted(group))
+        minds = [self.minds[m] for m in members]
+        for mind in minds:
+            self._faults(time_s, mind, group[mind.index])
+        if len(members) == len(self.minds):
+            self._global(time_s, minds, group)
+        else:
+            self._local(time_s, minds, group)
+        for mind in minds:
+            mind.group = members
+        return {m.index: self._command(time_s, m, group) for m in minds}
+
+    def _faults(self, time_s: float, mind: Mind, view: RobotView) -> None:
+        if view.speed_factor == mind.factor:
+            return
+        mind.factor = view.speed_factor
+        factors = self.info.epistemic.speed_factors
+        feasible = [b + 1 for b, f in enumerate(factors) if f <= mind.factor + 1e-9]
+        track = feasible[0] if feasible and mind.factor > 0 else None
+        facts = []
+        if track != mind.track:
+            mind.track = track
+            facts = [f"track({mind.name}, {track})"] if track is not None else \
+                [f"~track({mind.name}, {b})" for b in range(1, mind.nb + 1)]
+        if mind.factor <= 0:
+            mind.plan = []
+        if facts:
+            mind.state.assign([mind.name], facts)
+            self._event(time_s, [mind], "assign", _assignment_text(facts, mind.nb, mind.name))
+
+    # -- globally connected -----------------------------------------------------------------------
+    def _global(self, time_s: float, minds: list[Mind], group: Group) -> None:
+        views = [group[m.index] for m in minds]
+        changed = any(m.epoch is not None or not m.group for m in minds)
+        new_tasks = self._hear_tasks(minds, views)
+        done = self._hear_done(minds, views)
+        for m in minds:
+            m.epoch = None
+            m.meeting_since = None
+            m.fallback = False
+        if new_tasks or done or changed:
+            if self._open(minds[0]) and (new_tasks or changed):
+                self._allocate(time_s, minds, group)
+            self._update_statuses(time_s, minds, group, log=False)
+            self._reset(time_s, minds)
+        else:
+            before = [m.status for m in minds]
+            self._update_statuses(time_s, minds, group, log=False)
+            if [m.status for m in minds] != before:
+                self._reset(time_s, minds)
+        positions = np.array([v.position for v in views])
+        speeds = np.array([v.speed_mps * v.speed_factor for v in views])
+        plans = [self._legs(m, group[m.index]) for m in minds]
+        self._snapshot = (time_s, positions, speeds, np.array(views[0].map.log_odds), plans)
+
+    def _reset(self, time_s: float, minds: list[Mind]) -> None:
+        statuses = {m.name: m.status for m in minds}
+        tracks = {m.name: (1 if m.status != "failed" else None) for m in minds}
+        for m in minds:
+            m.track = tracks[m.name]
+        present = sorted(minds[0].tasks)
+        done = sorted(minds[0].done)
+        for m in minds:
+            m.state.reset(statuses, tracks, present=present, done=done)
+        omega = [f"status({n}, {s})" for n, s in statuses.items()]
+        omega += [f"present({t})" for t in present] + [f"done({t})" for t in done]
+        self._event(time_s, minds, "reset", " & ".join(omega))
+
+    # -- disconnected from someone ----------------------------------------------------------------
+    def _local(self, time_s: float, minds: list[Mind], group: Group) -> None:
+        for m in minds:
+            if m.epoch is None:
+                self._lose_contact(time_s, m)
+        epoch = minds[0].epoch
+        assert epoch is not None
+        epoch.advance_to(time_s)
+        members = tuple(m.index for m in minds)
+        views = [group[m.index] for m in minds]
+        for m in minds:
+            self._part(time_s, m, members)
+        met = len(minds) > 1 and any(m.group != members for m in minds)
+        news = met and self._news(minds)
+        if met:
+            self._meet(time_s, minds, group)
+        new = self._hear_tasks(minds, views, perceive=not met)
+        done = self._hear_done(minds, views)
+        lost_someone = False
+        for m in minds:
+            lost_someone |= self._search(time_s, m, group)
+        if (new or news or lost_someone) and self._open(minds[0]):
+            self._allocate(time_s, minds, group)
+        elif done:
+            for m in minds:
+                m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
+        self._update_statuses(time_s, minds, group)
+
+    def _lose_contact(self, time_s: float, m: Mind) -> None:
+        assert self._snapshot is not None, "robots start connected: a global snapshot exists"
+        t0, positions, speeds, log_odds, plans = self._snapshot
+        epoch = self._epochs.get(t0)
+        if epoch is None:
+            epoch = CommonEpoch.from_snapshot(self.info, t0, positions, speeds, log_odds, plans)
+            self._epochs = {t0: epoch}
+        m.epoch = epoch
+        m.fallback = False
+        m.meeting_since = None
+        m.heard = {}
+        m.met_track = {}
+        m.state.lose_contact(own_track=m.track)
+        self._event(time_s, [m], "lose_contact")
+
+    def _news(self, minds: list[Mind]) -> bool:
+        """Whether a meeting brings the group something to re-plan for: a task or a finished task that
+        some member has not heard of, or a member that another member was sent to gossip."""
+        tasks = set().union(*(m.tasks for m in minds))
+        done = set().union(*(m.done for m in minds))
+        names = {m.name for m in minds}
+        return any(set(m.tasks) != tasks or m.done != done for m in minds) or any(
+            s.kind == "gossip" and s.target in names for m in minds for s in m.plan)
+
+    def _part(self, time_s: float, m: Mind, members: tuple[int, ...]) -> None:
+        """Teammates of the last local group that are out of reach now: contact lost with them, from the
+        particle each announced (it may have changed since)."""
+        gone = [j for j in m.group if j not in members and j != m.index and len(m.group) < m.n]
+        if not gone:
+            return
+        first = {self.info.names[j]: m.met_track.get(j) for j in gone}
+        known = {name: b for name, b in first.items() if b is not None}
+        if not known:
+            return
+        m.state.lose_contact(own_track=m.track, robots=sorted(known), first=known)
+        self._event(time_s, [m], "lose_contact", " & ".join(f"~K[{m.name}] track({n}, {b})"
+                                                             for n, b in sorted(known.items())))
+
+    def _meet(self, time_s: float, minds: list[Mind], group: Group) -> None:
+        names = [m.name for m in minds]
+        facts: list[str] = []
+        for m in minds:
+            facts.append(f"status({m.name}, {m.status})")
+            facts += [f"track({m.name}, {m.track})"] if m.track is not None else \
+                [f"~track({m.name}, {b})" for b in range(1, m.nb + 1)]
+        tasks: dict[str, KnownTask] = {}
+        done: set[str] = set()
+        heard: dict[int, tuple[float, str]] = {}
+        for m in minds:
+            tasks.update(m.tasks)
+            done |= m.done
+            for j, (t, s) in m.heard.items():
+                if j not in group and (j not in heard or t > heard[j][0]):
+                    heard[j] = (t, s)
+        facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
+        facts += [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
+        for m in minds:
+            m.state.announce(names, facts)
+            m.tasks.update(tasks)
+            m.done |= done
+            m.heard.update(heard)
+            for other in minds:
+                if other is not m:
+                    m.heard[other.index] = (time_s, other.status)
+                    m.met_track[other.index] = other.track
+        self._event(time_s, minds, "announce", " & ".join(facts))
+
+    def _search(self, time_s: float, m: Mind, group: Group) -> bool:
+        """Look for teammates at their particles; return whether one turned out lost."""
+        epoch = m.epoch
+        view = group[m.index]
+        if epoch is None or m.status == "failed":
+            return False
+        lost = False
+        for j in range(m.n):
+            if j in group:
+                continue
+            b = m.search_index(j)
+            if b is None:
+                continue
+            p = epoch.particle(j, b - 1)
+            if float(np.hypot(*(view.position - p))) <= self._perceive_radius:
+                fact = f"~track({self.info.names[j]}, {b})"
+                m.state.perceive(fact)
+                self._event(time_s, [m], "perceive", fact)
+                if m.search_index(j) is None:
+                    lost = True
+                elif any(s.kind == "gossip" and s.target == self.info.names[j] for s in m.plan):
+                    lost = True  # re-plan with the next particle
+        return lost
+
+    # -- tasks ------------------------------------------------------------------------------------
+    def _hear_tasks(self, minds: list[Mind], views: list[RobotView], perceive: bool = True) -> bool:
+        """Tasks in the members' views that a member has not heard of. A robot alone perceives them
+        (``perceive(i, present(tau))``); a connected group shares them at once (``announce``)."""
+        fresh: dict[str, KnownTask] = {}
+        for m, view in zip(minds, views, strict=True):
+            for task in view.tasks.values():
+                if task.name and task.name not in m.tasks:
+                    fresh[task.name] = task
+        if not fresh:
+            return False
+        global_ = len(minds) == len(self.minds)
+        facts = [f"present({name})" for name in sorted(fresh)]
+        for m in minds:
+            m.tasks.update(fresh)
+            if perceive and not global_:
+                if len(minds) == 1:
+                    for fact in facts:
+                        m.state.perceive(fact)
+                else:
+                    m.state.announce([x.name for x in minds], facts)
+        if perceive and not global_:
+            action = "perceive" if len(minds) == 1 else "announce"
+            self._event(views[0].time_s, minds, action, " & ".join(facts))
+        return True
+
+    def _hear_done(self, minds: list[Mind], views: list[RobotView]) -> bool:
+        done_now: set[str] = set()
+        for m, view in zip(minds, views, strict=True):
+            for task in view.tasks.values():
+                if task.completed and task.name not in m.done:
+                    done_now.add(task.name)
+        if not done_now:
+            return False
+        if len(minds) < len(self.minds):
+            facts = [f"done({t})" for t in sorted(done_now)]
+            for m in minds:
+                m.state.assign([x.name for x in minds], facts)
+            self._event(views[0].time_s, minds, "assign", ", ".join(f"{f} := true" for f in facts))
+        for m in minds:
+            m.done |= done_now
+            m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
+        return True
+
+    def _open(self, m: Mind) -> bool:
+        return bool(m.open_tasks())
+
+    def _allocate(self, time_s: float, minds: list[Mind], group: Group) -> None:
+        leader = minds[0]
+        view = group[leader.index]
+        robots = []
+        for m in minds:
+            v = group[m.index]
+            speed = float(v.speed_mps * v.speed_factor)
+            if speed <= 0:
+                continue
+            robots.append(Robot(m.name, self.capabilities[m.index], speed=speed,
+                                position=(float(v.position[0]), float(v.position[1]))))
+        epoch = leader.epoch
+        first: dict[str, int] = {}
+        if epoch is not None:
+            for j in range(leader.n):
+                if j in group:
+                    continue
+                b = leader.search_index(j)
+                if b is None:
+                    continue
+                factors = self.info.epistemic.speed_factors
+                particles = [tuple(float(x) for x in epoch.particle(j, k - 1)) for k in range(b, leader.nb + 1)]
+                first[self.info.names[j]] = b
+                robots.append(Robot(self.info.names[j], self.capabilities[j],
+                                    speed=float(self.top_speeds[j] * factors[b - 1]), particles=particles))
+        if not robots or not any(r.connected for r in robots):
+            return
+        tasks = [Task(t.name, t.position, dict(t.requires), duration=t.duration_s) for t in leader.open_tasks()]
+        blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
+        problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
+                                    allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
+        plan = allocate(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
+        steps = plan.steps()
+        for m in minds:
+            m.plan = [_plan_step(s) for s in steps.get(m.name, ())]
+            m.arrived_at = None
+            if not m.plan and 0 < m.factor < 1 and len(minds) < len(self.minds):
+                m.plan = [PlanStep("return")]  # a degraded robot with no work leaves the search to the others
+        self._event(time_s, minds, "allocate", _plan_text(plan, first))
+
+    def _legs(self, m: Mind, view: RobotView) -> list[PlanLeg]:
+        legs = []
+        for step in m.plan:
+            if step.kind == "task" and step.target in m.tasks:
+                t = m.tasks[step.target]
+                legs.append(PlanLeg(t.position, t.duration_s))
+            elif step.kind == "return":
+                legs.append(PlanLeg((float(view.home[0]), float(view.home[1])), 0.0, "return"))
+        if m.status == "returning" and not legs:
+            legs.append(PlanLeg((float(view.home[0]), float(view.home[1])), 0.0, "return"))
+        return legs
+
+    # -- statuses and commands --------------------------------------------------------------------
+    def _wanted_status(self, time_s: float, m: Mind, group: Group) -> str:
+        view = group[m.index]
+        if m.factor <= 0:
+            return "failed"
+        while m.plan:
+            step = m.plan[0]
+            if step.kind == "gossip":
+                j = self.info.names.index(step.target)
+                if j in group or m.search_index(j) is None:
+                    m.plan.pop(0)
+                    continue
+                return "gossiping"
+            if step.kind == "task":
+                if step.target in m.done:
+                    m.plan.pop(0)
+                    continue
+                task = m.tasks[step.target]
+                here = np.hypot(*(view.position - np.asarray(task.position))) <= self.info.task_radius_m
+                if here and m.arrived_at is None:
+                    m.arrived_at = time_s
+                if m.arrived_at is not None and time_s - m.arrived_at > self.wait_limit_s:
+                    m.plan.pop(0)
+                    m.arrived_at = None
+                    continue
+                return "tasking"
+            return "returning"
+        if len(group) == len(self.minds):
+            if m.status == "returning" or (not self._frontier_cells(m, view).any() and not m.open_tasks()):
+                return "returning"
+            return "exploring"
+        if m.status == "returning":
+            return "returning"
+        epoch = m.epoch
+        if epoch is not None and epoch.meeting is not None and not m.fallback:
+            return "meeting"
+        return "exploring"
+
+    def _update_statuses(self, time_s: float, minds: list[Mind], group: Group, log: bool = True) -> None:
+        for m in minds:
+            status = self._wanted_status(time_s, m, group)
+            if status == m.status:
+                continue
+            m.status = status
+            if log:
+                facts = [f"status({m.name}, {status})"]
+                m.state.assign([m.name], facts)
+                self._event(time_s, [m], "assign", _assignment_text(facts, 0, m.name))
+
+    def _command(self, time_s: float, m: Mind, group: Group) -> Command:
+        view = group[m.index]
+        home = (float(view.home[0]), float(view.home[1]))
+        if m.status == "failed":
+            return Command()
+        if m.plan:
+            step = m.plan[0]
+            if step.kind == "gossip" and m.epoch is not None:
+                j = self.info.names.index(step.target)
+                b = m.search_index(j)
+                if b is not None:
+                    return _goal(m.epoch.particle(j, b - 1))
+            elif step.kind == "task":
+                return Command(goal=m.tasks[step.target].position)
+            return Command(goal=home)
+        if m.status == "returning":
+            return Command(goal=home)
+        if len(group) == len(self.minds) or m.epoch is None:
+            goal = self._explore(time_s, m, group)
+            return _goal(goal) if goal is not None else Command(goal=home)
+        epoch = m.epoch
+        own = epoch.particle(m.index, (m.track or 1) - 1)
+        if epoch.meeting is not None and not m.fallback:
+            distance = float(np.hypot(*(view.position - epoch.meeting)))
+            speed = max(view.speed_mps * view.speed_factor, 1e-6)
+            wait = self.info.epistemic.meeting_wait_s
+            if m.meeting_since is None:  # the wait: time to get there (twice the straight line), then wait_s
+                m.meeting_since = time_s + 2.0 * distance / speed
+            if distance <= max(2.0, self.info.comms_range_m / 2):
+                m.meeting_since = min(m.meeting_since, time_s)
+            if time_s - m.meeting_since > wait or (time_s >= m.meeting_since and not self._expected(m, group)):
+                m.fallback = True
+        if m.fallback:  # nobody more is coming: cover what the group still sees, then go home
+            goal = self._explore(time_s, m, group)
+            if goal is None:
+                m.status = "returning"
+                m.state.assign([m.name], [f"status({m.name}, returning)"])
+                self._event(time_s, [m], "assign", f"status({m.name}, returning) := true")
+                return Command(goal=home)
+            return _goal(goal)
+        return _goal(own)
+
+    def _expected(self, m: Mind, group: Group) -> list[str]:
+        """The teammates outside the group that this robot believes will come to the meeting place:
+        not lost, and not believed to be returning home or failed."""
+        out = []
+        for j in range(m.n):
+            name = self.info.names[j]
+            if j in group or m.search_index(j) is None:
+                continue
+            if m.state.holds(f"B[{m.name}] (status({name}, returning) | status({name}, failed))"):
+                continue
+            out.append(name)
+        return out
+
+    def _frontier_cells(self, m: Mind, view: RobotView) -> np.ndarray:
+        return view.map.frontiers() & ~m.dead
+
+    def _explore(self, time_s: float, m: Mind, group: Group) -> np.ndarray | None:
+        """A frontier goal on the (group-merged) map among the group's explorers (weighted Voronoi)."""
+        view = group[m.index]
+        grid = self.info.grid
+        goal = m.goal
+        if goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
+            offset = self._centres - goal
+            m.dead |= np.hypot(offset[..., 0], offset[..., 1]) <= (2.0 if view.nav_status == NAV_ARRIVED else 1.0)
+            goal = None
+        frontier = self._frontier_cells(m, view)
+        if goal is not None and frontier[grid.to_cell(goal)] and \
+                time_s - m.goal_time < self.info.epistemic.reassign_s:
+            return goal
+        cells = np.argwhere(frontier)
+        if len(cells) == 0:
+            m.goal = None
+            return None
+        points = grid.centers(cells[:, 0], cells[:, 1])
+        explorers = [k for k in sorted(group) if k == m.index or not self.minds[k].plan]
+        positions = np.array([group[k].position for k in explorers])
+        pick = frontier_goal(points, positions, self.weights[explorers], explorers.index(m.index), self.delta)
+        m.goal = points[pick] if pick is not None else None
+        m.goal_time = time_s
+        return m.goal
+
+
+def _goal(xy: np.ndarray) -> Command:
+    return Command(goal=(float(xy[0]), float(xy[1])))
+
+
+def _plan_step(step: Any) -> PlanStep:
+    if isinstance(step, PerformTask):
+        return PlanStep("task", step.task)
+    if isinstance(step, Gossip):
+        return PlanStep("gossip", step.robot)
+    assert isinstance(step, ReturnToBase)
+    return PlanStep("return")
+
+
+def _plan_text(plan: Allocation, first: Mapping[str, int]) -> str:
+    """The plan in words, particles numbered as in formulas (1 = most likely):
+    ``uav1: gossip ugv2 (particles 1-2), task tau1; ugv2: task tau1``."""
+    parts = []
+    for p in plan.plans:
+        words = []
+        for s in p.steps:
+            if isinstance(s.step, Gossip):
+                b = first.get(s.step.robot, 1)
+                last = b + s.step.particle
+                span = f"particle {b}" if last == b else f"particles {b}-{last}"
+                words.append(f"gossip {s.step.robot} ({span})")
+            else:
+                words.append(str(s.step))
+        parts.append(f"{p.robot}: {', '.join(words) or 'explore'}")
+    return "; ".join(parts)
+
+
+def _assignment_text(facts: list[str], nb: int, name: str) -> str:
+    out = []
+    for f in facts:
+        if f.startswith("~"):
+            out.append(f"{f[1:]} := false")
+        else:
+            out.append(f"{f} := true")
+    return ", ".join(out)

@@ -1,0 +1,117 @@
+"""Invariants of the proposed method on random missions, checked step by step (design note, section 7).
+
+* particles depend only on the epoch's snapshot: an epoch rebuilt independently from the same snapshot
+  predicts the same particles, exactly (so p_ii,b = p_ji,b for every j);
+* a robot's search index for a teammate only increases between two meetings of the pair;
+* ``perceive(i, ~track(j, b))`` never fires while j is within ``track_tolerance_m`` of its particle b;
+* every component of every robot's state stays small;
+* the factored state answers like the joint product model (the oracle) for two-robot teams;
+* the simulator hands the controller only the views of one connected group.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from robotics_adapter.config import CommsConfig, Scenario, TaskConfig, WorldConfig
+from robotics_adapter.epistemic.common import CommonEpoch
+from robotics_adapter.methods.proposed import EpistemicController
+from robotics_adapter.simulator import Simulator
+
+_TRACK = re.compile(r"~track\((\w+), (\d+)\)")
+
+
+def _scenario(team: tuple[str, ...], faults: int) -> Scenario:
+    base = Scenario(world=WorldConfig(width_m=30, height_m=30, obstacles_min=1, obstacles_max=3,
+                                      obstacle_radius_m=(1.5, 3.0), base_xy_m=(4.0, 4.0)),
+                    team=team, time_limit_s=60.0, tasks=TaskConfig(count=1, min_base_distance_m=8.0,
+                                                                  requirements=({"ground": 1},)),
+                    comms=CommsConfig(range_m=8.0))
+    return dataclasses.replace(base, faults=dataclasses.replace(base.faults, count=faults, window_s=(2.0, 20.0)))
+
+
+def _run_checked(scenario: Scenario, seed: int) -> tuple[Simulator, EpistemicController]:
+    sim = Simulator(scenario, seed=seed)
+    ctrl = EpistemicController()
+    ctrl.reset(sim.info)
+    sim.hooks = [ctrl.communicate]
+    names = sim.names
+    tol = scenario.epistemic.track_tolerance_m
+    nb = scenario.epistemic.particles
+    last_index: dict[tuple[int, int], int] = {}
+    seen_events = 0
+    views = sim.views()
+    rebuilt = False
+    while True:
+        commands = sim.decisions(ctrl, views)
+        for event in ctrl.events[seen_events:]:
+            match = _TRACK.fullmatch(event.text)
+            if event.action == "perceive" and match:
+                j = names.index(match.group(1))
+                b = int(match.group(2))
+                epoch = ctrl.minds[names.index(event.robots[0])].epoch
+                assert epoch is not None
+                gap = float(np.hypot(*(sim.positions[j] - epoch.particle(j, b - 1))))
+                assert gap > tol, f"{event}: {names[j]} was {gap:.2f} m from its particle {b}"
+        seen_events = len(ctrl.events)
+        for mind in ctrl.minds:
+            assert max(mind.state.sizes().values()) <= 4 * (nb + 1) + 4
+            for j in range(len(names)):
+                if j == mind.index:
+                    continue
+                if mind.epoch is None or j in mind.group:
+                    last_index.pop((mind.index, j), None)
+                    continue
+                b = mind.search_index(j)
+                b = nb + 1 if b is None else b
+                assert b >= last_index.get((mind.index, j), 1)
+                last_index[(mind.index, j)] = b
+        epoch = next((m.epoch for m in ctrl.minds if m.epoch is not None), None)
+        if epoch is not None and not rebuilt and epoch.time_s - epoch.t0 > 5.0:
+            snapshot = ctrl._snapshot
+            assert snapshot is not None and snapshot[0] == epoch.t0
+            twin = CommonEpoch.from_snapshot(sim.info, *snapshot)
+            twin.advance_to(epoch.time_s)
+            assert np.array_equal(twin.particles(), epoch.particles())
+            rebuilt = True
+        outcome = sim.step(commands)
+        views = outcome.views
+        if outcome.terminated or outcome.truncated:
+            return sim, ctrl
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), team=st.sampled_from([("uav", "ugv"), ("uav", "ugv", "ugv"), ("ugv", "ugv")]),
+       faults=st.integers(0, 1))
+def test_invariants_hold_on_every_step_of_random_missions(seed: int, team: tuple[str, ...], faults: int) -> None:
+    _run_checked(_scenario(team, faults), seed)
+
+
+def _formulas(names: tuple[str, ...], nb: int) -> list[str]:
+    out = []
+    for a in names:
+        for j in names:
+            for b in range(1, nb + 1):
+                out += [f"B[{a}] track({j}, {b})", f"K[{a}] ~track({j}, {b})", f"K[{a}] B[{j}] track({a}, {b})"]
+            out += [f"K[{a}] status({j}, exploring)", f"B[{a}] status({j}, tasking)"]
+    group = ",".join(names)
+    out += [f"C[{group}] status({names[0]}, exploring)", f"C[{group}] track({names[-1]}, 1)"]
+    return out
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_factored_states_equal_the_joint_oracle_on_two_robot_missions(seed: int) -> None:
+    scenario = _scenario(("uav", "ugv"), 1)
+    sim = Simulator(scenario, seed=seed)
+    result = sim.run(ctrl := EpistemicController())
+    assert result.events
+    for mind in ctrl.minds:
+        joint = mind.state.joint_model()
+        for formula in _formulas(sim.names, scenario.epistemic.particles):
+            assert mind.state.holds(formula) == joint.holds(formula), (mind.name, formula)
