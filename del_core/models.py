@@ -281,6 +281,17 @@ class KripkeModel:
         seed = np.zeros(self.size, dtype=bool)
         seed[origin] = True
         relations = list(self._knowledge.values()) + [self.belief(a) for a in self._agents]
+        if self.size <= _DENSE_REACH_LIMIT:  # small models: a dense fixed point beats building sparse graphs
+            adjacency = np.zeros((self.size, self.size), dtype=bool)
+            for relation in relations:
+                adjacency |= _dense(relation)
+            reached = seed
+            while True:
+                grown = reached | adjacency[reached].any(axis=0)
+                if np.array_equal(grown, reached):
+                    break
+                reached = grown
+            return self if reached.all() else self.restrict(reached)
         transposed = [EdgeRelation.from_sparse(r.to_sparse().T.tocsr()) if not r.is_partition() else r
                       for r in relations]
         reachable = seed | union_reachability(transposed, seed)
@@ -325,6 +336,22 @@ class KripkeModel:
     def __repr__(self) -> str:
         return (f"KripkeModel({self.size} worlds, agents={list(self._agents)}, "
                 f"designated={list(self.designated)[:5]}{'...' if len(self._designated) > 5 else ''})")
+
+
+_DENSE_REACH_LIMIT = 128
+
+
+def _dense(relation: Relation) -> np.ndarray:
+    """The relation as a dense boolean matrix (for small models only)."""
+    if isinstance(relation, BlockRelation):
+        matrix = relation.labels[:, None] == relation.labels[None, :]
+        if relation.targets is not None:
+            matrix &= relation.targets[None, :]
+        return matrix
+    sources, targets = relation.pairs()
+    matrix = np.zeros((relation.size, relation.size), dtype=bool)
+    matrix[sources, targets] = True
+    return matrix
 
 
 class SubsetNames(Sequence[str]):

@@ -47,7 +47,8 @@ most 8: private actions for different groups add views, which contraction merges
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections import OrderedDict
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from math import prod
 
 import numpy as np
@@ -175,6 +176,18 @@ def product_model(models: Sequence[KripkeModel], *, limit: int = MAX_PRODUCT_WOR
     for model in models[1:]:
         result = _product2(result, model)
     return result
+
+
+_SHARED: dict[tuple[object, ...], KripkeModel] = {}
+"""Single-world components and task priors, shared between robots' states (models are immutable)."""
+_UPDATES: OrderedDict[tuple[object, ...], tuple[KripkeModel, KripkeModel]] = OrderedDict()
+"""(component, action) -> updated component: robots that hold the same component and apply the same
+action (every robot's ``lose_contact`` of teammate j after a reset, a group's announcement) share it."""
+_UPDATE_CACHE_SIZE = 20_000
+
+
+def _assignment_key(assignment: Mapping[Atom, Formula]) -> tuple[tuple[str, str], ...]:
+    return tuple(sorted((str(a), str(f)) for a, f in assignment.items()))
 
 
 def _commonly_known(model: KripkeModel, members: Sequence[str], formula: Formula) -> bool:
@@ -391,15 +404,24 @@ class EpistemicState:
         """A task never heard of: present / ~present, done false, nobody can tell, both designated."""
         found = self._priors.get(task)
         if found is None:
+            found = _SHARED.get((self.robots, "prior", task))
+        if found is None:
             blocks = {a: BlockRelation(np.zeros(2, dtype=np.int64)) for a in self.robots}
             valuation = {Atom("present", (task,)): np.array([True, False]),
                          Atom("done", (task,)): np.array([False, False])}
-            found = self._priors[task] = KripkeModel(["present", "absent"], self.robots, valuation, blocks, [0, 1])
+            found = KripkeModel(["present", "absent"], self.robots, valuation, blocks, [0, 1])
+            _SHARED[(self.robots, "prior", task)] = found
+        self._priors[task] = found
         return found
 
     def _single_world(self, name: str, valuation: Mapping[Atom, bool]) -> KripkeModel:
-        return KripkeModel([name], self.robots, {a: np.array([v]) for a, v in valuation.items()},
-                           self._blocks_one, [0])
+        key = (self.robots, name, tuple(sorted((str(a), v) for a, v in valuation.items())))
+        found = _SHARED.get(key)
+        if found is None:
+            found = KripkeModel([name], self.robots, {a: np.array([v]) for a, v in valuation.items()},
+                                self._blocks_one, [0])
+            _SHARED[key] = found
+        return found
 
     def component(self, key: str) -> KripkeModel:
         """The component of a robot (its track and status) or of a task (its prior if never heard of)."""
@@ -420,11 +442,31 @@ class EpistemicState:
 
     def _store(self, key: str, action: ActionModel, updated: KripkeModel) -> None:
         self._answers: dict[str | Formula, bool] = {}
-        self._components[key] = contract(updated) if self.contract else updated
+        # contraction (bisimulation) costs more than the update itself on a handful of worlds: do it only
+        # once a component outgrows the two-layer shape, 2 (n + 1) worlds
+        big = updated.size > 2 * (self.n_particles + 1)
+        self._components[key] = contract(updated) if self.contract and big else updated
         self._log.append((key, action))
 
-    def _apply(self, key: str, action: ActionModel) -> None:
-        self._store(key, action, product_update(self.component(key), action))
+    def _apply(self, key: str, action: ActionModel, memo: Hashable | None = None) -> None:
+        """Update one component; ``memo`` names the action exactly, so that the same update of the same
+        (immutable, shared) component in another robot's state is computed once."""
+        model = self.component(key)
+        if memo is None:
+            self._store(key, action, product_update(model, action))
+            return
+        cache_key = (id(model), self.contract, memo)
+        hit = _UPDATES.get(cache_key)
+        if hit is not None and hit[0] is model:
+            _UPDATES.move_to_end(cache_key)
+            self._answers = {}
+            self._components[key] = hit[1]
+            self._log.append((key, action))
+            return
+        self._store(key, action, product_update(model, action))
+        _UPDATES[cache_key] = (model, self._components[key])
+        if len(_UPDATES) > _UPDATE_CACHE_SIZE:
+            _UPDATES.popitem(last=False)
 
     # -- actions ---------------------------------------------------------------------------------
     def reset(self, statuses: Mapping[str, str], tracks: Mapping[str, int | None] | None = None,
@@ -496,8 +538,9 @@ class EpistemicState:
             start = (first or {}).get(robot, 1)
             if not 1 <= start <= self.n_particles:
                 raise GroundingError(f"lose_contact: particle {start} of {robot} is out of range")
-            action = self._lose_contact_action(robot, own_track, robot == self.owner, start)
-            self._apply(robot, action)
+            own = robot == self.owner
+            action = self._lose_contact_action(robot, own_track, own, start)
+            self._apply(robot, action, ("lose_contact", robot, own, own_track if own else None, start))
 
     def perceive(self, fact: Fact) -> None:
         """The owner privately observes a literal (``~track(j, b)``, ``present(tau)``...):
@@ -512,7 +555,7 @@ class EpistemicState:
         if not np.any(model.truth(atom)[model.designated_indices] == positive):
             raise GroundingError(f"inconsistent observation: {self.owner} perceives {literal}, but it is false at "
                                  f"every world {self.owner} takes as actual in component {key!r}")
-        self._apply(key, perceive_action(self.owner, literal))
+        self._apply(key, perceive_action(self.owner, literal), ("perceive", self.owner, str(literal)))
 
     def announce(self, group: Iterable[str], facts: Iterable[Fact]) -> list[str]:
         """The connected group (the owner in it) shares literals: they become common knowledge in the
@@ -536,12 +579,26 @@ class EpistemicState:
                 continue                # up to bisimulation, so it is skipped
             if model.truth_vector(conj)[model.designated_indices].any():
                 action = private_announcement(conj, members, name="announce")
-                updated = product_update(model, action)
-                if all(_serial(updated.knowledge(a)) for a in members):
-                    self._store(key, action, updated)
-                    kinds.append("announce")
-                    continue
-            self._apply(key, private_assignment(completions[key], members, name="relay"))
+                memo = (id(model), self.contract, ("announce", members, str(conj)))
+                hit = _UPDATES.get(memo)
+                if hit is not None and hit[0] is model:
+                    usable: KripkeModel | None = hit[1] if hit[1] is not model else None
+                    if usable is not None:
+                        self._answers = {}
+                        self._components[key] = usable
+                        self._log.append((key, action))
+                        kinds.append("announce")
+                        continue
+                else:
+                    updated = product_update(model, action)
+                    if all(_serial(updated.knowledge(a)) for a in members):
+                        self._store(key, action, updated)
+                        _UPDATES[memo] = (model, self._components[key])
+                        kinds.append("announce")
+                        continue
+                    _UPDATES[memo] = (model, model)  # remembered: this announcement is not usable
+            self._apply(key, private_assignment(completions[key], members, name="relay"),
+                        ("relay", members, _assignment_key(completions[key])))
             kinds.append("assign")
         return kinds
 
@@ -556,7 +613,8 @@ class EpistemicState:
             conj = conjunction([a if f == TOP else Not(a) for a, f in assignment.items()])
             if _commonly_known(model, members, conj):
                 continue  # nothing changes for the group, and the others believe nothing happened anyway
-            self._apply(key, private_assignment(assignment, members, name="assign"))
+            self._apply(key, private_assignment(assignment, members, name="assign"),
+                        ("assign", members, _assignment_key(assignment)))
 
     # -- queries ---------------------------------------------------------------------------------
     def _product_of(self, keys: Sequence[str]) -> KripkeModel:

@@ -1,0 +1,63 @@
+"""``epiplan sim run --method proposed --ask ...``: answers, exit codes and one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from del_core.cli import main
+
+MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
+ONE_TASK = str(MISSIONS / "one_task.toml")
+
+
+def test_questions_are_answered_in_order(capsys):
+    code = main(["sim", "run", ONE_TASK, "--no-progress", "--ask", "ugv2@9: K[ugv2] track(ugv2, 2)",
+                 "--ask", "uav1@9: K[uav1] track(ugv2, 2)",
+                 "--ask", "uav1@0: C[uav1,ugv1,ugv2] status(ugv2, exploring)"])
+    out = capsys.readouterr().out.splitlines()
+    assert code == 0
+    assert out[-3:] == ["ugv2@9: K[ugv2] track(ugv2, 2): true", "uav1@9: K[uav1] track(ugv2, 2): false",
+                        "uav1@0: C[uav1,ugv1,ugv2] status(ugv2, exploring): true"]
+
+
+def test_an_unfinished_mission_exits_1(tmp_path, capsys):
+    short = tmp_path / "short.toml"
+    short.write_text(Path(ONE_TASK).read_text().replace("time_limit_s = 300.0", "time_limit_s = 5.0"))
+    assert main(["sim", "run", str(short), "--no-progress"]) == 1
+    assert "not completed" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("question", "message"), [
+    ("ugv9@3: K[ugv9] p", "unknown robot 'ugv9'"),
+    ("uav1@3: K[uav1] (track(ugv2, 1)", "line 1, column"),
+    ("uav1@3: K[uav1] flying(uav1)", "unknown atom flying(uav1)"),
+    ("uav1@9999: K[uav1] track(ugv2, 1)", "outside the mission"),
+    ("uav1: K[uav1] track(ugv2, 1)", "expected ROBOT@TIME: FORMULA"),
+    ("uav1@soon: K[uav1] track(ugv2, 1)", "the time must be a number"),
+])
+def test_bad_questions_exit_2_with_one_line(question, message, capsys):
+    assert main(["sim", "run", ONE_TASK, "--no-progress", "--ask", question]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(("table", "message"), [
+    ("[epistemic]\nparticles = 3\nspeed_factors = [1.0, 0.6]\n", "epistemic.speed_factors"),
+    ("[epistemic]\nparticles = 9\nspeed_factors = [1.0]\n", "epistemic.particles"),
+    ("[epistemic]\nspeed_factors = [1.0, 0.2, 0.6]\n", "decrease"),
+    ("[epistemic]\ntrack_tolerance_m = -1\n", "epistemic.track_tolerance_m"),
+    ("[faults]\nplaced = [{robot = \"ugv7\", time_s = 1.0, factor = 0.5}]\n", "unknown robot 'ugv7'"),
+])
+def test_bad_epistemic_tables_exit_2(tmp_path, table, message, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text('team = ["uav", "ugv"]\n' + table)
+    assert main(["sim", "run", str(path), "--no-progress"]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_verbose_prints_the_event_story(capsys):
+    assert main(["sim", "run", ONE_TASK, "--no-progress", "-v"]) == 0
+    out = capsys.readouterr().out
+    assert "perceive" in out and "~track(ugv2, 1)" in out and "allocate" in out
