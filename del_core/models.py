@@ -23,7 +23,15 @@ import numpy as np
 
 from del_core.errors import ModelError, UnknownAgentError, UnknownWorldError
 from del_core.parsing import as_formula, parse_atom
-from del_core.relations import BlockRelation, EdgeRelation, FrameProperties, Relation, union_reachability
+from del_core.relations import (
+    DENSE_LIMIT,
+    BlockRelation,
+    EdgeRelation,
+    FrameProperties,
+    Relation,
+    dense_matrix,
+    union_reachability,
+)
 from del_core.syntax import Atom, Formula
 
 if TYPE_CHECKING:
@@ -281,10 +289,10 @@ class KripkeModel:
         seed = np.zeros(self.size, dtype=bool)
         seed[origin] = True
         relations = list(self._knowledge.values()) + [self.belief(a) for a in self._agents]
-        if self.size <= _DENSE_REACH_LIMIT:  # small models: a dense fixed point beats building sparse graphs
+        if self.size <= DENSE_LIMIT:  # small models: a dense fixed point beats building sparse graphs
             adjacency = np.zeros((self.size, self.size), dtype=bool)
             for relation in relations:
-                adjacency |= _dense(relation)
+                adjacency |= dense_matrix(relation)
             reached = seed
             while True:
                 grown = reached | adjacency[reached].any(axis=0)
@@ -336,22 +344,6 @@ class KripkeModel:
     def __repr__(self) -> str:
         return (f"KripkeModel({self.size} worlds, agents={list(self._agents)}, "
                 f"designated={list(self.designated)[:5]}{'...' if len(self._designated) > 5 else ''})")
-
-
-_DENSE_REACH_LIMIT = 128
-
-
-def _dense(relation: Relation) -> np.ndarray:
-    """The relation as a dense boolean matrix (for small models only)."""
-    if isinstance(relation, BlockRelation):
-        matrix = relation.labels[:, None] == relation.labels[None, :]
-        if relation.targets is not None:
-            matrix &= relation.targets[None, :]
-        return matrix
-    sources, targets = relation.pairs()
-    matrix = np.zeros((relation.size, relation.size), dtype=bool)
-    matrix[sources, targets] = True
-    return matrix
 
 
 class SubsetNames(Sequence[str]):

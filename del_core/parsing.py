@@ -309,9 +309,22 @@ def parse(text: str | bytes) -> s.Formula:
 
     Raises :class:`~del_core.errors.FormulaSyntaxError`, and nothing else, on bad input.
 
+    Short texts are remembered (formulas are immutable), so a program asking the same question again
+    and again parses it once.
+
     >>> str(parse("p -> q -> r")), str(parse("(p -> q) -> r"))
     ('p -> q -> r', '(p -> q) -> r')
     """
+    if isinstance(text, str) and len(text) <= _CACHED_TEXT:
+        return _parse_cached(text)
+    return _run(text, "start")
+
+
+_CACHED_TEXT = 400
+
+
+@functools.lru_cache(maxsize=8192)
+def _parse_cached(text: str) -> s.Formula:
     return _run(text, "start")
 
 

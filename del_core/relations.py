@@ -25,7 +25,7 @@ from functools import cached_property
 import numpy as np
 from scipy import sparse
 
-__all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability"]
+__all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "dense_matrix"]
 
 Mask = np.ndarray  # bool vector over worlds
 Index = np.ndarray  # int64 vector
@@ -276,9 +276,16 @@ class EdgeRelation(Relation):
 
     @classmethod
     def from_pairs(cls, sources: Index | list[int], targets: Index | list[int], size: int) -> EdgeRelation:
-        """Build from ``(source, target)`` index pairs (duplicates are merged)."""
-        matrix = _csr(np.asarray(sources, dtype=np.int64), np.asarray(targets, dtype=np.int64), size)
-        return cls.from_sparse(matrix)
+        """Build from ``(source, target)`` index pairs (duplicates are merged).
+
+        Pure numpy (one sort of the pair keys): for the many small relations of product updates this
+        is several times faster than going through a scipy sparse matrix."""
+        size = int(size)
+        keys = np.unique(np.asarray(sources, dtype=np.int64) * size + np.asarray(targets, dtype=np.int64))
+        rows, cols = np.divmod(keys, size) if size else (keys, keys)
+        indptr = np.zeros(size + 1, dtype=np.int64)
+        np.cumsum(np.bincount(rows, minlength=size), out=indptr[1:])
+        return cls(indptr, cols, size)
 
     @classmethod
     def from_sparse(cls, matrix: sparse.csr_array | sparse.csr_matrix) -> EdgeRelation:
@@ -302,7 +309,12 @@ class EdgeRelation(Relation):
         return np.bincount(self.rows[bad[self.indices]], minlength=self.size) == 0
 
     def restrict(self, keep: Index) -> EdgeRelation:
-        return EdgeRelation.from_sparse(self.to_sparse()[keep][:, keep])
+        keep = np.asarray(keep, dtype=np.int64)
+        new_index = np.full(self.size, -1, dtype=np.int64)
+        new_index[keep] = np.arange(keep.size, dtype=np.int64)
+        src, dst = new_index[self.rows], new_index[self.indices]
+        both = (src >= 0) & (dst >= 0)
+        return EdgeRelation.from_pairs(src[both], dst[both], keep.size)
 
     def most_plausible(self, ranks: Index, alive: Mask | None = None) -> EdgeRelation:
         if not self.edge_count:
@@ -358,6 +370,8 @@ def union_reachability(relations: list[Relation], bad: Mask, alive: Mask | None 
     [True, True, False]
     """
     n = bad.size
+    if n <= DENSE_LIMIT:
+        return _dense_reachability(relations, bad, alive)
     sources: list[Index] = []
     targets: list[Index] = []
     offset = n
@@ -387,6 +401,44 @@ def union_reachability(relations: list[Relation], bad: Mask, alive: Mask | None 
     result = np.zeros(n, dtype=bool)
     result[src[hit]] = True
     return result
+
+
+DENSE_LIMIT = 128
+"""Up to this many worlds, reachability is a dense boolean fixed point (no sparse graph to build)."""
+
+
+def dense_matrix(relation: Relation) -> np.ndarray:
+    """The relation as a dense boolean matrix (for small models).
+
+    >>> dense_matrix(BlockRelation(np.array([0, 0, 1]))).astype(int).tolist()
+    [[1, 1, 0], [1, 1, 0], [0, 0, 1]]
+    """
+    if isinstance(relation, BlockRelation):
+        matrix = relation.labels[:, None] == relation.labels[None, :]
+        if relation.targets is not None:
+            matrix &= relation.targets[None, :]
+        return matrix
+    sources, targets = relation.pairs()
+    matrix = np.zeros((relation.size, relation.size), dtype=bool)
+    matrix[sources, targets] = True
+    return matrix
+
+
+def _dense_reachability(relations: list[Relation], bad: Mask, alive: Mask | None) -> Mask:
+    n = bad.size
+    adjacency = np.zeros((n, n), dtype=bool)
+    for relation in relations:
+        adjacency |= dense_matrix(relation)
+    if alive is not None:
+        adjacency &= alive[:, None] & alive[None, :]
+        bad = bad & alive
+    # worlds reaching a bad world in >= 1 steps: grow backwards from the bad worlds
+    reaches: np.ndarray = np.asarray(adjacency[:, bad].any(axis=1))
+    while True:
+        grown = np.asarray(reaches | adjacency[:, reaches].any(axis=1))
+        if np.array_equal(grown, reaches):
+            return reaches
+        reaches = grown
 
 
 def _csr(rows: Index, cols: Index, size: int) -> sparse.csr_array:

@@ -33,8 +33,9 @@ product cell is the product of the factors' most plausible parts, so ``B`` is ex
 are exact because every agent's relation in every component stays serial (see :meth:`announce`).
 :meth:`EpistemicState.holds` and the oracle's initial product use this same construction.
 
-**Sizes.** With ``contract=True`` (default) every component is reduced by :func:`contract` (a
-plausibility-bisimulation quotient; truth of every formula is kept) after each update; without it,
+**Sizes.** With ``contract=True`` (default) a component that grows past ``4 * (n_particles + 1)``
+worlds after an update is reduced by :func:`contract` (a plausibility-bisimulation quotient; truth of
+every formula is kept; below that size contracting costs more than it saves); without it,
 repeated ``lose_contact`` calls multiply the layers (18 worlds instead of 6 in a two-particle example).
 Measured and tested: after ``lose_contact``, any number of perceives keeps a component at most
 ``2 * n_particles + 1`` worlds (the two layers: the owner's candidates and the common layer; within the
@@ -443,8 +444,8 @@ class EpistemicState:
     def _store(self, key: str, action: ActionModel, updated: KripkeModel) -> None:
         self._answers: dict[str | Formula, bool] = {}
         # contraction (bisimulation) costs more than the update itself on a handful of worlds: do it only
-        # once a component outgrows the two-layer shape, 2 (n + 1) worlds
-        big = updated.size > 2 * (self.n_particles + 1)
+        # once a component outgrows twice the two-layer shape, 4 (n + 1) worlds
+        big = updated.size > 4 * (self.n_particles + 1)
         self._components[key] = contract(updated) if self.contract and big else updated
         self._log.append((key, action))
 

@@ -62,6 +62,14 @@ def _run_checked(scenario: Scenario, seed: int) -> tuple[Simulator, EpistemicCon
         seen_events = len(ctrl.events)
         for mind in ctrl.minds:
             assert max(mind.state.sizes().values()) <= 4 * (nb + 1) + 4
+            # the mind's working fields never disagree with what its epistemic state says
+            me = mind.name
+            assert mind.state.holds(f"K[{me}] status({me}, {mind.status})"), (sim.time_s, me, mind.status)
+            if mind.track is not None:
+                assert mind.state.holds(f"K[{me}] track({me}, {mind.track})"), (sim.time_s, me, mind.track)
+            for tau in mind.tasks:
+                assert mind.state.holds(f"K[{me}] present({tau})")
+                assert mind.state.holds(f"K[{me}] done({tau})") == (tau in mind.done), (sim.time_s, me, tau)
             for j in range(len(names)):
                 if j == mind.index:
                     continue
