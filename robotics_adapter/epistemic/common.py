@@ -98,6 +98,7 @@ class CommonEpoch:
         self.dead = np.zeros(info.grid.shape, dtype=bool)
         self.meeting: np.ndarray | None = None
         self.meeting_since_s: float | None = None
+        self._progress = [(self.t0, p.copy()) for p in self.c]
         rows, cols = np.indices(info.grid.shape)
         self._centres = info.grid.centers(rows, cols)
         self._scan()
@@ -171,8 +172,12 @@ class CommonEpoch:
             return self.meeting
         goal = self.goals[j]
         nav = self.navigators[j]
+        lidar = self.info.lidar_range_m
         if goal is not None and nav.goal is not None and nav.status in (NAV_ARRIVED, NAV_UNREACHABLE):
-            self._kill(goal, 2.0 if nav.status == NAV_ARRIVED else 1.0)
+            self._kill(goal, 0.4 * lidar if nav.status == NAV_ARRIVED else 0.2 * lidar)
+            goal = None
+        if goal is not None and self._stuck(j):  # e.g. a goal in an obstacle's margin: give it up
+            self._kill(goal, 0.2 * lidar)
             goal = None
         frontier = self.frontier()
         if goal is not None and frontier[self.info.grid.to_cell(goal)] and \
@@ -180,6 +185,15 @@ class CommonEpoch:
             return goal
         self._assign_goals(frontier)
         return self.goals[j] if self.meeting is None else self.meeting
+
+    def _stuck(self, j: int, window_s: float = 2.0) -> bool:
+        """Whether ``c_j`` has moved less than a tenth of its speed over the last ``window_s``."""
+        t_ref, xy_ref = self._progress[j]
+        if self.time_s - t_ref < window_s:
+            return False
+        moved = float(np.hypot(*(self.c[j] - xy_ref)))
+        self._progress[j] = (self.time_s, self.c[j].copy())
+        return moved < 0.1 * float(self.speeds[j]) * window_s
 
     def frontier(self) -> np.ndarray:
         """The common map's frontier (minus cells already visited and given up)."""

@@ -67,6 +67,7 @@ from robotics_adapter.epistemic.grounding import EpistemicState
 from robotics_adapter.epistemic.travel import GridTravelTimes
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
 from robotics_adapter.planning import inflate
+from robotics_adapter.tasks import can_staff
 
 __all__ = ["EpistemicController", "Mind", "BeliefHistory", "PlanStep"]
 
@@ -123,6 +124,7 @@ class Mind:
         self.done: set[str] = set()
         self.heard: dict[int, tuple[float, str]] = {}  # teammate -> (time, status) learned at a meeting
         self.met_track: dict[int, int | None] = {}     # teammate -> the particle it announced at the meeting
+        self.commitments: dict[str, tuple[float, frozenset[str]]] = {}  # task -> (when, robots promised to it)
         self.arrived_at: float | None = None
         self.meeting_since: float | None = None
         self.fallback = False  # gave up waiting at the meeting place
@@ -358,7 +360,13 @@ class EpistemicController(Controller):
                     heard[j] = (t, s)
         facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
         facts += [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
+        promises: dict[str, tuple[float, frozenset[str]]] = {}
         for m in minds:
+            for tau, (t, who) in m.commitments.items():
+                if tau not in promises or t > promises[tau][0]:
+                    promises[tau] = (t, who)
+        for m in minds:
+            m.commitments.update(promises)
             m.state.announce(names, facts)
             m.tasks.update(tasks)
             m.done |= done
@@ -435,6 +443,8 @@ class EpistemicController(Controller):
         for m in minds:
             m.done |= done_now
             m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
+            for tau in done_now:
+                m.commitments.pop(tau, None)
         return True
 
     def _open(self, m: Mind) -> bool:
@@ -458,7 +468,7 @@ class EpistemicController(Controller):
                 if j in group:
                     continue
                 b = leader.search_index(j)
-                if b is None:
+                if b is None or self._believed_gone(leader, j):
                     continue
                 factors = self.info.epistemic.speed_factors
                 particles = [tuple(float(x) for x in epoch.particle(j, k - 1)) for k in range(b, leader.nb + 1)]
@@ -467,18 +477,56 @@ class EpistemicController(Controller):
                                     speed=float(self.top_speeds[j] * factors[b - 1]), particles=particles))
         if not robots or not any(r.connected for r in robots):
             return
-        tasks = [Task(t.name, t.position, dict(t.requires), duration=t.duration_s) for t in leader.open_tasks()]
-        blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
-        problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
-                                    allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
-        plan = allocate(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
-        steps = plan.steps()
+        held = self._held(minds, group)
+        kept = {m.name: [s for s in m.plan if s.kind == "task" and s.target in held] for m in minds}
+        open_tasks = [t for t in leader.open_tasks() if t.name not in held]
+        steps: dict[str, tuple[Any, ...]] = {}
+        text = "keep: " + ", ".join(sorted(held)) if held else ""
+        if open_tasks:
+            tasks = [Task(t.name, t.position, dict(t.requires), duration=t.duration_s) for t in open_tasks]
+            blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
+            problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
+                                        allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
+            plan = allocate(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
+            steps = _without_idle_gossip(plan.steps())
+            text = _plan_text(plan, first, steps) + (f"; {text}" if text else "")
+            members = {m.name for m in minds}  # only they know the plan: the others are promised nothing yet
+            commitments = {t.name: (time_s, frozenset(r for r, rs in steps.items()
+                                                      if r in members and any(isinstance(x, PerformTask)
+                                                                              and x.task == t.name for x in rs)))
+                           for t in open_tasks}
+            for m in minds:
+                m.commitments.update(commitments)
         for m in minds:
-            m.plan = [_plan_step(s) for s in steps.get(m.name, ())]
+            m.plan = kept[m.name] + [_plan_step(s) for s in steps.get(m.name, ())]
             m.arrived_at = None
             if not m.plan and 0 < m.factor < 1 and len(minds) < len(self.minds):
                 m.plan = [PlanStep("return")]  # a degraded robot with no work leaves the search to the others
-        self._event(time_s, minds, "allocate", _plan_text(plan, first))
+        self._event(time_s, minds, "allocate", text)
+
+    def _held(self, minds: list[Mind], group: Group) -> set[str]:
+        """Open tasks promised in an earlier plan to robots that are not all here: the group keeps those
+        promises (the absent ones are on their way) instead of re-planning them without them."""
+        leader = minds[0]
+        names = {m.name for m in minds}
+        merged: dict[str, tuple[float, frozenset[str]]] = {}
+        for m in minds:
+            for tau, (t, who) in m.commitments.items():
+                if tau not in merged or t > merged[tau][0]:
+                    merged[tau] = (t, who)
+        held = set()
+        for task in leader.open_tasks():
+            t_who = merged.get(task.name)
+            if t_who is None or t_who[1] <= names or not t_who[1]:
+                continue
+            who = t_who[1]
+            absent = [self.info.names.index(r) for r in who if r not in names]
+            if any(leader.search_index(j) is None for j in absent):
+                continue  # a promised robot is lost: re-plan the task
+            caps = [self.capabilities[self.info.names.index(r)] for r in who]
+            if can_staff(dict(task.requires), caps):
+                held.add(task.name)
+        return held
 
     def _legs(self, m: Mind, view: RobotView) -> list[PlanLeg]:
         legs = []
@@ -536,10 +584,14 @@ class EpistemicController(Controller):
             if status == m.status:
                 continue
             m.status = status
-            if log:
+            if log:  # a new status is seen by the robot's connected group (they are in contact)
                 facts = [f"status({m.name}, {status})"]
-                m.state.assign([m.name], facts)
-                self._event(time_s, [m], "assign", _assignment_text(facts, 0, m.name))
+                names = [x.name for x in minds]
+                for x in minds:
+                    x.state.assign(names, facts)
+                    if x is not m:
+                        x.heard[m.index] = (time_s, status)
+                self._event(time_s, minds, "assign", _assignment_text(facts, 0, m.name))
 
     def _command(self, time_s: float, m: Mind, group: Group) -> Command:
         view = group[m.index]
@@ -591,10 +643,16 @@ class EpistemicController(Controller):
             name = self.info.names[j]
             if j in group or m.search_index(j) is None:
                 continue
-            if m.state.holds(f"B[{m.name}] (status({name}, returning) | status({name}, failed))"):
+            if self._believed_gone(m, j):
                 continue
             out.append(name)
         return out
+
+    def _believed_gone(self, m: Mind, j: int) -> bool:
+        """Whether ``m`` believes teammate j has gone home or failed (so it neither waits for it nor
+        plans with it)."""
+        name = self.info.names[j]
+        return m.state.holds(f"B[{m.name}] (status({name}, returning) | status({name}, failed))")
 
     def _frontier_cells(self, m: Mind, view: RobotView) -> np.ndarray:
         return view.map.frontiers() & ~m.dead
@@ -638,20 +696,27 @@ def _plan_step(step: Any) -> PlanStep:
     return PlanStep("return")
 
 
-def _plan_text(plan: Allocation, first: Mapping[str, int]) -> str:
+def _without_idle_gossip(steps: Mapping[str, tuple[Any, ...]]) -> dict[str, tuple[Any, ...]]:
+    """Drop gossip steps to robots that get no task in the plan (nothing to tell them)."""
+    busy = {robot for robot, items in steps.items() if any(isinstance(x, PerformTask) for x in items)}
+    return {robot: tuple(x for x in items if not (isinstance(x, Gossip) and x.robot not in busy))
+            for robot, items in steps.items()}
+
+
+def _plan_text(plan: Allocation, first: Mapping[str, int], steps: Mapping[str, tuple[Any, ...]]) -> str:
     """The plan in words, particles numbered as in formulas (1 = most likely):
     ``uav1: gossip ugv2 (particles 1-2), task tau1; ugv2: task tau1``."""
     parts = []
     for p in plan.plans:
         words = []
-        for s in p.steps:
-            if isinstance(s.step, Gossip):
-                b = first.get(s.step.robot, 1)
-                last = b + s.step.particle
+        for s in steps.get(p.robot, ()):
+            if isinstance(s, Gossip):
+                b = first.get(s.robot, 1)
+                last = b + s.particle
                 span = f"particle {b}" if last == b else f"particles {b}-{last}"
-                words.append(f"gossip {s.step.robot} ({span})")
+                words.append(f"gossip {s.robot} ({span})")
             else:
-                words.append(str(s.step))
+                words.append(str(s))
         parts.append(f"{p.robot}: {', '.join(words) or 'explore'}")
     return "; ".join(parts)
 

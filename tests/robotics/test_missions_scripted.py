@@ -49,27 +49,51 @@ def test_scripted_missions_finish_with_every_task_done_and_everyone_home(name: s
     _finished_at_base(request.getfixturevalue(name))
 
 
-def test_one_task_fault_is_private_to_the_faulty_robot(one_task: MissionResult) -> None:
-    fault = next(f for f in one_task.fault_plan if f.robot == "ugv2")
-    assign = next(e for e in _events(one_task, "assign", "ugv2", "track(ugv2, 2) := true") if e.time_s >= fault.time_s)
-    t = assign.time_s
-    assert one_task.ask("ugv2", t, "K[ugv2] track(ugv2, 2)")
-    if "uav1" not in assign.robots:
-        # uav1 was not told: it still believes ugv2 follows its first particle, and ugv2 knows it does
-        assert one_task.ask("uav1", t, "B[uav1] track(ugv2, 1) | K[uav1] ~track(ugv2, 1)")
-        assert not one_task.ask("uav1", t, "K[uav1] track(ugv2, 2)")
+def _first(result: MissionResult, action: str, robots: set[str], text: str, after: float = -1.0) -> Event:
+    found = [e for e in result.events if e.action == action and set(e.robots) == robots and text in e.text
+             and e.time_s >= after]
+    assert found, f"no {action} by {sorted(robots)} with {text!r} after {after}"
+    return found[0]
 
 
-def test_one_task_a_miss_at_a_particle_moves_the_belief_to_the_next(one_task: MissionResult) -> None:
-    """The paper's two equations: K_i ~track(j, b) and B_i track(j, b + 1), while i knows that the
-    robots it has not met since still believe track(j, 1)."""
-    misses = _events(one_task, "perceive", "uav1", "~track(ugv2, 1)")
-    assert misses, "uav1 looks for ugv2 at its first particle and misses it"
-    t = misses[0].time_s
-    before = max(e.time_s for e in one_task.events if e.time_s < t and "uav1" in e.robots)
-    assert one_task.ask("uav1", before, "~K[uav1] ~track(ugv2, 1)")
-    assert one_task.ask("uav1", t, "K[uav1] ~track(ugv2, 1) & B[uav1] track(ugv2, 2) & ~B[uav1] track(ugv2, 1)")
-    assert one_task.ask("uav1", t, "K[uav1] B[ugv2] ~K[uav1] ~track(ugv2, 1)")  # ugv2 does not know it was missed
+def test_one_task_follows_the_paper_step_by_step(one_task: MissionResult) -> None:
+    """Fig. 6 and the design note's table: fault, discovery, a plan with ugv2's first particle, a miss,
+    ugv2 found at its second particle, a re-plan that sends ugv2 home and fetches ugv1, the task done."""
+    ask = one_task.ask
+    fault = _first(one_task, "assign", {"ugv2"}, "track(ugv2, 2) := true")
+    assert ask("ugv2", fault.time_s, "K[ugv2] track(ugv2, 2) & K[ugv2] B[uav1] track(ugv2, 1)")
+    assert ask("uav1", fault.time_s, "B[uav1] track(ugv2, 1) & ~K[uav1] track(ugv2, 1)")  # uav1 was not told
+
+    found = _first(one_task, "perceive", {"uav1"}, "present(tau1)")
+    assert found.time_s > fault.time_s
+    assert ask("uav1", found.time_s, "K[uav1] present(tau1) & K[uav1] ~K[ugv2] present(tau1)")
+    plan = _first(one_task, "allocate", {"uav1"}, "gossip ugv2 (particle 1)", found.time_s)
+    assert plan.time_s == found.time_s and "task tau1" in plan.text
+
+    miss = _first(one_task, "perceive", {"uav1"}, "~track(ugv2, 1)", plan.time_s)
+    assert ask("uav1", miss.time_s, "K[uav1] ~track(ugv2, 1) & B[uav1] track(ugv2, 2) & ~B[uav1] track(ugv2, 1)")
+    assert ask("uav1", miss.time_s, "K[uav1] B[ugv1] track(ugv2, 1)")  # the others still believe the old place
+    assert ask("ugv2", miss.time_s, "K[ugv2] B[uav1] track(ugv2, 1)")  # ugv2 does not know it was missed
+    _first(one_task, "allocate", {"uav1"}, "gossip ugv2 (particle 2)", miss.time_s)
+
+    meet = _first(one_task, "announce", {"uav1", "ugv2"}, "track(ugv2, 2)", miss.time_s)
+    for robot in ("uav1", "ugv2"):
+        assert ask(robot, meet.time_s, "C[uav1,ugv2] (present(tau1) & track(ugv2, 2))")
+    replan = _first(one_task, "allocate", {"uav1", "ugv2"}, "gossip ugv1", meet.time_s)
+    assert replan.time_s == meet.time_s and "ugv1: task tau1" in replan.text
+    home = _first(one_task, "assign", {"uav1", "ugv2"}, "status(ugv2, returning) := true", meet.time_s)
+    assert ask("uav1", home.time_s, "C[uav1,ugv2] status(ugv2, returning)")
+    assert ask("uav1", home.time_s, "B[uav1] track(ugv1, 1) & K[uav1] ~K[ugv1] present(tau1)")
+
+    fetch = _first(one_task, "announce", {"uav1", "ugv1"}, "present(tau1)", home.time_s)
+    assert ask("ugv1", fetch.time_s, "C[uav1,ugv1] present(tau1) & K[ugv1] status(ugv2, returning)")
+    _first(one_task, "assign", {"uav1", "ugv1"}, "status(ugv1, tasking) := true", fetch.time_s)
+
+    done = _first(one_task, "assign", {"uav1", "ugv1"}, "done(tau1) := true", fetch.time_s)
+    assert ask("uav1", done.time_s, "C[uav1,ugv1] done(tau1)")
+    assert ask("ugv2", done.time_s, "~K[ugv2] done(tau1)")
+    task = one_task.tasks[0]
+    assert task.completed_at_s == pytest.approx(done.time_s)
 
 
 def test_one_task_search_indices_only_increase_between_meetings(one_task: MissionResult) -> None:
@@ -130,16 +154,24 @@ def test_one_task_plans_come_from_the_allocator_and_name_gossip(one_task: Missio
     assert any("task tau1" in e.text for e in plans)
 
 
-def test_lab_the_slow_ugv_is_found_at_its_third_particle(lab: MissionResult) -> None:
+def test_lab_the_slow_ugv_is_found_at_its_third_particle_after_two_misses(lab: MissionResult) -> None:
+    """Sec. VII: ugv2 tracks its third particle; uav1 iterates through its beliefs (two misses), finds
+    ugv2 at the third, and the two complete the simultaneous (aerial and ground) task."""
     fault = next(f for f in lab.fault_plan if f.robot == "ugv2")
     assert fault.factor == pytest.approx(0.2)
-    tracks = _events(lab, "assign", "ugv2", "track(ugv2, 3) := true")
-    assert tracks and lab.ask("ugv2", tracks[0].time_s, "K[ugv2] track(ugv2, 3)")
-    met = [e for e in _events(lab, "announce") if "ugv2" in e.robots and "track(ugv2, 3)" in e.text]
-    assert met, "someone meets ugv2 while it follows its third particle"
-    e = met[0]
-    other = next(r for r in e.robots if r != "ugv2")
-    assert lab.ask(other, e.time_s, f"K[{other}] track(ugv2, 3) & C[{','.join(e.robots)}] track(ugv2, 3)")
+    track = _first(lab, "assign", {"ugv2"}, "track(ugv2, 3) := true")
+    assert lab.ask("ugv2", track.time_s, "K[ugv2] track(ugv2, 3)")
+    meet = next(e for e in _events(lab, "announce") if set(e.robots) == {"uav1", "ugv2"}
+                and "track(ugv2, 3)" in e.text)
+    misses = [e for e in _events(lab, "perceive", "uav1") if e.robots == ("uav1",) and e.time_s <= meet.time_s
+              and e.text.startswith("~track(ugv2,")]
+    assert [e.text for e in misses][-2:] == ["~track(ugv2, 1)", "~track(ugv2, 2)"]
+    before = misses[-1].time_s
+    assert lab.ask("uav1", before, "K[uav1] ~(track(ugv2, 1) | track(ugv2, 2)) & B[uav1] track(ugv2, 3)")
+    assert lab.ask("uav1", meet.time_s, "K[uav1] track(ugv2, 3) & C[uav1,ugv2] track(ugv2, 3)")
+    joint = next(t for t in lab.tasks if dict(t.requires) == {"aerial": 1, "ground": 1})
+    done = [e for e in _events(lab, "assign") if set(e.robots) == {"uav1", "ugv2"} and "done(" in e.text]
+    assert done and joint.completed_at_s == pytest.approx(done[0].time_s)
 
 
 def test_lab_tasks_are_discovered_in_order_and_all_done(lab: MissionResult) -> None:
@@ -164,7 +196,7 @@ def test_results_json_tells_the_story(one_task: MissionResult) -> None:
     data = json.loads(one_task.to_json(reproducible=True))
     assert data["method"] == "proposed"
     assert [r["name"] for r in data["robots"]] == ["uav1", "ugv1", "ugv2"]
-    assert data["fault_plan"] == [{"robot": "ugv2", "time_s": 8.0, "factor": 0.6}]
+    assert data["fault_plan"] == [{"robot": "ugv2", "time_s": 5.0, "factor": 0.6}]
     times = [e["time_s"] for e in data["events"]]
     assert times == sorted(times)
     assert {e["action"] for e in data["events"]} <= {"lose_contact", "perceive", "announce", "assign", "reset",

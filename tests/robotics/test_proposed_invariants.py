@@ -113,13 +113,32 @@ def _formulas(names: tuple[str, ...], nb: int) -> list[str]:
     return out
 
 
-@pytest.mark.parametrize("seed", [3, 11])
-def test_factored_states_equal_the_joint_oracle_on_two_robot_missions(seed: int) -> None:
-    scenario = _scenario(("uav", "ugv"), 1)
+@pytest.mark.parametrize(("team", "seed"), [(("uav", "ugv"), 3), (("uav", "ugv", "ugv"), 5),
+                                           (("uav", "ugv", "ugv"), 11)])
+def test_factored_states_equal_the_joint_oracle_during_missions(team: tuple[str, ...], seed: int) -> None:
+    """Every time a robot's state changes (while its log since the last reset is short enough for the
+    joint product to stay small), the factored state and the joint model answer every formula alike."""
+    scenario = dataclasses.replace(_scenario(team, 1), time_limit_s=40.0)
     sim = Simulator(scenario, seed=seed)
-    result = sim.run(ctrl := EpistemicController())
-    assert result.events
-    for mind in ctrl.minds:
-        joint = mind.state.joint_model()
-        for formula in _formulas(sim.names, scenario.epistemic.particles):
-            assert mind.state.holds(formula) == joint.holds(formula), (mind.name, formula)
+    ctrl = EpistemicController()
+    ctrl.reset(sim.info)
+    sim.hooks = [ctrl.communicate]
+    formulas = _formulas(sim.names, scenario.epistemic.particles)
+    views = sim.views()
+    checked = 0
+    seen: dict[str, int] = {}
+    while True:
+        commands = sim.decisions(ctrl, views)
+        for mind in ctrl.minds:
+            log = mind.state.log
+            if log and len(log) <= 6 and seen.get(mind.name) != len(log):
+                seen[mind.name] = len(log)
+                joint = mind.state.joint_model()
+                for formula in formulas:
+                    assert mind.state.holds(formula) == joint.holds(formula), (sim.time_s, mind.name, formula)
+                checked += 1
+        outcome = sim.step(commands)
+        views = outcome.views
+        if outcome.terminated or outcome.truncated:
+            break
+    assert checked >= 3
