@@ -124,7 +124,8 @@ class Mind:
         self.done: set[str] = set()
         self.heard: dict[int, tuple[float, str]] = {}  # teammate -> (time, status) learned at a meeting
         self.met_track: dict[int, int | None] = {}     # teammate -> the particle it announced at the meeting
-        self.commitments: dict[str, tuple[float, frozenset[str]]] = {}  # task -> (when, robots promised to it)
+        # task -> robot -> (when it was told, whether it was told to do the task): its latest word
+        self.promises: dict[str, dict[str, tuple[float, bool]]] = {}
         self.arrived_at: float | None = None
         self.meeting_since: float | None = None
         self.fallback = False  # gave up waiting at the meeting place
@@ -360,13 +361,9 @@ class EpistemicController(Controller):
                     heard[j] = (t, s)
         facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
         facts += [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
-        promises: dict[str, tuple[float, frozenset[str]]] = {}
+        promises = _merge_promises(minds)
         for m in minds:
-            for tau, (t, who) in m.commitments.items():
-                if tau not in promises or t > promises[tau][0]:
-                    promises[tau] = (t, who)
-        for m in minds:
-            m.commitments.update(promises)
+            m.promises = {tau: dict(who) for tau, who in promises.items()}
             m.state.announce(names, facts)
             m.tasks.update(tasks)
             m.done |= done
@@ -444,7 +441,7 @@ class EpistemicController(Controller):
             m.done |= done_now
             m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
             for tau in done_now:
-                m.commitments.pop(tau, None)
+                m.promises.pop(tau, None)
         return True
 
     def _open(self, m: Mind) -> bool:
@@ -490,13 +487,13 @@ class EpistemicController(Controller):
             plan = allocate(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
             steps = _without_idle_gossip(plan.steps())
             text = _plan_text(plan, first, steps) + (f"; {text}" if text else "")
-            members = {m.name for m in minds}  # only they know the plan: the others are promised nothing yet
-            commitments = {t.name: (time_s, frozenset(r for r, rs in steps.items()
-                                                      if r in members and any(isinstance(x, PerformTask)
-                                                                              and x.task == t.name for x in rs)))
-                           for t in open_tasks}
+            # only the members hear the plan: each is now promised to its tasks and released from the others
+            told = {t.name: {m.name: (time_s, any(isinstance(x, PerformTask) and x.task == t.name
+                                                  for x in steps.get(m.name, ()))) for m in minds}
+                    for t in open_tasks}
             for m in minds:
-                m.commitments.update(commitments)
+                for tau, word in told.items():
+                    m.promises.setdefault(tau, {}).update(word)
         for m in minds:
             m.plan = kept[m.name] + [_plan_step(s) for s in steps.get(m.name, ())]
             m.arrived_at = None
@@ -509,20 +506,15 @@ class EpistemicController(Controller):
         promises (the absent ones are on their way) instead of re-planning them without them."""
         leader = minds[0]
         names = {m.name for m in minds}
-        merged: dict[str, tuple[float, frozenset[str]]] = {}
-        for m in minds:
-            for tau, (t, who) in m.commitments.items():
-                if tau not in merged or t > merged[tau][0]:
-                    merged[tau] = (t, who)
+        promises = _merge_promises(minds)
         held = set()
         for task in leader.open_tasks():
-            t_who = merged.get(task.name)
-            if t_who is None or t_who[1] <= names or not t_who[1]:
+            who = {r for r, (_, yes) in promises.get(task.name, {}).items() if yes}
+            if not who or who <= names:
                 continue
-            who = t_who[1]
             absent = [self.info.names.index(r) for r in who if r not in names]
-            if any(leader.search_index(j) is None for j in absent):
-                continue  # a promised robot is lost: re-plan the task
+            if any(leader.search_index(j) is None or self._believed_gone(leader, j) for j in absent):
+                continue  # a promised robot is lost or gone home: re-plan the task
             caps = [self.capabilities[self.info.names.index(r)] for r in who]
             if can_staff(dict(task.requires), caps):
                 held.add(task.name)
@@ -694,6 +686,18 @@ def _plan_step(step: Any) -> PlanStep:
         return PlanStep("gossip", step.robot)
     assert isinstance(step, ReturnToBase)
     return PlanStep("return")
+
+
+def _merge_promises(minds: list[Mind]) -> dict[str, dict[str, tuple[float, bool]]]:
+    """The members' knowledge of who was told what: per task and robot, the latest word."""
+    merged: dict[str, dict[str, tuple[float, bool]]] = {}
+    for m in minds:
+        for tau, words in m.promises.items():
+            into = merged.setdefault(tau, {})
+            for robot, word in words.items():
+                if robot not in into or word[0] > into[robot][0]:
+                    into[robot] = word
+    return merged
 
 
 def _without_idle_gossip(steps: Mapping[str, tuple[Any, ...]]) -> dict[str, tuple[Any, ...]]:
