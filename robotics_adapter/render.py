@@ -86,7 +86,7 @@ def draw_frame(ax: Axes, world: World, frame: Frame, scenario: Scenario) -> None
                for r in range(len(team))]
     if overlay is not None and overlay.particles is not None:
         handles.append(ax.plot([], [], marker="o", fillstyle="none", color="0.3", linestyle="", label="particles")[0])
-    ax.legend(handles=handles, loc="upper right", fontsize=5, framealpha=0.7)
+    ax.legend(handles=handles, loc="upper right", fontsize=6, framealpha=0.7)
     ax.set_xlim(0, width)
     ax.set_ylim(0, height)
     ax.set_aspect("equal")
@@ -104,10 +104,10 @@ def _draw_overlay(ax: Axes, overlay: Overlay, palette: list[tuple[float, float, 
                 alpha = 1.0 - 0.6 * b / max(nb - 1, 1)
                 ax.plot(*xy, marker="o", fillstyle="none", color=colour, alpha=alpha, markersize=5,
                         markeredgewidth=0.8)
-                ax.annotate(str(b + 1), xy, fontsize=4, color=colour, alpha=alpha, ha="center", va="center")
+                ax.annotate(str(b + 1), xy, fontsize=5, color=colour, alpha=alpha, ha="center", va="center")
     if overlay.meeting is not None:
         ax.plot(*overlay.meeting, marker="X", color="k", markersize=6)
-    ax.text(0.01, 0.01, "\n".join(overlay.beliefs), transform=ax.transAxes, fontsize=4.5, family="monospace",
+    ax.text(0.01, 0.01, "\n".join(overlay.beliefs), transform=ax.transAxes, fontsize=7, family="monospace",
             va="bottom", ha="left", bbox={"facecolor": "white", "alpha": 0.7, "linewidth": 0})
 
 
@@ -143,6 +143,8 @@ def write_animation(path: str | Path, world: World, frames: Sequence[Frame], sce
     check_animation_path(path)
     if not frames:
         raise ConfigError("no frames to animate")
+    if any(f.overlay is not None for f in frames):  # beliefs are written on the frame: make it readable
+        size_in, dpi = max(size_in, 6.0), max(dpi, 100)
     fig, ax = _figure(size_in)
     if path.suffix.lower() == ".mp4":
         writer = animation.FFMpegWriter(fps=fps)

@@ -559,9 +559,13 @@ class EpistemicController(Controller):
                     continue
                 return "tasking"
             return "returning"
-        if len(group) == len(self.minds):
-            if m.status == "returning" or (not self._frontier_cells(m, view).any() and not m.open_tasks()):
+        if len(group) == len(self.minds):  # everyone here
+            unfinished = self._frontier_cells(m, view).any() or bool(m.open_tasks())
+            if not unfinished:
                 return "returning"
+            home = all(np.hypot(*(v.position - v.home)) <= self.info.base_radius_m for v in group.values())
+            if m.status == "returning" and not home:
+                return "returning"  # on the way home (the team meets there); once all are home, go on
             return "exploring"
         if m.status == "returning":
             return "returning"
@@ -618,7 +622,8 @@ class EpistemicController(Controller):
             if time_s - m.meeting_since > wait or (time_s >= m.meeting_since and not self._expected(m, group)):
                 m.fallback = True
         if m.fallback:  # nobody more is coming: cover what the group still sees, then go home
-            goal = self._explore(time_s, m, group)
+            # (a slowed robot on its own goes straight home, where the team meets, rather than cover alone)
+            goal = self._explore(time_s, m, group) if len(group) > 1 or m.factor >= 1 else None
             if goal is None:
                 m.status = "returning"
                 m.state.assign([m.name], [f"status({m.name}, returning)"])
