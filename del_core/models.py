@@ -89,6 +89,7 @@ class KripkeModel:
         self._knowledge = self._check_relations(knowledge, "knowledge", n, required=True)
         self._belief = self._check_relations(belief or {}, "belief", n, required=False)
         self._ranks: dict[str, np.ndarray] = {}
+        converted: dict[int, np.ndarray] = {}  # agents given the same rank array share one copy
         for agent, ranks in (plausibility or {}).items():
             self._require_agent(agent, "plausibility")
             if agent in self._belief:
@@ -96,9 +97,11 @@ class KripkeModel:
             vec = np.asarray(ranks)
             if vec.shape != (n,) or not np.issubdtype(vec.dtype, np.integer):
                 raise ModelError(f"plausibility of {agent!r} must be one integer per world")
-            vec = vec.astype(np.int64)
-            vec.setflags(write=False)
-            self._ranks[agent] = vec
+            if id(ranks) not in converted:
+                vec = vec.astype(np.int64)
+                vec.setflags(write=False)
+                converted[id(ranks)] = vec
+            self._ranks[agent] = converted[id(ranks)]
         designated_idx = np.unique(np.asarray(list(designated), dtype=np.int64))
         if designated_idx.size and (designated_idx.min() < 0 or designated_idx.max() >= n):
             raise ModelError("a designated world index is out of range")
@@ -193,8 +196,12 @@ class KripkeModel:
         if agent not in cache:
             if agent in self._belief:
                 cache[agent] = self._belief[agent]
-            elif agent in self._ranks:
-                cache[agent] = self._knowledge[agent].most_plausible(self._ranks[agent])
+            elif agent in self._ranks:  # agents sharing relation and ranks share the result
+                shared = self._caches.setdefault("belief_by_input", {})
+                key = (id(self._knowledge[agent]), id(self._ranks[agent]))
+                if key not in shared:
+                    shared[key] = self._knowledge[agent].most_plausible(self._ranks[agent])
+                cache[agent] = shared[key]
             else:
                 cache[agent] = self._knowledge[agent]
         return cache[agent]
@@ -260,14 +267,21 @@ class KripkeModel:
         if not kept.size:
             raise ModelError("cannot restrict a model to no worlds")
         designated = np.searchsorted(kept, self._designated[mask[self._designated]])
+        restricted: dict[int, Any] = {}  # shared relations and rank vectors are restricted once
+
+        def cut(item: Any) -> Any:
+            if id(item) not in restricted:
+                restricted[id(item)] = item.restrict(kept) if isinstance(item, Relation) else item[kept]
+            return restricted[id(item)]
+
         return KripkeModel(
             worlds=SubsetNames(self._worlds, kept),
             agents=self._agents,
             valuation={a: v[kept] for a, v in self._valuation.items()},
-            knowledge={a: r.restrict(kept) for a, r in self._knowledge.items()},
+            knowledge={a: cut(r) for a, r in self._knowledge.items()},
             designated=designated,
-            plausibility={a: r[kept] for a, r in self._ranks.items()},
-            belief={a: r.restrict(kept) for a, r in self._belief.items()},
+            plausibility={a: cut(r) for a, r in self._ranks.items()},
+            belief={a: cut(r) for a, r in self._belief.items()},
         )
 
     def _mask(self, keep: np.ndarray | Iterable[str]) -> np.ndarray:

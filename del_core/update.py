@@ -113,20 +113,34 @@ def product_update_with_origins(
                 vec[at_e] = truth[post][world_of[at_e]]
         valuation[atom] = vec
 
-    knowledge = {a: product_relation(model.knowledge(a), action.relation(a), world_of, event_of, pair_index)
-                 for a in model.agents}
+    # Agents that share their world relation and event relation (the "others" of a private event, say)
+    # share the product too: it is computed once per distinct pair of objects.
+    products: dict[tuple[int, int], Relation] = {}
+
+    def product(relation: Relation, event_relation: Relation) -> Relation:
+        key = (id(relation), id(event_relation))
+        found = products.get(key)
+        if found is None:
+            found = products[key] = product_relation(relation, event_relation, world_of, event_of, pair_index)
+        return found
+
+    knowledge = {a: product(model.knowledge(a), action.relation(a)) for a in model.agents}
     belief = {}
     plausibility = {}
+    ranks_made: dict[tuple[int, int], np.ndarray] = {}
     for agent in model.agents:
         explicit = model.explicit_belief(agent)
         world_ranks = model.plausibility(agent)
         event_ranks = action.plausibility(agent)
         if explicit is not None:
-            belief[agent] = product_relation(explicit, _event_belief(action, agent), world_of, event_of, pair_index)
+            belief[agent] = product(explicit, _event_belief(action, agent))
         elif world_ranks is not None or event_ranks is not None:
-            wr = _dense(world_ranks, n)
-            er = _dense(event_ranks, m)
-            plausibility[agent] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
+            key = (id(world_ranks), id(event_ranks))
+            if key not in ranks_made:
+                wr = _dense(world_ranks, n)
+                er = _dense(event_ranks, m)
+                ranks_made[key] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
+            plausibility[agent] = ranks_made[key]
 
     designated_world = np.zeros(n, dtype=bool)
     designated_world[model.designated_indices] = True

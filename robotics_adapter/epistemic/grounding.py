@@ -318,7 +318,8 @@ class EpistemicState:
         self._log: list[tuple[str, ActionModel]] = []
         self._priors: dict[str, KripkeModel] = {}
         self._products: dict[tuple[str, ...], tuple[tuple[KripkeModel, ...], KripkeModel]] = {}
-        self._blocks_one = {a: BlockRelation(np.zeros(1, dtype=np.int64)) for a in names}
+        one = BlockRelation(np.zeros(1, dtype=np.int64))  # one object for all: updates share the work
+        self._blocks_one = {a: one for a in names}
         self.reset({r: "exploring" for r in names})
 
     # -- vocabulary ------------------------------------------------------------------------------
@@ -407,7 +408,8 @@ class EpistemicState:
         if found is None:
             found = _SHARED.get((self.robots, "prior", task))
         if found is None:
-            blocks = {a: BlockRelation(np.zeros(2, dtype=np.int64)) for a in self.robots}
+            block = BlockRelation(np.zeros(2, dtype=np.int64))
+            blocks = {a: block for a in self.robots}
             valuation = {Atom("present", (task,)): np.array([True, False]),
                          Atom("done", (task,)): np.array([False, False])}
             found = KripkeModel(["present", "absent"], self.robots, valuation, blocks, [0, 1])
