@@ -73,7 +73,7 @@ def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[s
         if missing:
             raise ActionError(f"formula uses action(s) {', '.join(map(repr, missing))} but no such action was "
                               "given" + (f" (known: {', '.join(sorted(actions))})" if actions else ""))
-        for node in s.walk(f):
+        for node in s.walk(f) if actions else ():  # without actions, actions_of above already refused them
             if isinstance(node, s.ActionBox | s.ActionDiamond):
                 action = actions[node.action]
                 if node.event is not None:

@@ -15,6 +15,7 @@ what you get. Syntax knows nothing about models.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -505,11 +506,13 @@ def subformulas(formula: Formula) -> list[Formula]:
     return list(walk(formula))
 
 
+@functools.lru_cache(maxsize=4096)  # formulas are immutable: a checker asks the same ones again
 def atoms_of(formula: Formula) -> frozenset[Atom]:
     """The atoms occurring in ``formula``."""
     return frozenset(f for f in walk(formula) if isinstance(f, Atom))
 
 
+@functools.lru_cache(maxsize=4096)  # formulas are immutable: a checker asks the same ones again
 def agents_of(formula: Formula) -> frozenset[str]:
     """The agents named by the modalities of ``formula``."""
     found: set[str] = set()
@@ -521,6 +524,7 @@ def agents_of(formula: Formula) -> frozenset[str]:
     return frozenset(found)
 
 
+@functools.lru_cache(maxsize=4096)  # formulas are immutable: a checker asks the same ones again
 def actions_of(formula: Formula) -> frozenset[str]:
     """The action names used by ``[act]`` and ``<act>`` modalities."""
     return frozenset(f.action for f in walk(formula) if isinstance(f, ActionBox | ActionDiamond))

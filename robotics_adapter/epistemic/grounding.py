@@ -572,7 +572,8 @@ class EpistemicState:
         """
         members = self._group(group)
         grouped = self._by_component(facts)
-        completions = {key: self._completion(key, literals) for key, literals in grouped.items()}
+        for key, literals in grouped.items():
+            self._completion(key, literals)  # contradictory facts are refused before anything changes
         kinds: list[str] = []
         for key, literals in grouped.items():
             model = self.component(key)
@@ -600,8 +601,9 @@ class EpistemicState:
                         kinds.append("announce")
                         continue
                     _UPDATES[memo] = (model, model)  # remembered: this announcement is not usable
-            self._apply(key, private_assignment(completions[key], members, name="relay"),
-                        ("relay", members, _assignment_key(completions[key])))
+            completion = self._completion(key, literals)
+            self._apply(key, private_assignment(completion, members, name="relay"),
+                        ("relay", members, _assignment_key(completion)))
             kinds.append("assign")
         return kinds
 
