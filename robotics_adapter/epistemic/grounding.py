@@ -62,7 +62,7 @@ from del_core.bisimulation import bisimulation_classes, bisimulation_contraction
 from del_core.errors import EpiplanError, ModelError, UnknownAgentError
 from del_core.models import KripkeModel, SubsetNames
 from del_core.parsing import as_formula
-from del_core.relations import BlockRelation, EdgeRelation, Relation
+from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation, dense_matrix
 from del_core.syntax import BOTTOM, TOP, And, Atom, Common, Formula, Not, agents_of, atoms_of, conjunction
 from del_core.update import product_update
 
@@ -191,12 +191,35 @@ def _assignment_key(assignment: Mapping[Atom, Formula]) -> tuple[tuple[str, str]
     return tuple(sorted((str(a), str(f)) for a, f in assignment.items()))
 
 
-def _commonly_known(model: KripkeModel, members: Sequence[str], formula: Formula) -> bool:
-    """Whether ``C[members] formula`` (and ``formula``) holds at every designated world: then a private
-    announcement or assignment of it to the group yields a bisimilar model (the members' part is a copy
-    of what they could already reach, the others go to the unchanged copy), so it can be skipped."""
-    common = And(formula, Common(tuple(members), formula))
-    return bool(model.truth_vector(common)[model.designated_indices].all())
+def _literal_truth(model: KripkeModel, literals: Iterable[tuple[Atom, bool]]) -> np.ndarray:
+    """Where a conjunction of literals holds (numpy over the valuation, no checker pass)."""
+    truth = np.ones(model.size, dtype=bool)
+    for atom, positive in literals:
+        truth &= model.truth(atom) == positive
+    return truth
+
+
+def _commonly_known(model: KripkeModel, members: Sequence[str], literals: Sequence[tuple[Atom, bool]]) -> bool:
+    """Whether the literals hold, and are common knowledge among ``members``, at every designated world:
+    then a private announcement or assignment of them to the group yields a bisimilar model (the
+    members' part is a copy of what they could already reach, the others go to the unchanged copy), so
+    it can be skipped. Components are small: the worlds the group can reach (0 or more steps) are found
+    by a dense fixed point, and the literals must hold at all of them."""
+    truth = _literal_truth(model, literals)
+    if model.size > DENSE_LIMIT:  # pragma: no cover - components stay far smaller
+        conj = conjunction([a if positive else Not(a) for a, positive in literals])
+        common = And(conj, Common(tuple(members), conj))
+        return bool(model.truth_vector(common)[model.designated_indices].all())
+    adjacency = np.zeros((model.size, model.size), dtype=bool)
+    for agent in members:
+        adjacency |= dense_matrix(model.knowledge(agent))
+    reached = np.zeros(model.size, dtype=bool)
+    reached[model.designated_indices] = True
+    while True:
+        grown = reached | adjacency[reached].any(axis=0)
+        if np.array_equal(grown, reached):
+            return bool(truth[reached].all())
+        reached = grown
 
 
 def _serial(relation: Relation) -> bool:
@@ -578,10 +601,10 @@ class EpistemicState:
         for key, literals in grouped.items():
             model = self.component(key)
             conj = conjunction([a if positive else Not(a) for a, positive in literals])
-            if _commonly_known(model, members, conj):
+            if _commonly_known(model, members, literals):
                 kinds.append("known")  # already common knowledge in the group: the update is the identity
                 continue                # up to bisimulation, so it is skipped
-            if model.truth_vector(conj)[model.designated_indices].any():
+            if _literal_truth(model, literals)[model.designated_indices].any():
                 action = private_announcement(conj, members, name="announce")
                 memo = (id(model), self.contract, ("announce", members, str(conj)))
                 hit = _UPDATES.get(memo)
@@ -615,8 +638,7 @@ class EpistemicState:
         completions = {key: self._completion(key, literals) for key, literals in grouped.items()}
         for key, assignment in completions.items():
             model = self.component(key)
-            conj = conjunction([a if f == TOP else Not(a) for a, f in assignment.items()])
-            if _commonly_known(model, members, conj):
+            if _commonly_known(model, members, [(a, f == TOP) for a, f in assignment.items()]):
                 continue  # nothing changes for the group, and the others believe nothing happened anyway
             self._apply(key, private_assignment(assignment, members, name="assign"),
                         ("assign", members, _assignment_key(assignment)))

@@ -326,3 +326,35 @@ def test_announce_never_leaves_a_member_without_worlds():
     assert naive.holds("K[ugv2] false")  # what the naive announcement would do
     assert uav1.announce(["uav1", "ugv2"], ["status(uav1, gossiping)"]) == ["assign"]
     assert uav1.holds("C[uav1,ugv2] status(uav1, gossiping) & M[ugv2] true & B[ugv2] track(uav1, 1)")
+
+
+def test_skipping_what_the_group_already_knows_is_exact():
+    """announce/assign skip a fact that is already common knowledge in the group: applying the private
+    action anyway gives a model bisimilar to the one kept (so every formula keeps its truth value)."""
+    from del_core.actions import private_assignment
+    from del_core.bisimulation import bisimilar
+
+    def same(a: KripkeModel, b: KripkeModel) -> bool:  # the designated worlds match up, both ways
+        da, db = a.designated, b.designated
+        return all(any(bisimilar(a, x, b, y) for y in db) for x in da) and \
+            all(any(bisimilar(a, x, b, y) for x in da) for y in db)
+
+    robots = ["uav1", "ugv1", "ugv2"]
+    s = EpistemicState("uav1", robots, 3)
+    s.reset({r: "exploring" for r in robots})
+    s.lose_contact(own_track=1)
+    s.perceive("~track(ugv2, 1)")
+    facts = ["present(tau1)", "status(ugv1, tasking)"]
+    prior = s.component("tau1")  # not known yet: announcing it does change the model
+    assert not same(product_update(prior, private_announcement("present(tau1)", ["uav1", "ugv1"])), prior)
+    assert "known" not in s.announce(["uav1", "ugv1"], facts)
+    before = {key: s.component(key) for key in ("tau1", "ugv1")}
+    assert s.announce(["uav1", "ugv1"], facts) == ["known", "known"]
+    assert all(s.component(key) is model for key, model in before.items())
+    forced = product_update(before["tau1"], private_announcement("present(tau1)", ["uav1", "ugv1"]))
+    assert same(forced, before["tau1"])
+    s.assign(["uav1", "ugv1"], ["status(ugv1, tasking)"])  # skipped too
+    assert s.component("ugv1") is before["ugv1"]
+    status = {f"status(ugv1, {x})": ("true" if x == "tasking" else "false") for x in STATUSES}
+    forced = product_update(before["ugv1"], private_assignment(status, ["uav1", "ugv1"]))
+    assert same(forced, before["ugv1"])
