@@ -1,0 +1,61 @@
+"""The dense fast paths for small models agree with the sparse general ones (same answers, bit for bit)."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from del_core import models, relations
+from del_core.relations import EdgeRelation, union_reachability
+from tests.strategies import kripke_models, relations_over
+
+
+@st.composite
+def reachability_inputs(draw: st.DrawFn):
+    size = draw(st.integers(1, 9))
+    rels = draw(st.lists(relations_over(size), min_size=1, max_size=3))
+    bad = np.array(draw(st.lists(st.booleans(), min_size=size, max_size=size)))
+    alive = draw(st.none() | st.lists(st.booleans(), min_size=size, max_size=size).map(np.array))
+    return rels, bad, alive
+
+
+@settings(max_examples=150, deadline=None)
+@given(reachability_inputs())
+def test_dense_reachability_equals_the_sparse_search(data):
+    rels, bad, alive = data
+    dense = union_reachability(rels, bad, alive)
+    saved = relations.DENSE_LIMIT
+    relations.DENSE_LIMIT = 0
+    try:
+        sparse = union_reachability(rels, bad, alive)
+    finally:
+        relations.DENSE_LIMIT = saved
+    assert dense.tolist() == sparse.tolist()
+
+
+@settings(max_examples=100, deadline=None)
+@given(kripke_models(max_worlds=7))
+def test_dense_generated_submodel_equals_the_sparse_one(model):
+    dense = model.generated_submodel()
+    saved = models.DENSE_LIMIT, relations.DENSE_LIMIT
+    models.DENSE_LIMIT = relations.DENSE_LIMIT = 0
+    try:
+        sparse = model.generated_submodel()
+    finally:
+        models.DENSE_LIMIT, relations.DENSE_LIMIT = saved
+    assert list(dense.worlds) == list(sparse.worlds)
+    assert list(dense.designated) == list(sparse.designated)
+
+
+@given(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 5)), max_size=20))
+def test_pairs_build_the_same_relation_as_a_sparse_matrix(pairs):
+    from scipy import sparse
+
+    src = np.array([p[0] for p in pairs], dtype=np.int64)
+    dst = np.array([p[1] for p in pairs], dtype=np.int64)
+    built = EdgeRelation.from_pairs(src, dst, 6)
+    matrix = sparse.csr_array((np.ones(len(pairs), dtype=bool), (src, dst)), shape=(6, 6))
+    reference = EdgeRelation.from_sparse(matrix)
+    assert built.indptr.tolist() == reference.indptr.tolist()
+    assert built.indices.tolist() == reference.indices.tolist()
