@@ -71,7 +71,7 @@ class RobotRecord:
 
 @dataclass(frozen=True, slots=True)
 class MissionResult:
-    """A whole mission; ``completed`` means every task done and every robot back at the base."""
+    """A whole mission; ``completed`` means every task done and every robot that can move back at the base."""
 
     seed: int
     scenario: str

@@ -4,8 +4,8 @@ One step: faults due now take effect; each robot follows its :class:`Command` (A
 goal, or a raw velocity) through the noisy dynamics; all LiDARs are cast and every robot's map is
 updated; tasks in range and line of sight are discovered (and seen done); task clocks advance; the
 communication graph is built and each connected component merges maps and task lists and calls the
-message hook. The mission ends when every task is done and every robot is at the base
-(``terminated``), or at the time limit (``truncated``).
+message hook. The mission ends when every task is done and every robot that can still move is at
+the base (``terminated``), or at the time limit (``truncated``).
 
 Every random choice comes from one of four generators spawned from the seed (obstacles, tasks,
 faults, motion noise), so a seed fixes the whole mission.
@@ -207,7 +207,10 @@ class Simulator:
         self._communicate()
         if self.steps % max(int(round(1.0 / dt)), 1) == 0:
             self._record_coverage()
-        terminated = self.done_at is None and self.tracker.all_done and bool(self.at_base().all())
+        # done: every task done and every robot that can still move back at the base (a robot stopped by
+        # a fault never can)
+        home = self.at_base() | (self.speed_factor <= 0)
+        terminated = self.done_at is None and self.tracker.all_done and bool(home.all())
         if terminated:
             self.done_at = self.time_s
         truncated = not terminated and self.time_s >= sc.time_limit_s - 1e-9

@@ -61,3 +61,19 @@ def test_verbose_prints_the_event_story(capsys):
     assert main(["sim", "run", ONE_TASK, "--no-progress", "-v"]) == 0
     out = capsys.readouterr().out
     assert "perceive" in out and "~track(ugv2, 1)" in out and "allocate" in out
+
+
+def test_a_robot_stopped_by_a_fault_does_not_keep_the_mission_from_ending(tmp_path, capsys):
+    """At zero speed a robot is failed: its teammates learn it when they meet it, do the tasks without
+    it, and the mission ends with everyone who can move at home."""
+    path = tmp_path / "stop.toml"
+    path.write_text('team = ["uav", "ugv", "ugv", "ugv"]\n[tasks]\nrequirements = [{aerial = 1, ground = 1}]\n'
+                    '[faults]\nplaced = [{robot = "ugv1", time_s = 3.0, factor = 0.0}]\n')
+    assert main(["sim", "run", str(path), "--no-progress", "--ask", "ugv1@4: K[ugv1] status(ugv1, failed)",
+                 "--json", str(tmp_path / "r.json")]) == 0
+    assert capsys.readouterr().out.splitlines()[-1].endswith(": true")
+    import json
+
+    data = json.loads((tmp_path / "r.json").read_text())
+    ugv1 = next(r for r in data["robots"] if r["name"] == "ugv1")
+    assert not ugv1["at_base"] and data["completed"]
