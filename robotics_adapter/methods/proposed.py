@@ -124,6 +124,9 @@ class Mind:
         self.done: set[str] = set()
         self.heard: dict[int, tuple[float, str]] = {}  # teammate -> (time, status) learned at a meeting
         self.met_track: dict[int, int | None] = {}     # teammate -> the particle it announced at the meeting
+        # teammate -> (until when, where): it left a meeting with a task to do there, so until then it is
+        # looked for at the task, not at its particle (the plan overrides the particle)
+        self.away: dict[int, tuple[float, np.ndarray]] = {}
         # task -> robot -> (when it was told, whether it was told to do the task): its latest word
         self.promises: dict[str, dict[str, tuple[float, bool]]] = {}
         self.arrived_at: float | None = None
@@ -383,9 +386,16 @@ class EpistemicController(Controller):
         lost = False
         for j in range(m.n):
             if j in group:
+                m.away.pop(j, None)
                 continue
             b = m.search_index(j)
             if b is None:
+                continue
+            away = self._away(time_s, m, j)
+            if away is not None:  # on its task: look there, and only there
+                if float(np.hypot(*(view.position - away))) <= self._perceive_radius:
+                    m.away.pop(j)  # not at its task: back to its particles
+                    lost |= any(s.kind == "gossip" and s.target == self.info.names[j] for s in m.plan)
                 continue
             p = epoch.particle(j, b - 1)
             if float(np.hypot(*(view.position - p))) <= self._perceive_radius:
@@ -397,6 +407,18 @@ class EpistemicController(Controller):
                 elif any(s.kind == "gossip" and s.target == self.info.names[j] for s in m.plan):
                     lost = True  # re-plan with the next particle
         return lost
+
+    def _away(self, time_s: float, m: Mind, j: int) -> np.ndarray | None:
+        """Where teammate j is believed to be because of the plan it left a meeting with (None: at its
+        particles): until its task is known done or the time it needs has passed."""
+        found = m.away.get(j)
+        if found is None:
+            return None
+        until, xy = found
+        if time_s > until:
+            m.away.pop(j)
+            return None
+        return xy
 
     # -- tasks ------------------------------------------------------------------------------------
     def _hear_tasks(self, minds: list[Mind], views: list[RobotView], perceive: bool = True) -> bool:
@@ -497,9 +519,27 @@ class EpistemicController(Controller):
         for m in minds:
             m.plan = kept[m.name] + [_plan_step(s) for s in steps.get(m.name, ())]
             m.arrived_at = None
+        if len(minds) < len(self.minds):
+            self._note_away(time_s, minds, group)
             if not m.plan and 0 < m.factor < 1 and len(minds) < len(self.minds):
                 m.plan = [PlanStep("return")]  # a degraded robot with no work leaves the search to the others
         self._event(time_s, minds, "allocate", text)
+
+    def _note_away(self, time_s: float, minds: list[Mind], group: Group) -> None:
+        """Each member remembers where the others go for their first task, and until when: the time to
+        get there at their speed (twice the straight line), the task's duration and a margin."""
+        for x in minds:
+            task = next((m for m in x.plan if m.kind == "task" and m.target in x.tasks), None)
+            if task is None:
+                continue
+            known = x.tasks[task.target]
+            view = group[x.index]
+            xy = np.asarray(known.position, dtype=float)
+            speed = max(view.speed_mps * view.speed_factor, 1e-6)
+            until = time_s + 2.0 * float(np.hypot(*(view.position - xy))) / speed + known.duration_s + 10.0
+            for m in minds:
+                if m is not x:
+                    m.away[x.index] = (until, xy)
 
     def _held(self, minds: list[Mind], group: Group) -> set[str]:
         """Open tasks promised in an earlier plan to robots that are not all here: the group keeps those
@@ -598,6 +638,9 @@ class EpistemicController(Controller):
             step = m.plan[0]
             if step.kind == "gossip" and m.epoch is not None:
                 j = self.info.names.index(step.target)
+                away = self._away(time_s, m, j)
+                if away is not None:
+                    return _goal(away)
                 b = m.search_index(j)
                 if b is not None:
                     return _goal(m.epoch.particle(j, b - 1))
