@@ -70,8 +70,15 @@ def _levels(src: np.ndarray, dst: np.ndarray, ranks: np.ndarray) -> np.ndarray:
 
 def _structure(model: KripkeModel, *, plausibility_order: bool = True) -> list[_Edges]:
     found: list[_Edges] = []
+    seen: set[tuple[int, int, int]] = set()  # agents with the very same relations add nothing new
     for agent in model.agents:
         k = model.knowledge(agent)
+        ranks_ = model.plausibility(agent)
+        explicit_ = model.explicit_belief(agent)
+        key = (id(k), id(ranks_), id(explicit_))
+        if key in seen:
+            continue
+        seen.add(key)
         if isinstance(k, BlockRelation) and k.is_partition():
             found.append(_Edges("knowledge", agent, labels=k.labels))
         else:

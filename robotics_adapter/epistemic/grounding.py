@@ -284,9 +284,17 @@ def contract(model: KripkeModel) -> KripkeModel:
     _, representatives = np.unique(ids, return_index=True)
     knowledge: dict[str, Relation] = {}
     plausibility: dict[str, np.ndarray] = {}
+    done: dict[tuple[int, int], str] = {}  # agents with the same relation and ranks share the quotient
     for agent in model.agents:
         relation = model.knowledge(agent)
         ranks = model.plausibility(agent)
+        twin = done.get((id(relation), id(ranks)))
+        if twin is not None:
+            knowledge[agent] = knowledge[twin]
+            if twin in plausibility:
+                plausibility[agent] = plausibility[twin]
+            continue
+        done[(id(relation), id(ranks))] = agent
         if isinstance(relation, BlockRelation) and relation.is_partition():
             graph = sparse.coo_array((np.ones(ids.size), (ids, size + relation.labels)),
                                      shape=(size + relation.block_count,) * 2)
