@@ -240,7 +240,7 @@ class EpistemicController(Controller):
             mind.plan = []
         if facts:
             mind.state.assign([mind.name], facts)
-            self._event(time_s, [mind], "assign", _assignment_text(facts, mind.nb, mind.name))
+            self._event(time_s, [mind], "assign", _assignment_text(facts))
 
     # -- globally connected -----------------------------------------------------------------------
     def _global(self, time_s: float, minds: list[Mind], group: Group) -> None:
@@ -365,7 +365,13 @@ class EpistemicController(Controller):
         facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
         facts += [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
         promises = _merge_promises(minds)
+        away: dict[int, tuple[float, np.ndarray]] = {}  # where absent teammates are working, relayed
         for m in minds:
+            for j, (until, xy) in m.away.items():
+                if j not in group and (j not in away or until > away[j][0]):
+                    away[j] = (until, xy)
+        for m in minds:
+            m.away.update(away)
             m.promises = {tau: dict(who) for tau, who in promises.items()}
             m.state.announce(names, facts)
             m.tasks.update(tasks)
@@ -627,7 +633,7 @@ class EpistemicController(Controller):
                     x.state.assign(names, facts)
                     if x is not m:
                         x.heard[m.index] = (time_s, status)
-                self._event(time_s, minds, "assign", _assignment_text(facts, 0, m.name))
+                self._event(time_s, minds, "assign", _assignment_text(facts))
 
     def _command(self, time_s: float, m: Mind, group: Group) -> Command:
         view = group[m.index]
@@ -773,11 +779,6 @@ def _plan_text(plan: Allocation, first: Mapping[str, int], steps: Mapping[str, t
     return "; ".join(parts)
 
 
-def _assignment_text(facts: list[str], nb: int, name: str) -> str:
-    out = []
-    for f in facts:
-        if f.startswith("~"):
-            out.append(f"{f[1:]} := false")
-        else:
-            out.append(f"{f} := true")
-    return ", ".join(out)
+def _assignment_text(facts: list[str]) -> str:
+    """Literals as the event text of an assignment: ``status(uav1, gossiping) := true, ...``."""
+    return ", ".join(f"{f[1:]} := false" if f.startswith("~") else f"{f} := true" for f in facts)
