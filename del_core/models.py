@@ -29,7 +29,8 @@ from del_core.relations import (
     EdgeRelation,
     FrameProperties,
     Relation,
-    dense_matrix,
+    dense_closure,
+    dense_union,
     union_reachability,
 )
 from del_core.syntax import Atom, Formula
@@ -304,15 +305,7 @@ class KripkeModel:
         seed[origin] = True
         relations = list(self._knowledge.values()) + [self.belief(a) for a in self._agents]
         if self.size <= DENSE_LIMIT:  # small models: a dense fixed point beats building sparse graphs
-            adjacency = np.zeros((self.size, self.size), dtype=bool)
-            for relation in relations:
-                adjacency |= dense_matrix(relation)
-            reached = seed
-            while True:
-                grown = reached | adjacency[reached].any(axis=0)
-                if np.array_equal(grown, reached):
-                    break
-                reached = grown
+            reached = dense_closure(dense_union(relations, self.size), seed)
             return self if reached.all() else self.restrict(reached)
         transposed = [EdgeRelation.from_sparse(r.to_sparse().T.tocsr()) if not r.is_partition() else r
                       for r in relations]

@@ -19,13 +19,15 @@ O(worlds + edges) in numpy, with no Python loop over worlds.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from scipy import sparse
 
-__all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "dense_matrix"]
+__all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "dense_matrix",
+           "dense_union", "dense_closure"]
 
 Mask = np.ndarray  # bool vector over worlds
 Index = np.ndarray  # int64 vector
@@ -424,21 +426,36 @@ def dense_matrix(relation: Relation) -> np.ndarray:
     return matrix
 
 
-def _dense_reachability(relations: list[Relation], bad: Mask, alive: Mask | None) -> Mask:
-    n = bad.size
-    adjacency = np.zeros((n, n), dtype=bool)
+def dense_union(relations: Iterable[Relation], size: int) -> np.ndarray:
+    """The union of relations as one dense boolean matrix (for small models)."""
+    adjacency = np.zeros((size, size), dtype=bool)
     for relation in relations:
         adjacency |= dense_matrix(relation)
+    return adjacency
+
+
+def dense_closure(adjacency: np.ndarray, start: Mask) -> Mask:
+    """``start`` and every world reachable from it (0 or more steps) along a dense adjacency matrix.
+
+    >>> chain = np.array([[0, 1, 0], [0, 0, 1], [0, 0, 0]], dtype=bool)
+    >>> dense_closure(chain, np.array([False, True, False])).tolist()
+    [False, True, True]
+    """
+    reached = np.asarray(start, dtype=bool)
+    while True:
+        grown = np.asarray(reached | adjacency[reached].any(axis=0))
+        if np.array_equal(grown, reached):
+            return reached
+        reached = grown
+
+
+def _dense_reachability(relations: list[Relation], bad: Mask, alive: Mask | None) -> Mask:
+    adjacency = dense_union(relations, bad.size)
     if alive is not None:
         adjacency &= alive[:, None] & alive[None, :]
         bad = bad & alive
-    # worlds reaching a bad world in >= 1 steps: grow backwards from the bad worlds
-    reaches: np.ndarray = np.asarray(adjacency[:, bad].any(axis=1))
-    while True:
-        grown = np.asarray(reaches | adjacency[:, reaches].any(axis=1))
-        if np.array_equal(grown, reaches):
-            return reaches
-        reaches = grown
+    # worlds reaching a bad world in >= 1 steps: the predecessors of the bad worlds, and theirs
+    return dense_closure(adjacency.T, np.asarray(adjacency[:, bad].any(axis=1)))
 
 
 def _csr(rows: Index, cols: Index, size: int) -> sparse.csr_array:

@@ -58,6 +58,16 @@ class GridSpec:
         """Centres ``(n, 2)`` of many cells."""
         return np.stack([(np.asarray(cols) + 0.5) * self.cell_m, (np.asarray(rows) + 0.5) * self.cell_m], axis=-1)
 
+    def cells_within(self, point: tuple[float, float] | np.ndarray, radius_m: float) -> np.ndarray:
+        """Boolean grid: the cells whose centre lies within ``radius_m`` of ``point``.
+
+        >>> GridSpec(2, 3, 1.0).cells_within((0.5, 0.5), 1.0).astype(int).tolist()
+        [[1, 1, 0], [1, 0, 0]]
+        """
+        xs = (np.arange(self.cols) + 0.5) * self.cell_m
+        ys = (np.arange(self.rows) + 0.5) * self.cell_m
+        return np.hypot(xs[None, :] - point[0], ys[:, None] - point[1]) <= radius_m
+
     def inside(self, xy: np.ndarray) -> np.ndarray:
         """Whether points ``(..., 2)`` lie inside the grid's area."""
         w, h = self.size_m

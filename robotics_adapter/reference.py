@@ -63,8 +63,6 @@ class ReferenceController(Controller):
         self.goal: list[np.ndarray | None] = [None] * n
         self.goal_time = [-np.inf] * n
         self.dead = [np.zeros(info.grid.shape, dtype=bool) for _ in range(n)]
-        rows, cols = np.indices(info.grid.shape)
-        self._centres = info.grid.centers(rows, cols)
 
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
         for view in group.values():
@@ -173,5 +171,4 @@ class ReferenceController(Controller):
         return ids, np.array(positions)
 
     def _kill(self, robot: int, goal: np.ndarray, radius_m: float) -> None:
-        offset = self._centres - goal
-        self.dead[robot] |= np.hypot(offset[..., 0], offset[..., 1]) <= radius_m
+        self.dead[robot] |= self.info.grid.cells_within(goal, radius_m)

@@ -90,6 +90,7 @@ class CommonEpoch:
         self.travelled = np.zeros(n)
         self._trail_xy: list[list[np.ndarray]] = [[p.copy()] for p in self.c]
         self._trail_s: list[list[float]] = [[0.0] for _ in range(n)]
+        self._trail_s_array: dict[int, np.ndarray] = {}  # arc lengths as arrays, rebuilt after a step
         self.navigators = [Navigator(info.grid, info.motion) for _ in range(n)]
         self.plans = [list(p) for p in (plans or [[] for _ in range(n)])]
         self._stay_until: list[float | None] = [None] * n
@@ -137,6 +138,7 @@ class CommonEpoch:
                 self.travelled[j] += length
                 self._trail_xy[j].append(new.copy())
                 self._trail_s[j].append(float(self.travelled[j]))
+                self._trail_s_array.pop(j, None)
         self._scan()
 
     def _scan(self) -> None:
@@ -223,8 +225,7 @@ class CommonEpoch:
         self.meeting_since_s = self.time_s
 
     def _kill(self, goal: np.ndarray, radius_m: float) -> None:
-        offset = self._centres - goal
-        self.dead |= np.hypot(offset[..., 0], offset[..., 1]) <= radius_m
+        self.dead |= self.info.grid.cells_within(goal, radius_m)
 
     # -- particles --------------------------------------------------------------------------------
     def particle(self, robot: int, b: int) -> np.ndarray:
@@ -232,7 +233,9 @@ class CommonEpoch:
         if b == 0:
             return self.c[robot].copy()
         budget = self.factors[b] * self.speeds[robot] * (self.time_s - self.t0)
-        s = np.asarray(self._trail_s[robot])
+        s = self._trail_s_array.get(robot)
+        if s is None:  # particles are asked many times per step (search, plans, pictures): convert once
+            s = self._trail_s_array[robot] = np.asarray(self._trail_s[robot])
         if budget >= s[-1]:
             return self.c[robot].copy()
         k = int(np.searchsorted(s, budget, side="right")) - 1

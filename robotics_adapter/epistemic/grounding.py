@@ -62,7 +62,7 @@ from del_core.bisimulation import bisimulation_classes, bisimulation_contraction
 from del_core.errors import EpiplanError, ModelError, UnknownAgentError
 from del_core.models import KripkeModel, SubsetNames
 from del_core.parsing import as_formula
-from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation, dense_matrix
+from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation, dense_closure, dense_union
 from del_core.syntax import BOTTOM, TOP, And, Atom, Common, Formula, Not, agents_of, atoms_of, conjunction
 from del_core.update import product_update
 
@@ -210,16 +210,10 @@ def _commonly_known(model: KripkeModel, members: Sequence[str], literals: Sequen
         conj = conjunction([a if positive else Not(a) for a, positive in literals])
         common = And(conj, Common(tuple(members), conj))
         return bool(model.truth_vector(common)[model.designated_indices].all())
-    adjacency = np.zeros((model.size, model.size), dtype=bool)
-    for agent in members:
-        adjacency |= dense_matrix(model.knowledge(agent))
-    reached = np.zeros(model.size, dtype=bool)
-    reached[model.designated_indices] = True
-    while True:
-        grown = reached | adjacency[reached].any(axis=0)
-        if np.array_equal(grown, reached):
-            return bool(truth[reached].all())
-        reached = grown
+    start = np.zeros(model.size, dtype=bool)
+    start[model.designated_indices] = True
+    reached = dense_closure(dense_union((model.knowledge(a) for a in members), model.size), start)
+    return bool(truth[reached].all())
 
 
 def _serial(relation: Relation) -> bool:
@@ -474,33 +468,30 @@ class EpistemicState:
         tasks = sorted((k for k in self._components if k not in self.robots), key=lambda t: int(t[3:]))
         return [*self.robots, *tasks]
 
-    def _store(self, key: str, action: ActionModel, updated: KripkeModel) -> None:
-        self._answers: dict[str | Formula, bool] = {}
-        # contraction (bisimulation) costs more than the update itself on a handful of worlds: do it only
-        # once a component outgrows twice the two-layer shape, 4 (n + 1) worlds
-        big = updated.size > 4 * (self.n_particles + 1)
-        self._components[key] = contract(updated) if self.contract and big else updated
-        self._log.append((key, action))
-
-    def _apply(self, key: str, action: ActionModel, memo: Hashable | None = None) -> None:
-        """Update one component; ``memo`` names the action exactly, so that the same update of the same
-        (immutable, shared) component in another robot's state is computed once."""
-        model = self.component(key)
-        if memo is None:
-            self._store(key, action, product_update(model, action))
-            return
+    def _updated(self, model: KripkeModel, action: ActionModel, memo: Hashable) -> KripkeModel:
+        """``model`` updated by ``action`` (named exactly by ``memo``), contracted once it outgrows twice
+        the two-layer shape, 4 (n + 1) worlds (below that, contraction costs more than it saves). The same
+        update of the same (immutable, shared) component in another robot's state is computed once."""
         cache_key = (id(model), self.contract, memo)
         hit = _UPDATES.get(cache_key)
         if hit is not None and hit[0] is model:
             _UPDATES.move_to_end(cache_key)
-            self._answers = {}
-            self._components[key] = hit[1]
-            self._log.append((key, action))
-            return
-        self._store(key, action, product_update(model, action))
-        _UPDATES[cache_key] = (model, self._components[key])
+            return hit[1]
+        updated = product_update(model, action)
+        if self.contract and updated.size > 4 * (self.n_particles + 1):
+            updated = contract(updated)
+        _UPDATES[cache_key] = (model, updated)
         if len(_UPDATES) > _UPDATE_CACHE_SIZE:
             _UPDATES.popitem(last=False)
+        return updated
+
+    def _adopt(self, key: str, action: ActionModel, model: KripkeModel) -> None:
+        self._answers: dict[str | Formula, bool] = {}
+        self._components[key] = model
+        self._log.append((key, action))
+
+    def _apply(self, key: str, action: ActionModel, memo: Hashable) -> None:
+        self._adopt(key, action, self._updated(self.component(key), action, memo))
 
     # -- actions ---------------------------------------------------------------------------------
     def reset(self, statuses: Mapping[str, str], tracks: Mapping[str, int | None] | None = None,
@@ -614,24 +605,11 @@ class EpistemicState:
                 continue                # up to bisimulation, so it is skipped
             if _literal_truth(model, literals)[model.designated_indices].any():
                 action = private_announcement(conj, members, name="announce")
-                memo = (id(model), self.contract, ("announce", members, str(conj)))
-                hit = _UPDATES.get(memo)
-                if hit is not None and hit[0] is model:
-                    usable: KripkeModel | None = hit[1] if hit[1] is not model else None
-                    if usable is not None:
-                        self._answers = {}
-                        self._components[key] = usable
-                        self._log.append((key, action))
-                        kinds.append("announce")
-                        continue
-                else:
-                    updated = product_update(model, action)
-                    if all(_serial(updated.knowledge(a)) for a in members):
-                        self._store(key, action, updated)
-                        _UPDATES[memo] = (model, self._components[key])
-                        kinds.append("announce")
-                        continue
-                    _UPDATES[memo] = (model, model)  # remembered: this announcement is not usable
+                updated = self._updated(model, action, ("announce", members, str(conj)))
+                if all(_serial(updated.knowledge(a)) for a in members):  # (a quotient keeps seriality)
+                    self._adopt(key, action, updated)
+                    kinds.append("announce")
+                    continue
             completion = self._completion(key, literals)
             self._apply(key, private_assignment(completion, members, name="relay"),
                         ("relay", members, _assignment_key(completion)))
@@ -671,12 +649,10 @@ class EpistemicState:
         """Truth at every designated world, on the product of just the components the formula mentions.
 
         Answers are remembered until the next update (a controller asks the same questions every step)."""
-        answers: dict[str | Formula, bool] = self.__dict__.setdefault("_answers", {})
-        if formula in answers:
-            return answers[formula]
-        answer = self._holds(formula)
-        answers[formula] = answer
-        return answer
+        found = self._answers.get(formula)
+        if found is None:
+            found = self._answers[formula] = self._holds(formula)
+        return found
 
     def _holds(self, formula: str | Formula) -> bool:
         f = as_formula(formula)

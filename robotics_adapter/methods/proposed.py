@@ -178,8 +178,6 @@ class EpistemicController(Controller):
         self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
         self.top_speeds = np.array([info.robot_types[t].speed_mps for t in info.team], dtype=float)
         self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
-        rows, cols = np.indices(info.grid.shape)
-        self._centres = info.grid.centers(rows, cols)
         self._perceive_radius = max(info.comms_range_m - info.epistemic.perception_margin_m, 0.0) \
             if np.isfinite(info.comms_range_m) else np.inf
 
@@ -464,7 +462,7 @@ class EpistemicController(Controller):
             facts = [f"done({t})" for t in sorted(done_now)]
             for m in minds:
                 m.state.assign([x.name for x in minds], facts)
-            self._event(views[0].time_s, minds, "assign", ", ".join(f"{f} := true" for f in facts))
+            self._event(views[0].time_s, minds, "assign", _assignment_text(facts))
         for m in minds:
             m.done |= done_now
             m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
@@ -522,13 +520,14 @@ class EpistemicController(Controller):
             for m in minds:
                 for tau, word in told.items():
                     m.promises.setdefault(tau, {}).update(word)
+        local = len(minds) < len(self.minds)
         for m in minds:
             m.plan = kept[m.name] + [_plan_step(s) for s in steps.get(m.name, ())]
             m.arrived_at = None
-        if len(minds) < len(self.minds):
-            self._note_away(time_s, minds, group)
-            if not m.plan and 0 < m.factor < 1 and len(minds) < len(self.minds):
+            if not m.plan and 0 < m.factor < 1 and local:
                 m.plan = [PlanStep("return")]  # a degraded robot with no work leaves the search to the others
+        if local:
+            self._note_away(time_s, minds, group)
         self._event(time_s, minds, "allocate", text)
 
     def _note_away(self, time_s: float, minds: list[Mind], group: Group) -> None:
@@ -625,15 +624,21 @@ class EpistemicController(Controller):
             status = self._wanted_status(time_s, m, group)
             if status == m.status:
                 continue
-            m.status = status
-            if log:  # a new status is seen by the robot's connected group (they are in contact)
-                facts = [f"status({m.name}, {status})"]
-                names = [x.name for x in minds]
-                for x in minds:
-                    x.state.assign(names, facts)
-                    if x is not m:
-                        x.heard[m.index] = (time_s, status)
-                self._event(time_s, minds, "assign", _assignment_text(facts))
+            if log:
+                self._set_status(time_s, m, minds, status)
+            else:  # the reset that follows announces it to everyone
+                m.status = status
+
+    def _set_status(self, time_s: float, m: Mind, minds: list[Mind], status: str) -> None:
+        """A new status, seen by the robot's connected group (they are in contact)."""
+        m.status = status
+        facts = [f"status({m.name}, {status})"]
+        names = [x.name for x in minds]
+        for x in minds:
+            x.state.assign(names, facts)
+            if x is not m:
+                x.heard[m.index] = (time_s, status)
+        self._event(time_s, minds, "assign", _assignment_text(facts))
 
     def _command(self, time_s: float, m: Mind, group: Group) -> Command:
         view = group[m.index]
@@ -674,9 +679,7 @@ class EpistemicController(Controller):
             # (a slowed robot on its own goes straight home, where the team meets, rather than cover alone)
             goal = self._explore(time_s, m, group) if len(group) > 1 or m.factor >= 1 else None
             if goal is None:
-                m.status = "returning"
-                m.state.assign([m.name], [f"status({m.name}, returning)"])
-                self._event(time_s, [m], "assign", f"status({m.name}, returning) := true")
+                self._set_status(time_s, m, [self.minds[k] for k in sorted(group)], "returning")
                 return Command(goal=home)
             return _goal(goal)
         return _goal(own)
@@ -709,8 +712,7 @@ class EpistemicController(Controller):
         grid = self.info.grid
         goal = m.goal
         if goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
-            offset = self._centres - goal
-            m.dead |= np.hypot(offset[..., 0], offset[..., 1]) <= (2.0 if view.nav_status == NAV_ARRIVED else 1.0)
+            m.dead |= grid.cells_within(goal, 2.0 if view.nav_status == NAV_ARRIVED else 1.0)
             goal = None
         frontier = self._frontier_cells(m, view)
         if goal is not None and frontier[grid.to_cell(goal)] and \
