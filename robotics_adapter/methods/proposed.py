@@ -189,15 +189,16 @@ class EpistemicController(Controller):
         lines = []
         for m in self.minds:
             if m.epoch is None:
-                lines.append(f"{m.name} [{m.status}]: all connected")
+                lines.append(f"{m.name} {m.status:<9} all connected")
                 continue
             parts = []
             for j in range(m.n):
                 if j == m.index:
                     continue
                 b = m.search_index(j)
-                parts.append(f"{self.info.names[j]}@{b if b is not None else 'lost'}")
-            lines.append(f"{m.name} [{m.status}] p{m.track or '-'}: B " + " ".join(parts))
+                parts.append(f"{self.info.names[j]} at p{b}" if b is not None else f"{self.info.names[j]} lost")
+            own = f"on p{m.track}" if m.track is not None else "stopped"
+            lines.append(f"{m.name} {m.status:<9} {own}; believes " + ", ".join(parts))
         return Overlay(particles=epoch.particles() if epoch is not None else None,
                        meeting=None if epoch is None or epoch.meeting is None else epoch.meeting.copy(),
                        statuses=tuple(m.status for m in self.minds), beliefs=tuple(lines))
