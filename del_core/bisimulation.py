@@ -28,7 +28,7 @@ from scipy.sparse import csgraph
 
 from del_core.errors import ModelError
 from del_core.models import KripkeModel, SubsetNames
-from del_core.relations import BlockRelation, EdgeRelation, Relation
+from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation
 from del_core.syntax import TOP, BelievesPossible, Formula, Not, Possible, conjunction
 
 __all__ = ["bisimulation_classes", "bisimulation_contraction", "bisimilar", "distinguishing_formula",
@@ -197,12 +197,53 @@ def _stable(structure: list[_Edges], ids: np.ndarray) -> bool:
     return True
 
 
+def _dense_matrices(structure: list[_Edges], n: int) -> list[np.ndarray]:
+    """Each relation as n x n 0/1 matrices (one per plausibility level where levels matter)."""
+    matrices: list[np.ndarray] = []
+    for edges in structure:
+        if edges.labels is not None:
+            matrices.append((edges.labels[:, None] == edges.labels[None, :]).astype(np.float32))
+            continue
+        assert edges.src is not None and edges.dst is not None
+        levels = np.zeros(edges.src.size, dtype=np.int64) if edges.levels is None else edges.levels
+        for level in range(int(levels.max(initial=0)) + 1):
+            matrix = np.zeros((n, n), dtype=np.float32)
+            keep = levels == level
+            matrix[edges.src[keep], edges.dst[keep]] = 1.0
+            matrices.append(matrix)
+    return matrices
+
+
+def _refine_dense(structure: list[_Edges], initial: np.ndarray) -> list[np.ndarray]:
+    """:func:`_refine` for small models, exactly: a world's signature is its block and, per relation
+    (and level), the set of blocks it reaches, as rows of a 0/1 matrix product (no hashing)."""
+    history = [initial]
+    ids = initial
+    n = ids.size
+    matrices = _dense_matrices(structure, n)
+    while True:
+        count = int(ids.max()) + 1
+        members = np.zeros((n, count), dtype=np.float32)
+        members[np.arange(n), ids] = 1.0
+        reached = [ids.astype(np.int64).view(np.uint8).reshape(n, 8)]
+        reached += [np.packbits(matrix @ members > 0, axis=1) for matrix in matrices]
+        table = np.ascontiguousarray(np.concatenate(reached, axis=1))
+        rows = table.view(np.dtype((np.void, table.shape[1]))).reshape(-1)
+        new_ids = np.unique(rows, return_inverse=True)[1].reshape(-1).astype(np.int64)
+        if int(new_ids.max()) + 1 == count:
+            return history
+        ids = new_ids
+        history.append(ids)
+
+
 def _refine(structure: list[_Edges], initial: np.ndarray, rng: np.random.Generator) -> list[np.ndarray]:
     """Block ids per refinement round (round 0 = valuation classes), until stable."""
     history = [initial]
     ids = initial
     if int(ids.max()) + 1 == ids.size:  # every world already alone: nothing to refine
         return history
+    if ids.size <= DENSE_LIMIT:
+        return _refine_dense(structure, initial)
     while True:
         count = int(ids.max()) + 1
         columns = [ids.astype(np.uint64)]

@@ -185,6 +185,9 @@ _UPDATES: OrderedDict[tuple[object, ...], tuple[KripkeModel, KripkeModel]] = Ord
 """(component, action) -> updated component: robots that hold the same component and apply the same
 action (every robot's ``lose_contact`` of teammate j after a reset, a group's announcement) share it."""
 _UPDATE_CACHE_SIZE = 20_000
+_ANSWERS: OrderedDict[tuple[object, ...], tuple[tuple[KripkeModel, ...], bool]] = OrderedDict()
+"""(formula, components it mentions) -> answer, shared by robots that hold the same components."""
+_ANSWER_CACHE_SIZE = 50_000
 
 
 def _assignment_key(assignment: Mapping[Atom, Formula]) -> tuple[tuple[str, str], ...]:
@@ -343,6 +346,7 @@ class EpistemicState:
         self._log: list[tuple[str, ActionModel]] = []
         self._priors: dict[str, KripkeModel] = {}
         self._products: dict[tuple[str, ...], tuple[tuple[KripkeModel, ...], KripkeModel]] = {}
+        self._answers: dict[str | Formula, tuple[tuple[str, ...], tuple[KripkeModel, ...], bool]] = {}
         one = BlockRelation(np.zeros(1, dtype=np.int64))  # one object for all: updates share the work
         self._blocks_one = {a: one for a in names}
         self.reset({r: "exploring" for r in names})
@@ -486,7 +490,6 @@ class EpistemicState:
         return updated
 
     def _adopt(self, key: str, action: ActionModel, model: KripkeModel) -> None:
-        self._answers: dict[str | Formula, bool] = {}
         self._components[key] = model
         self._log.append((key, action))
 
@@ -648,22 +651,36 @@ class EpistemicState:
     def holds(self, formula: str | Formula) -> bool:
         """Truth at every designated world, on the product of just the components the formula mentions.
 
-        Answers are remembered until the next update (a controller asks the same questions every step)."""
-        found = self._answers.get(formula)
-        if found is None:
-            found = self._answers[formula] = self._holds(formula)
-        return found
-
-    def _holds(self, formula: str | Formula) -> bool:
+        An answer is remembered until one of the components it mentions changes (a controller asks the
+        same questions every step, and most updates touch one component), and shared with every robot
+        that holds the same components."""
+        entry = self._answers.get(formula)
+        if entry is not None and all(self.component(k) is m for k, m in zip(entry[0], entry[1], strict=True)):
+            return entry[2]
         f = as_formula(formula)
+        keys = self._formula_keys(f)
+        models = tuple(self.component(k) for k in keys)
+        shared_key = (f, *map(id, models))
+        hit = _ANSWERS.get(shared_key)
+        if hit is not None and all(a is b for a, b in zip(hit[0], models, strict=True)):
+            answer = hit[1]
+        else:
+            answer = self._product_of(keys).holds(f)
+            _ANSWERS[shared_key] = (models, answer)
+            if len(_ANSWERS) > _ANSWER_CACHE_SIZE:
+                _ANSWERS.popitem(last=False)
+        self._answers[formula] = (keys, models, answer)
+        return answer
+
+    def _formula_keys(self, f: Formula) -> tuple[str, ...]:
+        """The components ``f`` mentions: robots in team order, then tasks by number."""
         unknown = sorted(agents_of(f) - set(self.robots))
         if unknown:
             raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "
                                     f"the robots are {', '.join(self.robots)}")
         keys = {self._key_of(a) for a in atoms_of(f)}
-        order = {k: i for i, k in enumerate(self._keys())}
-        ordered = sorted(keys, key=lambda k: (order.get(k, len(order)), int(k[3:]) if k not in self.robots else 0))
-        return self._product_of(ordered).holds(f)
+        robots = [r for r in self.robots if r in keys]
+        return (*robots, *sorted(keys - set(robots), key=lambda t: int(t[3:])))
 
     def joint_model(self, tasks: Iterable[str] = ()) -> KripkeModel:
         """The test oracle: the product of the components right after the last reset (and the priors of

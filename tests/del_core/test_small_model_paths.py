@@ -59,3 +59,23 @@ def test_pairs_build_the_same_relation_as_a_sparse_matrix(pairs):
     reference = EdgeRelation.from_sparse(matrix)
     assert built.indptr.tolist() == reference.indptr.tolist()
     assert built.indices.tolist() == reference.indices.tolist()
+
+
+@settings(max_examples=150, deadline=None)
+@given(kripke_models(max_worlds=8))
+def test_dense_bisimulation_refinement_equals_the_hashed_one(model):
+    """Same partition in every round (up to block numbering), with or without plausibility levels."""
+    from del_core import bisimulation
+
+    structure = bisimulation._structure(model)
+    initial = bisimulation._valuation_classes(model, equal_ranks=True)
+    dense = bisimulation._refine(structure, initial, np.random.default_rng(0))
+    saved = bisimulation.DENSE_LIMIT
+    bisimulation.DENSE_LIMIT = 0
+    try:
+        hashed = bisimulation._refine(structure, initial, np.random.default_rng(0))
+    finally:
+        bisimulation.DENSE_LIMIT = saved
+    assert len(dense) == len(hashed)
+    for a, b in zip(dense, hashed, strict=True):  # one bijection between block ids per round
+        assert len(set(zip(a.tolist(), b.tolist(), strict=True))) == len(set(a.tolist())) == len(set(b.tolist()))
