@@ -215,6 +215,10 @@ class EpistemicController(Controller):
         minds = [self.minds[m] for m in members]
         for mind in minds:
             self._faults(time_s, mind, group[mind.index])
+        if len(minds) > 1:  # the group shares which frontier goals proved unreachable or were visited
+            dead = np.logical_or.reduce([m.dead for m in minds])
+            for mind in minds:
+                mind.dead = dead.copy()
         if len(members) == len(self.minds):
             self._global(time_s, minds, group)
         else:
@@ -363,6 +367,7 @@ class EpistemicController(Controller):
                     heard[j] = (t, s)
         facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
         facts += [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
+        facts += self._misses(minds, group)
         promises = _merge_promises(minds)
         away: dict[int, tuple[float, np.ndarray]] = {}  # where absent teammates are working, relayed
         for m in minds:
@@ -381,6 +386,19 @@ class EpistemicController(Controller):
                     m.heard[other.index] = (time_s, other.status)
                     m.met_track[other.index] = other.track
         self._event(time_s, minds, "announce", " & ".join(facts))
+
+    def _misses(self, minds: list[Mind], group: Group) -> list[str]:
+        """What the members know of where absent teammates are not, shared: every particle before the
+        furthest search index of any member (``~track(j, b)``; all of them for a teammate one lost)."""
+        facts = []
+        for j in range(self.minds[0].n):
+            if j in group:
+                continue
+            indices = [m.search_index(j) for m in minds]
+            furthest = max(self.minds[0].nb + 1 if b is None else b for b in indices)
+            if any(b != furthest for b in indices):
+                facts += [f"~track({self.info.names[j]}, {b})" for b in range(1, furthest)]
+        return facts
 
     def _search(self, time_s: float, m: Mind, group: Group) -> bool:
         """Look for teammates at their particles; return whether one turned out lost."""
