@@ -40,6 +40,7 @@ import numpy as np
 
 from del_core.errors import ConfigError
 from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
+from robotics_adapter.allocation.local_search import descend, kick
 from robotics_adapter.allocation.objective import simulate
 from robotics_adapter.allocation.problem import AllocationProblem
 from robotics_adapter.allocation.result import Allocation, build_allocation
@@ -81,6 +82,12 @@ class GAConfig:
         Selection pressure of the fitness ``exp(-beta * (cost - best) / best)``.
     threshold : float
         Algorithm 1's ``rand() > threshold`` test for assigning a task before everybody is informed.
+    local_search : bool
+        Polish the best plan by :func:`~robotics_adapter.allocation.local_search.descend` whenever the
+        GA stalls (and at the end); ``False`` is the paper's plain GA.
+    restarts : int
+        When the GA stalls on a plan that is already a local optimum, start again this many times from
+        a fresh Algorithm 1 population (keeping the elite) instead of stopping.
 
     Examples
     --------
@@ -90,19 +97,25 @@ class GAConfig:
 
     population: int = 48
     generations: int = 300
-    stall: int = 30
+    stall: int = 3
     elite: int = 2
     crossover_rate: float = 0.9
     mutation_rate: float = 1.0
     remove_rate: float = 0.5
     beta: float = 5.0
     threshold: float = 0.5
+    local_search: bool = True
+    kicks: int = 30
+    kick_moves: int = 4
+    restarts: int = 0
+    neighbourhood: int = 1500
+    evaluations: int = 12_000
 
     def __post_init__(self) -> None:
         if self.population < 2 or not 0 <= self.elite < self.population:
             raise ConfigError("GA population must be >= 2 and elite in [0, population)")
-        if self.generations < 0 or self.stall < 1:
-            raise ConfigError("GA generations must be >= 0 and stall >= 1")
+        if self.generations < 0 or self.stall < 1 or self.restarts < 0:
+            raise ConfigError("GA generations must be >= 0, stall >= 1 and restarts >= 0")
         rates = (self.crossover_rate, self.mutation_rate, self.remove_rate, self.threshold)
         if not all(0.0 <= r <= 1.0 for r in rates) or self.beta <= 0:
             raise ConfigError("GA rates and threshold must lie in [0, 1] and beta must be positive")
@@ -163,6 +176,15 @@ def _offspring(rng: np.random.Generator, compiled: Compiled, parents: np.ndarray
     return rows.reshape(parents.shape)
 
 
+def _encode(genes: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """Ordered columns ``(n, T)`` -> one chromosome of ``shape`` ``(n, depth, C)``: step k at epoch k."""
+    bits = np.zeros(shape, dtype=bool)
+    for i, row in enumerate(genes):
+        steps = row[row >= 0]
+        bits[i, np.arange(steps.size), steps] = True
+    return bits
+
+
 def allocate(
     problem: AllocationProblem,
     *,
@@ -197,15 +219,57 @@ def allocate(
     population = warm_start(compiled, rng, config.population, config.threshold)
     costs = _costs(compiled, population)
     best = int(np.argmin(costs))
-    best_genes, best_cost = population[best].copy(), float(costs[best])
-    warm_cost, stalled, stopped_by, generation = best_cost, 0, "generations", 0
+    current, current_cost = population[best].copy(), float(costs[best])  # this phase's incumbent
+    best_genes, best_cost = current, current_cost  # the best over all phases
+    warm_cost, stalled, stopped_by, generation = current_cost, 0, "generations", 0
+    polished = False  # whether the incumbent is already a local optimum
+    phases, kicks, spent = config.restarts + 1, config.kicks, 0
+    share = config.evaluations // phases  # local-search evaluations per phase
     children = config.population - config.elite
+
+    def adopt(genes: np.ndarray, cost: float) -> None:
+        nonlocal current, current_cost, best_genes, best_cost
+        current, current_cost = genes, cost
+        if cost < best_cost - 1e-9:
+            best_genes, best_cost = genes, cost
+
+    def polish(genes: np.ndarray) -> bool:
+        """Descend from ``genes`` (ordered columns); adopt the result if it beats the incumbent."""
+        nonlocal spent
+        found, cost, scored = descend(compiled, genes, rng=rng, limit=config.neighbourhood, budget=share - spent)
+        spent += scored
+        if not cost < current_cost - 1e-9:
+            return False
+        adopt(_encode(found, current.shape), cost)
+        worst = int(np.argmax(costs))
+        population[worst], costs[worst] = current, current_cost
+        return True
+
     while generation < config.generations:
-        if stalled >= config.stall:
-            stopped_by = "stall"
-            break
         if budget_s is not None and time.perf_counter() - clock_start >= budget_s:
             stopped_by = "budget"
+            break
+        if stalled >= config.stall:
+            searching = config.local_search and spent < share
+            if searching and not polished:
+                polish(decode(current[None])[0])
+                polished, stalled = True, 0
+                continue
+            if searching and kicks > 0:  # iterated local search: perturb the local optimum, descend again
+                kicks -= 1
+                if polish(kick(compiled, decode(current[None])[0], rng, config.kick_moves)):
+                    kicks = config.kicks
+                continue
+            phases -= 1
+            if phases > 0:  # a fresh, independent phase from a new Algorithm 1 population
+                stalled, kicks, spent, polished = 0, config.kicks, 0, False
+                population = warm_start(compiled, rng, config.population, config.threshold)
+                costs = _costs(compiled, population)
+                best = int(np.argmin(costs))
+                current, current_cost = population[best].copy(), float(costs[best])
+                adopt(current, current_cost)
+                continue
+            stopped_by = "stall"
             break
         elite = np.argsort(costs, kind="stable")[: config.elite]
         parents = population[_roulette(rng, costs, config.beta, children)]
@@ -214,10 +278,14 @@ def allocate(
         costs = np.concatenate([costs[elite], _costs(compiled, offspring)])
         generation += 1
         best = int(np.argmin(costs))
-        if costs[best] < best_cost:
-            best_genes, best_cost, stalled = population[best].copy(), float(costs[best]), 0
+        if costs[best] < current_cost - 1e-9:
+            adopt(population[best].copy(), float(costs[best]))
+            stalled, polished = 0, False
         else:
             stalled += 1
+    if config.local_search and not polished and stopped_by != "budget":
+        spent = 0
+        polish(decode(current[None])[0])
     return build_allocation(
         problem,
         plans_of(compiled, decode(best_genes[None])[0]),
