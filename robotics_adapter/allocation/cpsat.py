@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from del_core.errors import ConfigError
-from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
+from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of, plans_to_genes
 from robotics_adapter.allocation.problem import AllocationProblem
 from robotics_adapter.allocation.result import Allocation, build_allocation
 
@@ -74,11 +74,12 @@ def solve_cpsat(
     time_limit_s: float = 10.0,
     workers: int = 1,
     scale: float = 1000.0,
-    upper_bound: float | None = None,
+    initial: Allocation | None = None,
 ) -> CpSatResult:
     """The optimal allocation by CP-SAT (see the module docstring).
 
-    ``upper_bound`` (the cost of any feasible plan, e.g. the GA's) bounds every time variable and prunes.
+    ``initial`` (a feasible allocation, e.g. the GA's) is given to CP-SAT as a hint, and its cost bounds
+    every time variable.
     ``workers=1`` is deterministic; more workers are faster but may return another plan of equal cost.
     Raises :class:`ConfigError` when OR-Tools is missing or the team cannot cover every task.
     """
@@ -96,9 +97,8 @@ def solve_cpsat(
     to_base = np.ceil(c.to_base * scale - 1e-9).astype(np.int64) if problem.return_to_base else \
         np.zeros_like(c.to_base, dtype=np.int64)
     duration = [ticks(d) for d in c.duration]
-    if upper_bound is None:
-        upper_bound = _crude_upper_bound(c)
-    horizon = ticks(upper_bound) + 1 + int(sum(duration))
+    upper_bound = initial.cost if initial is not None and initial.feasible else _crude_upper_bound(c)
+    horizon = ticks(upper_bound) + ticks(float(np.max(c.free_at, initial=0.0))) + 1 + int(sum(duration))
     model = cp_model.CpModel()
     start = [model.NewIntVar(0, horizon, f"start_t{t}") for t in range(m)]
     reached = {g: model.NewIntVar(0, horizon, f"reach_g{g}") for g in range(m, c.n_columns)}
@@ -164,6 +164,8 @@ def solve_cpsat(
         model.AddCircuit([(a, b, lit) for (a, b), lit in arcs.items()])
         arcs_of.append(arcs)
     model.Add(sum(makespan) <= ticks(upper_bound) + 2 * len(visit) + n)  # no better than the bound given: pruned
+    if initial is not None and initial.feasible:
+        _hint(model, c, initial, columns, visit, arcs_of)
     model.Minimize(sum(makespan))
     solver = cp_model.CpSolver()
     solver.parameters.max_time_in_seconds = float(time_limit_s)
@@ -179,6 +181,24 @@ def solve_cpsat(
                                   compiled=c)
     return CpSatResult(allocation, status == cp_model.OPTIMAL, solver.BestObjectiveBound() / scale,
                        solver.WallTime())
+
+
+def _hint(model, c: Compiled, start: Allocation, columns, visit, arcs_of) -> None:  # type: ignore[no-untyped-def]
+    """Hint CP-SAT with a known plan: the columns each robot takes and the arcs of its route."""
+    genes, _ = plans_to_genes(c, start.steps())
+    informer = {int(c.target[x]): x for row in genes[0] for x in row if x >= c.m}
+    for i, row in enumerate(genes[0]):
+        steps = [int(x) for x in row if x >= 0]
+        nodes = {x: 1 + k for k, x in enumerate(columns[i])}
+        met = {g: 1 + len(nodes) + k for k, g in enumerate(c.gossip_of[i])}
+        for x in columns[i]:
+            model.AddHint(visit[i, x], x in steps)
+        path = [0] + ([met[informer[i]]] if steps and i in informer and not c.connected[i] else [])
+        path += [nodes[x] for x in steps] + [0]
+        taken = set(zip(path[:-1], path[1:], strict=True)) if steps else {(0, 0)}
+        for arc, literal in arcs_of[i].items():
+            if arc[0] != arc[1] or arc == (0, 0):
+                model.AddHint(literal, arc in taken)
 
 
 def _route(solver, arcs: dict[tuple[int, int], object], columns: list[int]) -> list[int]:  # type: ignore[no-untyped-def]

@@ -1,4 +1,4 @@
-"""Exact allocation by enumeration, for small instances (tests and the benchmark's optimality gap).
+"""Exact allocation: enumeration for small instances, the CP-SAT model of :mod:`.cpsat` past them.
 
 The enumeration covers every plan that can be optimal when travel times obey the triangle inequality
 (the default straight-line time does, and so do shortest-path distances): removing a robot from a task,
@@ -32,6 +32,8 @@ import numpy as np
 
 from del_core.errors import ConfigError
 from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
+from robotics_adapter.allocation.cpsat import solve_cpsat
+from robotics_adapter.allocation.genetic import allocate
 from robotics_adapter.allocation.objective import simulate
 from robotics_adapter.allocation.problem import AllocationProblem
 from robotics_adapter.allocation.result import Allocation, build_allocation
@@ -106,16 +108,49 @@ def _orders(steps: list[list[int]], depth: int) -> np.ndarray:
     return genes
 
 
-def solve_exact(problem: AllocationProblem, *, max_candidates: int = 2_000_000) -> Allocation:
-    """The optimal allocation (same objective as :func:`allocate`) by exhaustive enumeration.
+def _enumeration_size(compiled: Compiled) -> int | None:
+    """How many plans enumeration would score, or None when it is clearly more than ever sensible
+    (the covers and gossip patterns alone exceed ``_PATTERN_LIMIT``)."""
+    covers = [len(_minimal_covers(compiled, t)) for t in range(compiled.m)]
+    options = [len(_gossip_options(compiled, j)) for j in range(compiled.n) if not compiled.connected[j]]
+    if math.prod(covers) * math.prod(options) > _PATTERN_LIMIT:
+        return None
+    return sum(math.prod(math.factorial(len(s)) for s in steps) for steps in _step_sets(compiled))
 
-    Raises :class:`del_core.errors.ConfigError` when more than ``max_candidates`` plans would be scored.
+
+_PATTERN_LIMIT = 200_000
+
+
+def solve_exact(problem: AllocationProblem, *, method: str = "auto", max_candidates: int = 2_000_000,
+                time_limit_s: float = 60.0) -> Allocation:
+    """The optimal allocation (same objective as :func:`allocate`).
+
+    ``method``: ``"enumerate"`` scores every candidate plan (see the module docstring); ``"cp-sat"`` solves
+    the constraint program of :mod:`.cpsat` (needs OR-Tools, the ``exact`` extra); ``"auto"`` enumerates
+    when at most ``max_candidates`` plans would be scored, else uses CP-SAT.
+
+    Raises :class:`del_core.errors.ConfigError` when enumeration would score more than ``max_candidates``
+    plans, or CP-SAT does not prove the optimum within ``time_limit_s``.
     """
+    if method not in ("auto", "enumerate", "cp-sat"):
+        raise ConfigError(f"unknown exact method {method!r}: choose 'auto', 'enumerate' or 'cp-sat'")
     compiled = compile_problem(problem)
+    total = _enumeration_size(compiled) if method != "cp-sat" else None
+    if method == "cp-sat" or (method == "auto" and (total is None or total > max_candidates)
+                              and not problem.infeasibility_reasons()):
+        result = solve_cpsat(problem, time_limit_s=time_limit_s, initial=allocate(problem, seed=0))
+        if not result.proven:
+            raise ConfigError(f"CP-SAT did not prove the optimum within {time_limit_s} s "
+                              f"(best {result.allocation.cost:.6g}, lower bound {result.bound:.6g})")
+        return result.allocation
+    if total is None or total > max_candidates:
+        shown = "more than " + str(max_candidates) if total is None else str(total)
+        raise ConfigError(f"instance too large for the exact solver: {shown} candidate plans > {max_candidates}")
+    return _enumerate(problem, compiled)
+
+
+def _enumerate(problem: AllocationProblem, compiled: Compiled) -> Allocation:
     sets = list(_step_sets(compiled))
-    total = sum(math.prod(math.factorial(len(s)) for s in steps) for steps in sets)
-    if total > max_candidates:
-        raise ConfigError(f"instance too large for the exact solver: {total} candidate plans > {max_candidates}")
     depth = max(1, max((len(s) for steps in sets for s in steps), default=1))
     best_cost, best_genes = math.inf, np.full((compiled.n, depth), -1, dtype=np.int64)
     batch: list[np.ndarray] = []

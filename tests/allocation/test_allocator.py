@@ -149,7 +149,7 @@ def test_bad_seed_and_budget():
 
 def test_exact_solver_refuses_large_instances():
     with pytest.raises(ConfigError, match="too large"):
-        solve_exact(random_problem(0, 5, 8), max_candidates=1000)
+        solve_exact(random_problem(0, 5, 8), method="enumerate", max_candidates=1000)
 
 
 def test_public_api_is_re_exported():

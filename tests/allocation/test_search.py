@@ -1,0 +1,140 @@
+"""The allocator's search: local-search moves, the memetic GA on a hard known case, the CP-SAT model."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from del_core.errors import ConfigError
+from robotics_adapter.allocation import (
+    AllocationProblem,
+    GAConfig,
+    PerformTask,
+    Robot,
+    Task,
+    allocate,
+    as_generator,
+    solve_exact,
+)
+from robotics_adapter.allocation.compiled import compile_problem, plans_of
+from robotics_adapter.allocation.instances import mission_problem
+from robotics_adapter.allocation.local_search import costs_of, descend, kick, neighbours
+from robotics_adapter.allocation.warmstart import feasible_solution
+from tests.allocation.alloc_strategies import problems, reference
+
+
+def regression_problem() -> AllocationProblem:
+    """Three robots, four tasks, no return, straight lines: the GA of the paper alone found 100 to 136."""
+    robots = [
+        Robot("ugv0", ["ground"], speed=1.24349, free_at=0.0, position=(16.191, 6.032)),
+        Robot("uav1", ["aerial"], speed=2.01081, free_at=2.949, particles=[(0.457, 8.839), (13.097, 7.422)]),
+        Robot("uav2", ["aerial"], speed=2.99816, free_at=2.261,
+              particles=[(15.776, 0.517), (1.17, 4.868), (4.283, 9.246)]),
+    ]
+    tasks = [
+        Task("t0", (4.287, 11.412), {"aerial": 1, "ground": 1}, duration=1.997),
+        Task("t1", (15.177, 1.271), {"aerial": 1, "ground": 1}, duration=4.26),
+        Task("t2", (4.704, 11.899), {"aerial": 1, "ground": 1}, duration=3.594),
+        Task("t3", (2.523, 4.715), {"aerial": 2}, duration=1.034),
+    ]
+    return AllocationProblem(robots, tasks)
+
+
+OPTIMUM = 73.44137257469123  # proven by CP-SAT and by enumeration
+
+
+def test_the_regression_case_reaches_its_optimum_for_every_seed():
+    problem = regression_problem()
+    assert [round(allocate(problem, seed=s).cost, 2) for s in range(20)] == [round(OPTIMUM, 2)] * 20
+
+
+def test_the_plain_ga_of_the_paper_stays_available_and_is_weaker_here():
+    plain = GAConfig(local_search=False, restarts=0, stall=30)
+    costs = [allocate(regression_problem(), seed=s, config=plain).cost for s in range(3)]
+    assert min(costs) > OPTIMUM + 1  # the warm start and GA operators alone stay in a worse basin
+
+
+def _plan_genes(problem: AllocationProblem, seed: int) -> np.ndarray:
+    compiled = compile_problem(problem)
+    rows = feasible_solution(compiled, as_generator(seed))
+    genes = np.full((compiled.n, max(1, max(len(r) for r in rows))), -1, dtype=np.int64)
+    for i, row in enumerate(rows):
+        genes[i, : len(row)] = row
+    return genes
+
+
+@settings(max_examples=60, deadline=None)
+@given(problems(max_robots=3, max_tasks=4, feasible=True), st.integers(0, 2**16))
+def test_every_neighbour_is_a_well_formed_plan_of_allowed_columns(problem, seed):
+    compiled = compile_problem(problem)
+    for genes in neighbours(compiled, _plan_genes(problem, seed)):
+        for i, row in enumerate(genes):
+            steps = row[row >= 0]
+            assert (row[: steps.size] >= 0).all() and (row[steps.size :] < 0).all()  # steps first, then -1
+            assert len(set(steps.tolist())) == steps.size  # no column twice in one robot's plan
+            assert set(steps.tolist()) <= set(compiled.alleles[i, 1 : compiled.n_alleles[i]].tolist())
+
+
+@settings(max_examples=60, deadline=None)
+@given(problems(max_robots=3, max_tasks=4, feasible=True), st.integers(0, 2**16))
+def test_descent_never_makes_a_plan_worse_and_keeps_it_feasible(problem, seed):
+    compiled = compile_problem(problem)
+    start = _plan_genes(problem, seed)  # Algorithm 1: feasible
+    before = float(costs_of(compiled, start[None])[0])
+    found, cost, _ = descend(compiled, kick(compiled, start, as_generator(seed), 2))
+    kicked_cost = float(costs_of(compiled, kick(compiled, start, as_generator(seed), 2)[None])[0])
+    assert cost <= kicked_cost + 1e-9
+    reference_cost, violations = reference(problem, plans_of(compiled, found))
+    assert reference_cost == pytest.approx(cost)
+    found_again, cost_again, _ = descend(compiled, start)
+    assert cost_again <= before + 1e-9 and reference(problem, plans_of(compiled, found_again))[1] == 0
+    assert (violations == 0) or kicked_cost >= problem.penalty  # only an infeasible kick may stay infeasible
+
+
+def test_a_crew_reorders_its_tasks_together():
+    """Two robots do t1 then t2 together, far side first: only swapping both orders at once helps."""
+    team = [Robot("uav", ["aerial"], position=(0, 0)), Robot("ugv", ["ground"], position=(0, 1))]
+    tasks = [Task("t1", (10, 0), {"aerial": 1, "ground": 1}), Task("t2", (1, 0), {"aerial": 1, "ground": 1})]
+    problem = AllocationProblem(team, tasks)
+    compiled = compile_problem(problem)
+    far_first = np.array([[0, 1], [0, 1]])
+    found, cost, _ = descend(compiled, far_first)
+    assert found.tolist() == [[1, 0], [1, 0]]
+    assert cost < float(costs_of(compiled, far_first[None])[0])
+
+
+def test_the_search_is_bounded_by_its_evaluation_budget():
+    problem = mission_problem(3, 8, 10)
+    small = allocate(problem, seed=0, config=GAConfig(evaluations=500))
+    large = allocate(problem, seed=0, config=GAConfig(evaluations=20_000))
+    assert small.feasible and large.feasible and large.cost <= small.cost + 1e-9
+
+
+ortools = pytest.importorskip("ortools")
+
+
+@settings(max_examples=40, deadline=None)
+@given(problems(max_robots=3, max_tasks=3, feasible=True))
+def test_cp_sat_agrees_with_enumeration(problem):
+    enumerated = solve_exact(problem, method="enumerate")
+    constrained = solve_exact(problem, method="cp-sat")
+    tolerance = 1e-3 * (len(problem.tasks) + len(problem.robots)) * 4  # times are rounded to 1 ms
+    assert constrained.cost == pytest.approx(enumerated.cost, abs=tolerance)
+    assert constrained.cost == pytest.approx(reference(problem, constrained.steps())[0])
+
+
+def test_cp_sat_proves_the_regression_optimum():
+    result = solve_exact(regression_problem(), method="cp-sat")
+    assert result.cost == pytest.approx(OPTIMUM)
+    assert result.steps()["uav1"] == (PerformTask("t3"),)
+
+
+def test_exact_methods_and_their_errors():
+    with pytest.raises(ConfigError, match="unknown exact method"):
+        solve_exact(regression_problem(), method="guess")
+    infeasible = AllocationProblem([Robot("a", ["aerial"], position=(0, 0))], [Task("t", (1, 1), {"ground": 1})])
+    with pytest.raises(ConfigError, match="feasible"):
+        solve_exact(infeasible, method="cp-sat")
+    assert solve_exact(infeasible).violations > 0  # enumeration still reports the least-bad plan
