@@ -21,7 +21,7 @@ from del_core.errors import ConfigError
 from del_core.parsing import parse
 from del_core.syntax import Formula
 from robotics_adapter.config import Scenario, load_scenario, robot_names
-from robotics_adapter.methods import METHODS, make_controller
+from robotics_adapter.methods import METHODS, make_controller, method_scenario
 from robotics_adapter.simulator import Simulator
 
 __all__ = ["register", "run_command"]
@@ -121,6 +121,7 @@ def run_command(args: argparse.Namespace) -> int:
         raise ConfigError(f"--frame-every: must be a finite number > 0, got {args.frame_every!r}")
     if args.json is not None and str(args.json) != "-":
         _check_output("--json", args.json)
+    scenario = method_scenario(args.method, scenario)
     try:  # generating the world can still reject the scenario (e.g. no room for the obstacles)
         sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)
     except ConfigError as exc:

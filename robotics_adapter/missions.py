@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 from robotics_adapter.config import Scenario
 from robotics_adapter.controller import Controller
-from robotics_adapter.methods import make_controller
+from robotics_adapter.methods import make_controller, method_scenario
 from robotics_adapter.results import MissionResult
 from robotics_adapter.simulator import Simulator
 
@@ -25,7 +25,11 @@ __all__ = ["run_mission"]
 def run_mission(scenario: Scenario, method: str | Controller = "proposed", seed: int | None = None,
                 frame_every_s: float | None = None,
                 progress: Callable[[float], None] | None = None) -> MissionResult:
-    """Run a whole mission of ``scenario`` with a method name (``"proposed"``, ``"reference"``) or a controller."""
-    controller = make_controller(method) if isinstance(method, str) else method
+    """Run a whole mission of ``scenario`` with a method name (``"proposed"``, ``"ideal"``, ``"flock"``,
+    ``"reference"``; ``ideal`` switches global communication on) or a controller."""
+    if isinstance(method, str):
+        controller, scenario = make_controller(method), method_scenario(method, scenario)
+    else:
+        controller = method
     result = Simulator(scenario, seed=seed, frame_every_s=frame_every_s).run(controller, progress)
     return dataclasses.replace(result, method=method if isinstance(method, str) else controller.name)

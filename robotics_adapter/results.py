@@ -87,6 +87,7 @@ class MissionResult:
     coverage: tuple[tuple[float, float], ...]
     wall_time_s: float
     method: str = ""
+    connected_fraction: float = 1.0  # share of steps on which the communication graph was connected
     fault_plan: tuple[FaultPlan, ...] = ()
     events: tuple[Event, ...] = ()
     beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
@@ -123,6 +124,7 @@ class MissionResult:
             "time_limit_s": _ms(self.time_limit_s),
             "dt_s": _ms(self.dt_s),
             "steps": self.steps,
+            "connected_fraction": round(self.connected_fraction, 4),
             "tasks": [
                 {
                     "id": t.id,

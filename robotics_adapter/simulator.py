@@ -163,6 +163,7 @@ class Simulator:
         self.knowledge = [_Knowledge() for _ in range(n)]
         self._task_xy = np.array([t.position for t in self.world.tasks], dtype=float).reshape(-1, 2)
         self.steps = 0
+        self.connected_steps = 0  # steps after which the communication graph was connected
         self.time_s = 0.0
         self.done_at: float | None = None
         self.coverage: list[tuple[float, float]] = []
@@ -205,6 +206,7 @@ class Simulator:
             log.info("t=%.1fs task %d completed", self.time_s, task_id)
         self._perceive_tasks()
         self._communicate()
+        self.connected_steps += len(self.components) == 1
         if self.steps % max(int(round(1.0 / dt)), 1) == 0:
             self._record_coverage()
         # done: every task done and every robot that can still move back at the base (a robot stopped by
@@ -439,6 +441,7 @@ class Simulator:
             mission_time_s=self.done_at if self.done_at is not None else self.time_s,
             time_limit_s=sc.time_limit_s, dt_s=sc.dt_s, steps=self.steps, tasks=tasks, robots=robots,
             coverage=tuple(self.coverage), wall_time_s=wall_time_s,
+            connected_fraction=self.connected_steps / self.steps if self.steps else 1.0,
             fault_plan=tuple(FaultPlan(self.names[f.robot], f.time_s, f.speed_factor) for f in self.faults),
             events=tuple(log.events) if log is not None else (),
             beliefs=log.beliefs if log is not None else None,

@@ -1,6 +1,6 @@
 """The exact allocation as a constraint program (OR-Tools CP-SAT), for instances past enumeration.
 
-One route per robot, a circuit through a depot and the columns it may take (``AddCircuit``; a skipped
+One route per robot, a circuit through a depot and the columns it may take (``add_circuit``; a skipped
 column loops on itself, the depot's own loop is "idle"). Times are integers in ``1 / scale`` seconds:
 
 * every arc ``x -> y`` taken by robot ``i``: ``arrive[i, y] >= end(x) + travel[i, x, y]``; from the depot
@@ -10,7 +10,9 @@ column loops on itself, the depot's own loop is "idle"). Times are integers in `
   ``duration`` later; a gossip step ends when it arrives;
 * each task's capabilities are covered; a disconnected robot is gossiped at most once, and exactly once
   when it has steps of its own;
-* a robot's makespan is its last end (plus the way back to base when the problem asks for it), 0 idle.
+* a robot's makespan is its last end (plus the way back to base when the problem asks for it), 0 idle;
+* each step, and a gossiped robot's start, comes at least one tick after what precedes it (so no cycle
+  of robots waiting for, or informing, one another is feasible, even with zero travel times).
 
 The objective, the sum of makespans, is :func:`~robotics_adapter.allocation.objective.evaluate`'s for
 feasible plans, up to the rounding of times to ``1 / scale`` s; the plan found is re-scored by the
@@ -30,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -100,87 +103,87 @@ def solve_cpsat(
     upper_bound = initial.cost if initial is not None and initial.feasible else _crude_upper_bound(c)
     horizon = ticks(upper_bound) + ticks(float(np.max(c.free_at, initial=0.0))) + 1 + int(sum(duration))
     model = cp_model.CpModel()
-    start = [model.NewIntVar(0, horizon, f"start_t{t}") for t in range(m)]
-    reached = {g: model.NewIntVar(0, horizon, f"reach_g{g}") for g in range(m, c.n_columns)}
-    makespan = [model.NewIntVar(0, horizon, f"makespan_{i}") for i in range(n)]
-    leave = [model.NewIntVar(0, horizon, f"leave_{i}") for i in range(n)]  # when robot i sets off
+    start = [model.new_int_var(0, horizon, f"start_t{t}") for t in range(m)]
+    reached = {g: model.new_int_var(0, horizon, f"reach_g{g}") for g in range(m, c.n_columns)}
+    makespan = [model.new_int_var(0, horizon, f"makespan_{i}") for i in range(n)]
+    leave = [model.new_int_var(0, horizon, f"leave_{i}") for i in range(n)]  # when robot i sets off
     columns = [[int(x) for x in c.alleles[i, 1 : c.n_alleles[i]]] for i in range(n)]
-    visit = {(i, x): model.NewBoolVar(f"visit_{i}_{x}") for i in range(n) for x in columns[i]}
-    arrive = {(i, x): model.NewIntVar(0, horizon, f"arrive_{i}_{x}") for i in range(n) for x in columns[i]}
+    visit = {(i, x): model.new_bool_var(f"visit_{i}_{x}") for i in range(n) for x in columns[i]}
+    arrive = {(i, x): model.new_int_var(0, horizon, f"arrive_{i}_{x}") for i in range(n) for x in columns[i]}
     informed = {}  # gossip column -> "some robot takes it" (at most one does)
     for g in range(m, c.n_columns):
-        informed[g] = model.NewBoolVar(f"informed_{g}")
-        model.Add(sum(visit[i, g] for i in range(n) if (i, g) in visit) == informed[g])
+        informed[g] = model.new_bool_var(f"informed_{g}")
+        model.add(sum(visit[i, g] for i in range(n) if (i, g) in visit) == informed[g])
         for i in range(n):
             if (i, g) in visit:
-                model.Add(reached[g] == arrive[i, g]).OnlyEnforceIf(visit[i, g])
+                model.add(reached[g] == arrive[i, g]).only_enforce_if(visit[i, g])
     for t in range(m):
         for k, count in c.needs[t]:
-            model.Add(sum(visit[i, t] for i in range(n) if (i, t) in visit and c.capabilities[i, k]) >= count)
+            model.add(sum(visit[i, t] for i in range(n) if (i, t) in visit and c.capabilities[i, k]) >= count)
         for i in range(n):
             if (i, t) in visit:
-                model.Add(start[t] >= arrive[i, t]).OnlyEnforceIf(visit[i, t])
+                model.add(start[t] >= arrive[i, t]).only_enforce_if(visit[i, t])
 
     def end(i: int, x: int):  # type: ignore[no-untyped-def]
         return start[x] + duration[x] if x < m else arrive[i, x]
 
-    arcs_of: list[dict[tuple[int, int], object]] = []
+    arcs_of: list[dict[tuple[int, int], Any]] = []
     for i in range(n):
         nodes = {x: 1 + k for k, x in enumerate(columns[i])}
-        idle = model.NewBoolVar(f"idle_{i}")
-        arcs: dict[tuple[int, int], object] = {(0, 0): idle}
-        model.Add(leave[i] >= ticks(float(c.free_at[i])))
-        model.Add(makespan[i] == 0).OnlyEnforceIf(idle)
+        idle = model.new_bool_var(f"idle_{i}")
+        arcs: dict[tuple[int, int], Any] = {(0, 0): idle}
+        model.add(leave[i] >= ticks(float(c.free_at[i])))
+        model.add(makespan[i] == 0).only_enforce_if(idle)
         # a disconnected robot's route starts at one "met here" node per gossip column that targets it
         met_at = {g: 1 + len(nodes) + k for k, g in enumerate(c.gossip_of[i])}
         if not c.connected[i]:
-            model.Add(sum(informed[g] for g in met_at) <= 1)
+            model.add(sum(informed[g] for g in met_at) <= 1)
         for g, node in met_at.items():
-            begin = arcs[0, node] = model.NewBoolVar(f"met_{i}_{g}")
-            arcs[node, node] = begin.Not()
-            model.AddImplication(begin, informed[g])
-            model.Add(leave[i] >= reached[g]).OnlyEnforceIf(begin)
+            begin = arcs[0, node] = model.new_bool_var(f"met_{i}_{g}")
+            arcs[node, node] = begin.negated()
+            model.add_implication(begin, informed[g])
+            model.add(leave[i] >= reached[g] + 1).only_enforce_if(begin)  # one tick later: no cycles
         for x, node in nodes.items():
-            arcs[node, node] = visit[i, x].Not()
+            arcs[node, node] = visit[i, x].negated()
             # redundant, for a stronger relaxation: a visited step ends before the makespan, and is
             # reached no sooner than straight from where the robot sets off (triangle inequality)
-            model.Add(makespan[i] >= end(i, x) + int(to_base[i, n + x])).OnlyEnforceIf(visit[i, x])
+            model.add(makespan[i] >= end(i, x) + int(to_base[i, n + x])).only_enforce_if(visit[i, x])
             if c.connected[i]:
-                model.Add(arrive[i, x] >= leave[i] + int(travel[i, i, x])).OnlyEnforceIf(visit[i, x])
-                first = arcs[0, node] = model.NewBoolVar(f"first_{i}_{x}")
-                model.Add(arrive[i, x] >= leave[i] + int(travel[i, i, x])).OnlyEnforceIf(first)
+                model.add(arrive[i, x] >= leave[i] + int(travel[i, i, x])).only_enforce_if(visit[i, x])
+                first = arcs[0, node] = model.new_bool_var(f"first_{i}_{x}")
+                model.add(arrive[i, x] >= leave[i] + int(travel[i, i, x])).only_enforce_if(first)
             else:
                 nearest = min(int(travel[i, n + g, x]) for g in met_at)
-                model.Add(arrive[i, x] >= leave[i] + nearest).OnlyEnforceIf(visit[i, x])
+                model.add(arrive[i, x] >= leave[i] + nearest).only_enforce_if(visit[i, x])
                 for g, begin_node in met_at.items():  # from the particle where the gossip step meets it
-                    first = arcs[begin_node, node] = model.NewBoolVar(f"first_{i}_{g}_{x}")
-                    model.Add(arrive[i, x] >= leave[i] + int(travel[i, n + g, x])).OnlyEnforceIf(first)
-            last = arcs[node, 0] = model.NewBoolVar(f"last_{i}_{x}")
-            model.Add(makespan[i] >= end(i, x) + int(to_base[i, n + x])).OnlyEnforceIf(last)
+                    first = arcs[begin_node, node] = model.new_bool_var(f"first_{i}_{g}_{x}")
+                    model.add(arrive[i, x] >= leave[i] + int(travel[i, n + g, x])).only_enforce_if(first)
+            last = arcs[node, 0] = model.new_bool_var(f"last_{i}_{x}")
+            model.add(makespan[i] >= end(i, x) + int(to_base[i, n + x])).only_enforce_if(last)
             for y, other in nodes.items():
                 if y != x:
-                    arc = arcs[node, other] = model.NewBoolVar(f"arc_{i}_{x}_{y}")
-                    model.Add(arrive[i, y] >= end(i, x) + int(travel[i, n + x, y])).OnlyEnforceIf(arc)
-        model.AddCircuit([(a, b, lit) for (a, b), lit in arcs.items()])
+                    arc = arcs[node, other] = model.new_bool_var(f"arc_{i}_{x}_{y}")
+                    model.add(arrive[i, y] >= end(i, x) + int(travel[i, n + x, y]) + 1).only_enforce_if(arc)
+        model.add_circuit([(a, b, lit) for (a, b), lit in arcs.items()])
         arcs_of.append(arcs)
-    model.Add(sum(makespan) <= ticks(upper_bound) + 2 * len(visit) + n)  # no better than the bound given: pruned
+    model.add(sum(makespan) <= ticks(upper_bound) + 2 * len(visit) + n)  # no better than the bound given: pruned
     if initial is not None and initial.feasible:
         _hint(model, c, initial, columns, visit, arcs_of)
-    model.Minimize(sum(makespan))
+    model.minimize(sum(makespan))
     solver = cp_model.CpSolver()
     solver.parameters.max_time_in_seconds = float(time_limit_s)
     solver.parameters.num_workers = int(workers)
     solver.parameters.random_seed = 0
     solver.parameters.linearization_level = 2
-    status = solver.Solve(model)
+    status = solver.solve(model)
     if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        raise ConfigError(f"CP-SAT found no allocation within {time_limit_s} s (status {solver.StatusName(status)})")
+        raise ConfigError(f"CP-SAT found no allocation within {time_limit_s} s (status {solver.status_name(status)})")
     routes = [_route(solver, arcs_of[i], columns[i]) for i in range(n)]
     allocation = build_allocation(problem, plans_of(c, _genes_of(routes)), method="cp-sat",
                                   stopped_by="optimal" if status == cp_model.OPTIMAL else "time limit",
                                   compiled=c)
-    return CpSatResult(allocation, status == cp_model.OPTIMAL, solver.BestObjectiveBound() / scale,
-                       solver.WallTime())
+    return CpSatResult(allocation, status == cp_model.OPTIMAL, solver.best_objective_bound / scale,
+                       solver.wall_time)
 
 
 def _hint(model, c: Compiled, start: Allocation, columns, visit, arcs_of) -> None:  # type: ignore[no-untyped-def]
@@ -192,18 +195,18 @@ def _hint(model, c: Compiled, start: Allocation, columns, visit, arcs_of) -> Non
         nodes = {x: 1 + k for k, x in enumerate(columns[i])}
         met = {g: 1 + len(nodes) + k for k, g in enumerate(c.gossip_of[i])}
         for x in columns[i]:
-            model.AddHint(visit[i, x], x in steps)
+            model.add_hint(visit[i, x], x in steps)
         path = [0] + ([met[informer[i]]] if steps and i in informer and not c.connected[i] else [])
         path += [nodes[x] for x in steps] + [0]
         taken = set(zip(path[:-1], path[1:], strict=True)) if steps else {(0, 0)}
         for arc, literal in arcs_of[i].items():
             if arc[0] != arc[1] or arc == (0, 0):
-                model.AddHint(literal, arc in taken)
+                model.add_hint(literal, arc in taken)
 
 
-def _route(solver, arcs: dict[tuple[int, int], object], columns: list[int]) -> list[int]:  # type: ignore[no-untyped-def]
+def _route(solver: Any, arcs: dict[tuple[int, int], Any], columns: list[int]) -> list[int]:
     """The columns of one robot's circuit, in order from the depot."""
-    following = {a: b for (a, b), lit in arcs.items() if a != b and solver.BooleanValue(lit)}
+    following = {a: b for (a, b), lit in arcs.items() if a != b and solver.boolean_value(lit)}
     route, node = [], following.get(0, 0)
     while node != 0:
         if node <= len(columns):  # (the nodes after the columns are where a gossip step meets the robot)

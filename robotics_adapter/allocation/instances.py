@@ -107,8 +107,8 @@ def mission_problem(
             robots.append(Robot(rid, {kind}, speed=speed, free_at=free, particles=parts))
         else:
             robots.append(Robot(rid, {kind}, speed=speed, free_at=free, position=_spot(rng, size)))
-    count = {k: kinds.count(k) for k in ("aerial", "ground")}
-    needs = [need for need in _MISSION_NEEDS if all(count[k] >= v for k, v in need.items())]
+    have = {k: kinds.count(k) for k in ("aerial", "ground")}
+    needs = [need for need in _MISSION_NEEDS if all(have[k] >= v for k, v in need.items())]
     weights = np.array([2.0 if sum(need.values()) > 1 else 1.0 for need in needs])
     tasks = []
     for t in range(n_tasks):

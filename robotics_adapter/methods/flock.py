@@ -1,0 +1,134 @@
+"""The paper's "flock" baseline: the team never disconnects and moves at its slowest member's speed.
+
+The slowest robot that can still move leads; it drives (A* and potential fields, as every method) to
+the flock's goal: the task the plan does first, else the nearest frontier cell of the shared map
+(weighted Voronoi utility with a single generator), else home. The others follow it, each to a fixed
+place on a ring of ``spacing_m`` around it, or to the task itself when the plan sends them there. So
+the team moves at the leader's pace: a follower is faster and catches up. The leader waits while any
+member is farther than ``comms range - slack_m`` from it, which keeps every member within range of
+the leader and the communication graph *connected* on every step (a star around the leader; complete
+would need every pair within 10 m, a disc of 5 m radius, which the ring and the task visits do not
+always keep, and the paper asks only that robots "travel within a 10 m communication range of each
+other", which connectedness already gives for relaying).
+
+Tasks are allocated with the same genetic allocator as the other methods, on the true team (everyone
+is connected, so there are no particles), whenever the set of open tasks changes; the flock visits
+them in the order of the plan's start times.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from robotics_adapter.allocation import AllocationProblem, PerformTask, Robot, Task, allocate
+from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
+from robotics_adapter.coverage import frontier_goal
+from robotics_adapter.epistemic.travel import GridTravelTimes
+from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
+from robotics_adapter.planning import inflate
+
+__all__ = ["FlockController"]
+
+
+class FlockController(Controller):
+    """Constant connectivity (see the module docstring)."""
+
+    name = "flock"
+
+    def __init__(self, spacing_m: float = 1.5, slack_m: float = 3.0, reassign_s: float = 2.0) -> None:
+        self.spacing_m = spacing_m
+        self.slack_m = slack_m
+        self.reassign_s = reassign_s
+
+    def reset(self, info: MissionInfo) -> None:
+        n = len(info.team)
+        self.info = info
+        self.capabilities = [info.robot_types[t].capabilities for t in info.team]
+        angles = 2 * np.pi * np.arange(n) / max(n, 1)
+        self.offsets = self.spacing_m * np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        self.order: list[str] = []          # open tasks in the plan's order of start times
+        self.crews: dict[str, set[int]] = {}
+        self.planned: frozenset[str] = frozenset()
+        self.goal: np.ndarray | None = None
+        self.goal_time = -np.inf
+        self.dead = np.zeros(info.grid.shape, dtype=bool)
+
+    def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
+        movable = [k for k in sorted(group) if group[k].speed_factor > 0]
+        if not movable:
+            return {k: Command() for k in group}
+        leader = min(movable, key=lambda k: (group[k].speed_mps * group[k].speed_factor, k))
+        view = group[leader]
+        open_tasks = {t.name: t for t in view.tasks.values() if not t.completed and t.name}
+        if frozenset(open_tasks) != self.planned:
+            self._plan(time_s, group, movable, open_tasks)
+        task = next((open_tasks[t] for t in self.order if t in open_tasks), None)
+        going_home = task is None and self._frontier_goal(time_s, view) is None
+        target = np.asarray(task.position) if task is not None else (
+            view.home if going_home else self.goal)
+        assert target is not None
+        far = max(float(np.hypot(*(group[k].position - view.position))) for k in group)
+        commands: dict[int, Command] = {}
+        for k in group:
+            member = group[k]
+            if member.speed_factor <= 0:
+                commands[k] = Command()
+            elif k == leader:
+                hold = far > self.info.comms_range_m - self.slack_m
+                commands[k] = Command() if hold else _goal(target)
+            elif task is not None and k in self.crews.get(task.name, set()):
+                commands[k] = _goal(np.asarray(task.position))
+            elif going_home and float(np.hypot(*(view.position - view.home))) <= self.info.base_radius_m:
+                commands[k] = _goal(member.home)  # the leader is home: everyone to its own start
+            else:
+                commands[k] = _goal(view.position + self.offsets[k])
+        return commands
+
+    def _plan(self, time_s: float, group: Group, movable: list[int], open_tasks: Mapping) -> None:
+        self.planned = frozenset(open_tasks)
+        self.order, self.crews = [], {}
+        if not open_tasks:
+            return
+        view = group[movable[0]]
+        robots = [Robot(self.info.names[k], self.capabilities[k],
+                        speed=float(group[k].speed_mps * group[k].speed_factor),
+                        position=(float(group[k].position[0]), float(group[k].position[1]))) for k in movable]
+        tasks = [Task(t.name, t.position, dict(t.requires), duration=t.duration_s) for t in open_tasks.values()]
+        blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
+        problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
+                                    allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
+        plan = allocate(problem, seed=int(round(time_s * 1000)))
+        start: dict[str, float] = {}
+        for robot_plan in plan.plans:
+            k = self.info.names.index(robot_plan.robot)
+            for step in robot_plan.steps:
+                if isinstance(step.step, PerformTask):
+                    self.crews.setdefault(step.step.task, set()).add(k)
+                    start[step.step.task] = min(start.get(step.step.task, np.inf), step.start)
+        self.order = sorted(start, key=lambda t: (start[t] if np.isfinite(start[t]) else np.inf, t))
+
+    def _frontier_goal(self, time_s: float, view: RobotView) -> np.ndarray | None:
+        """The leader's frontier goal on the shared map (kept until reached, dead or stale)."""
+        grid = self.info.grid
+        if self.goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
+            self.dead |= grid.cells_within(self.goal, 2.0 if view.nav_status == NAV_ARRIVED else 1.0)
+            self.goal = None
+        frontier = view.map.frontiers() & ~self.dead
+        if self.goal is not None and frontier[grid.to_cell(self.goal)] and \
+                time_s - self.goal_time < self.reassign_s:
+            return self.goal
+        cells = np.argwhere(frontier)
+        if len(cells) == 0:
+            self.goal = None
+            return None
+        points = grid.centers(cells[:, 0], cells[:, 1])
+        pick = frontier_goal(points, view.position[None], np.ones(1), 0, delta=0.0)
+        self.goal = points[pick] if pick is not None else None
+        self.goal_time = time_s
+        return self.goal
+
+
+def _goal(xy: np.ndarray) -> Command:
+    return Command(goal=(float(xy[0]), float(xy[1])))
