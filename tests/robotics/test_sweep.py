@@ -142,3 +142,19 @@ def test_bad_sweep_arguments_are_clear_errors():
     result = subprocess.run([sys.executable, "-m", "del_core", "sweep", "--worlds", "2"], capture_output=True,
                             text=True)
     assert result.returncode == 2 and "--out DIR is required" in result.stderr
+
+
+def test_the_dask_path_writes_what_the_process_pool_writes(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    spec = SweepSpec(teams=(2,), worlds=2, faults=(0,), methods=("ideal", "flock"), seed=4, base=small_base())
+    run_sweep(spec, tmp_path / "pool", jobs=2, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        run_sweep(spec, tmp_path / "dask", dask=cluster.scheduler_address, progress=False)
+    assert _records(tmp_path / "dask") == _records(tmp_path / "pool")
+
+
+def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
+    pytest.importorskip("dask.distributed")
+    spec = SweepSpec(teams=(2,), worlds=1, faults=(0,), methods=("ideal",), base=small_base())
+    with pytest.raises(ConfigError, match="cannot reach"):
+        run_sweep(spec, tmp_path, dask="tcp://127.0.0.1:9", progress=False)
