@@ -3,13 +3,13 @@
 The slowest robot that can still move leads; it drives (A* and potential fields, as every method) to
 the flock's goal: the task the plan does first, else the nearest frontier cell of the shared map
 (weighted Voronoi utility with a single generator), else home. The others follow it, each to a fixed
-place on a ring of ``spacing_m`` around it, or to the task itself when the plan sends them there. So
-the team moves at the leader's pace: a follower is faster and catches up. The leader waits while any
-member is farther than ``comms range - slack_m`` from it, which keeps every member within range of
-the leader and the communication graph *connected* on every step (a star around the leader; complete
-would need every pair within 10 m, a disc of 5 m radius, which the ring and the task visits do not
-always keep, and the paper asks only that robots "travel within a 10 m communication range of each
-other", which connectedness already gives for relaying).
+place on a ring of ``spacing_m`` around it (moved in steps of ``spacing_m``, so that they re-plan
+less often), or to the task itself when the plan sends them there. So the team moves at the leader's
+pace: a follower is faster and catches up. Whenever the graph of members closer than ``comms range -
+slack_m`` is not connected, the leader stops and everyone else closes in on it, which keeps the
+communication graph *connected* on every step (complete would need every pair within 10 m, which the
+ring and the task visits do not always keep, and the paper asks only that robots "travel within a
+10 m communication range of each other", which connectedness already gives for relaying).
 
 Tasks are allocated with the same genetic allocator as the other methods, on the true team (everyone
 is connected, so there are no particles), whenever the set of open tasks changes; the flock visits
@@ -23,6 +23,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from robotics_adapter.allocation import AllocationProblem, PerformTask, Robot, Task, allocate
+from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.travel import GridTravelTimes
@@ -53,6 +54,7 @@ class FlockController(Controller):
         self.planned: frozenset[str] = frozenset()
         self.goal: np.ndarray | None = None
         self.goal_time = -np.inf
+        self.anchor: np.ndarray | None = None  # the leader's position the followers' ring is around
         self.dead = np.zeros(info.grid.shape, dtype=bool)
 
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
@@ -69,21 +71,26 @@ class FlockController(Controller):
         target = np.asarray(task.position) if task is not None else (
             view.home if going_home else self.goal)
         assert target is not None
-        far = max(float(np.hypot(*(group[k].position - view.position))) for k in group)
+        members = sorted(group)
+        positions = np.array([group[k].position for k in members])
+        tight = len(components(comm_adjacency(positions, self.info.comms_range_m - self.slack_m))) > 1
+        if self.anchor is None or float(np.hypot(*(view.position - self.anchor))) > self.spacing_m:
+            self.anchor = view.position.copy()  # the ring moves in steps: followers re-plan less often
         commands: dict[int, Command] = {}
         for k in group:
             member = group[k]
             if member.speed_factor <= 0:
                 commands[k] = Command()
             elif k == leader:
-                hold = far > self.info.comms_range_m - self.slack_m
-                commands[k] = Command() if hold else _goal(target)
+                commands[k] = Command() if tight else _goal(target)
+            elif tight:  # someone is near the edge of the range: everyone closes in on the leader
+                commands[k] = _goal(view.position)
             elif task is not None and k in self.crews.get(task.name, set()):
                 commands[k] = _goal(np.asarray(task.position))
             elif going_home and float(np.hypot(*(view.position - view.home))) <= self.info.base_radius_m:
                 commands[k] = _goal(member.home)  # the leader is home: everyone to its own start
             else:
-                commands[k] = _goal(view.position + self.offsets[k])
+                commands[k] = _goal(self.anchor + self.offsets[k])
         return commands
 
     def _plan(self, time_s: float, group: Group, movable: list[int], open_tasks: Mapping) -> None:
