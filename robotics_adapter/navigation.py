@@ -38,6 +38,12 @@ NAV_IDLE = "idle"
 NAV_MOVING = "moving"
 NAV_ARRIVED = "arrived"
 NAV_UNREACHABLE = "unreachable"
+STALL_CALLS = 10
+"""Velocity calls without coming closer to the waypoint after which the robot leaves the potential
+field and drives straight along the (clear) planned segment."""
+GIVE_UP_CALLS = 50
+"""... after which the goal is reported unreachable (tried again ``retry_calls`` later, from wherever
+the robot then is); a controller exploring picks another frontier goal."""
 
 
 class Navigator:
@@ -60,6 +66,8 @@ class Navigator:
         self._next = 0
         self._hits = 0
         self._wait = 0
+        self._best_gap = np.inf  # closest the robot came to its current waypoint
+        self._stalled = 0        # velocity calls since it last came closer
         self.plans = 0
 
     def set_goal(self, goal: tuple[float, float] | np.ndarray | None) -> None:
@@ -134,6 +142,7 @@ class Navigator:
         """Take ``polyline`` (starting at the robot) as the path; remember the cells it crosses."""
         self.waypoints = polyline[1:].copy()
         self._next = 0
+        self._best_gap, self._stalled = np.inf, 0
         step = 0.5 * self.grid.cell_m
         pieces = []
         for a, b in zip(polyline[:-1], polyline[1:], strict=True):
@@ -162,7 +171,23 @@ class Navigator:
                 and segment_clear(occupied, self.grid, position, self.waypoints[self._next + 1])
             ):
                 self._next += 1
+                self._best_gap, self._stalled = np.inf, 0
             else:
                 break
-        return apf_velocity(position, self.waypoints[self._next], occupied, self.grid, speed, dt,
+        target = self.waypoints[self._next]
+        gap = float(np.hypot(*(target - position)))
+        if gap < self._best_gap - 0.05:
+            self._best_gap, self._stalled = gap, 0
+        else:
+            self._stalled += 1
+        if self._stalled >= GIVE_UP_CALLS:  # stuck for good (e.g. pinned against an obstacle's corner)
+            self.status, self._wait = NAV_UNREACHABLE, self.retry_calls
+            self.waypoints = np.zeros((0, 2))
+            return np.zeros(2)
+        if self._stalled >= STALL_CALLS and segment_clear(occupied, self.grid, position, target):
+            # caught between attraction and repulsion (the field's local minimum makes a fast robot
+            # jump back and forth): drive straight along the planned, obstacle-free segment instead
+            to_target = target - position
+            return to_target / max(gap, 1e-9) * min(speed, gap / dt)
+        return apf_velocity(position, target, occupied, self.grid, speed, dt,
                             repulsion=self.motion.apf_repulsion, influence_m=self.motion.apf_influence_m)

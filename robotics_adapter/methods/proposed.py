@@ -129,7 +129,7 @@ class Mind:
         self.away: dict[int, tuple[float, np.ndarray]] = {}
         # task -> robot -> (when it was told, whether it was told to do the task): its latest word
         self.promises: dict[str, dict[str, tuple[float, bool]]] = {}
-        self.arrived_at: float | None = None
+        self.arrived_at: tuple[str, float] | None = None  # (task, when this robot reached it)
         self.meeting_since: float | None = None
         self.fallback = False  # gave up waiting at the meeting place
         self.goal: np.ndarray | None = None
@@ -175,6 +175,7 @@ class EpistemicController(Controller):
         self.events: list[Event] = []
         self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] | None = None
         self._epochs: dict[float, CommonEpoch] = {}
+        self._orphans: frozenset[str] = frozenset()  # open tasks no plan held, last re-planned for
         self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
         self.top_speeds = np.array([info.robot_types[t].speed_mps for t in info.team], dtype=float)
         self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
@@ -255,8 +256,12 @@ class EpistemicController(Controller):
             m.epoch = None
             m.meeting_since = None
             m.fallback = False
-        if new_tasks or done or changed:
-            if self._open(minds[0]) and (new_tasks or changed):
+        planned = {s.target for m in minds for s in m.plan if s.kind == "task"}
+        orphans = frozenset(t.name for t in minds[0].open_tasks() if t.name not in planned)  # e.g. given up
+        orphaned = bool(orphans) and orphans != self._orphans  # (once per set: some may be unstaffable)
+        self._orphans = orphans
+        if new_tasks or done or changed or orphaned:
+            if self._open(minds[0]) and (new_tasks or changed or orphaned):
                 self._allocate(time_s, minds, group)
             self._update_statuses(time_s, minds, group, log=False)
             self._reset(time_s, minds)
@@ -615,9 +620,10 @@ class EpistemicController(Controller):
                     continue
                 task = m.tasks[step.target]
                 here = np.hypot(*(view.position - np.asarray(task.position))) <= self.info.task_radius_m
-                if here and m.arrived_at is None:
-                    m.arrived_at = time_s
-                if m.arrived_at is not None and time_s - m.arrived_at > self.wait_limit_s:
+                if here and (m.arrived_at is None or m.arrived_at[0] != step.target):
+                    m.arrived_at = (step.target, time_s)
+                since = m.arrived_at[1] if m.arrived_at is not None and m.arrived_at[0] == step.target else time_s
+                if time_s - since > self.wait_limit_s and not self._crew_coming(m, step.target, group):
                     m.plan.pop(0)
                     m.arrived_at = None
                     continue
@@ -637,6 +643,13 @@ class EpistemicController(Controller):
         if epoch is not None and epoch.meeting is not None and not m.fallback:
             return "meeting"
         return "exploring"
+
+    def _crew_coming(self, m: Mind, task: str, group: Group) -> bool:
+        """Whether a member of the group is still on its way to ``task`` (then there is no giving up)."""
+        spot = np.asarray(m.tasks[task].position)
+        return any(x is not m and x.plan and x.plan[0].kind == "task" and x.plan[0].target == task
+                   and float(np.hypot(*(group[x.index].position - spot))) > self.info.task_radius_m
+                   for x in (self.minds[k] for k in group))
 
     def _update_statuses(self, time_s: float, minds: list[Mind], group: Group, log: bool = True) -> None:
         for m in minds:
