@@ -6,7 +6,9 @@ the flock's goal: the task the plan does first, else the nearest frontier cell o
 place on a ring of ``spacing_m`` around it (moved in steps of ``spacing_m``, so that they re-plan
 less often), or to the task itself when the plan sends them there. So the team moves at the leader's
 pace: a follower is faster and catches up. Whenever the graph of members closer than ``comms range -
-slack_m`` is not connected, the leader stops and everyone else closes in on it, which keeps the
+slack_m`` is not connected, the leader stops and the others, whose places on the ring are around it,
+close in (after ``regroup_s`` the leader drives to the farthest member itself: one may be walled
+in), until every member is within ``comms range - slack_m - 1`` of some other; that keeps the
 communication graph *connected* on every step (complete would need every pair within 10 m, which the
 ring and the task visits do not always keep, and the paper asks only that robots "travel within a
 10 m communication range of each other", which connectedness already gives for relaying).
@@ -38,10 +40,12 @@ class FlockController(Controller):
 
     name = "flock"
 
-    def __init__(self, spacing_m: float = 1.5, slack_m: float = 3.0, reassign_s: float = 2.0) -> None:
+    def __init__(self, spacing_m: float = 1.5, slack_m: float = 3.0, reassign_s: float = 2.0,
+                 regroup_s: float = 5.0) -> None:
         self.spacing_m = spacing_m
         self.slack_m = slack_m
         self.reassign_s = reassign_s
+        self.regroup_s = regroup_s
 
     def reset(self, info: MissionInfo) -> None:
         n = len(info.team)
@@ -55,6 +59,8 @@ class FlockController(Controller):
         self.goal: np.ndarray | None = None
         self.goal_time = -np.inf
         self.anchor: np.ndarray | None = None  # the leader's position the followers' ring is around
+        self.tight = False          # someone is near the edge of the range: the flock regroups
+        self.tight_since = -np.inf
         self.dead = np.zeros(info.grid.shape, dtype=bool)
 
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
@@ -73,7 +79,14 @@ class FlockController(Controller):
         assert target is not None
         members = sorted(group)
         positions = np.array([group[k].position for k in members])
-        tight = len(components(comm_adjacency(positions, self.info.comms_range_m - self.slack_m))) > 1
+        reach = self.info.comms_range_m - self.slack_m
+        if not self.tight and len(components(comm_adjacency(positions, reach))) > 1:
+            self.tight, self.tight_since = True, time_s
+        elif self.tight and len(components(comm_adjacency(positions, reach - 1.0))) == 1:
+            self.tight = False  # (1 m of hysteresis: no flicker at the edge)
+        tight = self.tight
+        straggler = max((group[k].position for k in members),
+                        key=lambda p: float(np.hypot(*(p - view.position))))  # the leader fetches it if need be
         if self.anchor is None or float(np.hypot(*(view.position - self.anchor))) > self.spacing_m:
             self.anchor = view.position.copy()  # the ring moves in steps: followers re-plan less often
         commands: dict[int, Command] = {}
@@ -82,10 +95,9 @@ class FlockController(Controller):
             if member.speed_factor <= 0:
                 commands[k] = Command()
             elif k == leader:
-                commands[k] = Command() if tight else _goal(target)
-            elif tight:  # someone is near the edge of the range: everyone closes in on the leader
-                commands[k] = _goal(view.position)
-            elif task is not None and k in self.crews.get(task.name, set()):
+                commands[k] = _goal(target) if not tight else (
+                    Command() if time_s - self.tight_since < self.regroup_s else _goal(straggler))
+            elif task is not None and k in self.crews.get(task.name, set()) and not tight:
                 commands[k] = _goal(np.asarray(task.position))
             elif going_home and float(np.hypot(*(view.position - view.home))) <= self.info.base_radius_m:
                 commands[k] = _goal(member.home)  # the leader is home: everyone to its own start
