@@ -192,9 +192,10 @@ def test_two_tasks_every_task_is_shared_before_it_is_done(two_tasks: MissionResu
     assert any("tau2" in e.text for e in plans)
 
 
-def test_two_tasks_follows_the_paper_where_it_can(two_tasks: MissionResult) -> None:
-    """Fig. 7: uav2 finds A and does it with ugv2; uav2 finds B and plans it for ugv1 and ugv3; the
-    team meets, partitions what is left, and goes home."""
+def test_two_tasks_follows_the_paper_step_by_step(two_tasks: MissionResult) -> None:
+    """Fig. 7: uav2 finds A and does it with ugv2; uav2 finds B and plans it for ugv1 and ugv3; after
+    updating its beliefs (ugv3 is slow) and re-planning on meeting ugv1, uav2 gossips ugv2, and ugv1
+    and ugv2 do B; the whole team meets and goes home."""
     found_a = next(e for e in two_tasks.events if e.action == "perceive" and e.text == "present(tau1)")
     assert found_a.robots == ("uav2",)
     assert two_tasks.ask("uav2", found_a.time_s, "K[uav2] present(tau1) & ~K[ugv2] present(tau1)")
@@ -206,9 +207,13 @@ def test_two_tasks_follows_the_paper_where_it_can(two_tasks: MissionResult) -> N
     plan_b = next(e for e in _events(two_tasks, "allocate") if e.time_s >= found_b.time_s)
     assert "ugv1: task tau2" in plan_b.text and "ugv3: task tau2" in plan_b.text
     assert two_tasks.ask("uav2", plan_b.time_s, "K[uav2] present(tau2) & ~K[ugv3] present(tau2)")
+    replan = next(e for e in _events(two_tasks, "allocate") if e.time_s > plan_b.time_s
+                  and {"uav2", "ugv1"} <= set(e.robots) and "ugv2: task tau2" in e.text)
+    assert "ugv3: task tau2" not in replan.text and "uav2: gossip ugv2" in replan.text
+    assert two_tasks.ask("uav2", replan.time_s, "K[uav2] ~(track(ugv3, 1) | track(ugv3, 2))")  # slow
     done_b = next(e for e in two_tasks.events if "done(tau2) := true" in e.text)
+    assert {"ugv1", "ugv2"} <= set(done_b.robots)
     meeting = next(e for e in _events(two_tasks, "reset") if e.time_s > done_b.time_s)
-    assert "status(uav2, exploring)" in meeting.text  # the frontier left is partitioned again
     everyone = ",".join(r.name for r in two_tasks.robots)
     assert two_tasks.ask("ugv3", meeting.time_s, f"C[{everyone}] (done(tau1) & done(tau2))")
 
