@@ -310,6 +310,10 @@ class _Evaluator:
                 return model.knowledge(a).diamond(kids[0], alive)
             case s.Believes(agent=a):
                 return self._belief(ctx, a).box(kids[0], alive)
+            case s.ConditionalBelief(agent=a):
+                return self._conditional_belief(ctx, a, kids[0], kids[1])
+            case s.SafeBelief(agent=a):
+                return self._safe_belief(ctx, a, kids[0])
             case s.BelievesPossible(agent=a):
                 return self._belief(ctx, a).diamond(kids[0], alive)
             case s.KnowsWhether(agent=a):
@@ -341,6 +345,41 @@ class _Evaluator:
         if relation is None:
             relation = self.relation_cache[key] = model.knowledge(agent).most_plausible(ranks, ctx.alive)
         return relation
+
+    def _conditional_belief(self, ctx: _Context, agent: str, condition: Vector, operand: Vector) -> Vector:
+        """``B[a]{c} f``: at w, f at every most plausible (least rank) world among the alive c-worlds a
+        considers possible at w; vacuously true without one. Without ranks: ``K[a] (c -> f)``."""
+        model = ctx.model
+        assert model is not None
+        ranks = model.plausibility(agent)
+        knowledge = model.knowledge(agent)
+        if ranks is None:
+            return knowledge.box(~condition | operand, ctx.alive)
+        src, dst = knowledge.pairs()
+        keep = condition[dst] if ctx.alive is None else condition[dst] & ctx.alive[dst]
+        src, dst = src[keep], dst[keep]
+        best = np.full(model.size, np.iinfo(np.int64).max, dtype=np.int64)
+        np.minimum.at(best, src, ranks[dst])
+        refuted = np.zeros(model.size, dtype=bool)
+        refuted[src[(ranks[dst] == best[src]) & ~operand[dst]]] = True
+        return ~refuted
+
+    def _safe_belief(self, ctx: _Context, agent: str, operand: Vector) -> Vector:
+        """``SB[a] f``: at w, f at every alive world a considers possible at w with rank <= w's rank.
+        Without ranks: ``K[a] f``."""
+        model = ctx.model
+        assert model is not None
+        ranks = model.plausibility(agent)
+        knowledge = model.knowledge(agent)
+        if ranks is None:
+            return knowledge.box(operand, ctx.alive)
+        src, dst = knowledge.pairs()
+        keep = ranks[dst] <= ranks[src]
+        if ctx.alive is not None:
+            keep &= ctx.alive[dst]
+        refuted = np.zeros(model.size, dtype=bool)
+        refuted[src[keep & ~operand[dst]]] = True
+        return ~refuted
 
     def _distributed(self, ctx: _Context, group: tuple[str, ...]) -> Relation:
         model = ctx.model

@@ -44,6 +44,9 @@ _TOKEN_WORDS: dict[str, str] = {
     "_COMMON": "'C['",
     "_DISTRIBUTED": "'D['",
     "_COMMON_BELIEF": "'CB['",
+    "_SAFE_BELIEF": "'SB['",
+    "_LBRACE": "'{'",
+    "_RBRACE": "'}'",
     "KNOWS_SUB": "'K_agent'",
     "BELIEVES_SUB": "'B_agent'",
     "_TRUE": "'true'",
@@ -69,7 +72,7 @@ _TOKEN_WORDS: dict[str, str] = {
 # Terminals that can start a formula: reported together as "a formula".
 _FORMULA_START = frozenset({
     "_KNOWS", "_BELIEVES", "_POSSIBLE", "_BELIEVES_POSSIBLE", "_KNOWS_WHETHER", "_EVERYBODY", "_COMMON",
-    "_DISTRIBUTED", "_COMMON_BELIEF", "KNOWS_SUB", "BELIEVES_SUB", "_TRUE", "_FALSE", "_NOT", "_LPAR",
+    "_DISTRIBUTED", "_COMMON_BELIEF", "_SAFE_BELIEF", "KNOWS_SUB", "BELIEVES_SUB", "_TRUE", "_FALSE", "_NOT", "_LPAR",
     "_LSQB", "_LANGLE", "NAME",
 })
 _BINARY = ("_AND", "_OR", "_IMPLIES", "_IFF")
@@ -153,6 +156,12 @@ class _Builder(Transformer):  # type: ignore[type-arg]
 
     def believes(self, items: list[Any]) -> s.Formula:
         return self._share(s.Believes(items[0], items[1]))
+
+    def conditional_belief(self, items: list[Any]) -> s.Formula:
+        return self._share(s.ConditionalBelief(items[0], items[2], items[1]))
+
+    def safe_belief(self, items: list[Any]) -> s.Formula:
+        return self._share(s.SafeBelief(items[0], items[1]))
 
     def believes_sub(self, items: list[Any]) -> s.Formula:
         return self._share(s.Believes(str(items[0])[2:], items[1]))

@@ -42,6 +42,7 @@ _LEVEL: dict[type, int] = {s.Iff: _IFF, s.Implies: _IMPLIES, s.Or: _OR, s.And: _
 _RIGHT_ASSOCIATIVE = frozenset({s.Iff, s.Implies})
 _AGENT_PREFIX: dict[type, str] = {
     s.Knows: "K", s.Believes: "B", s.Possible: "M", s.BelievesPossible: "Bd", s.KnowsWhether: "Kw",
+    s.SafeBelief: "SB",
 }
 _GROUP_PREFIX: dict[type, str] = {s.Everybody: "E", s.Common: "C", s.Distributed: "D", s.CommonBelief: "CB"}
 
@@ -89,6 +90,8 @@ def _render(formula: s.Formula, sym: Symbols) -> str:
             operand_piece = (operand, _level(operand) < _PREFIX)
             if isinstance(node, s.Not):
                 pieces = [sym.not_, operand_piece]
+            elif isinstance(node, s.ConditionalBelief):
+                pieces = [f"B[{node.agent}]{{", (node.condition, False), "} ", operand_piece]
             elif isinstance(node, s.AgentOperator):
                 pieces = [f"{_AGENT_PREFIX[kind]}[{node.agent}] ", operand_piece]
             elif isinstance(node, s.GroupOperator):

@@ -37,6 +37,8 @@ __all__ = [
     "Believes",
     "Possible",
     "BelievesPossible",
+    "ConditionalBelief",
+    "SafeBelief",
     "KnowsWhether",
     "Everybody",
     "Common",
@@ -293,6 +295,31 @@ class Knows(AgentOperator):
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
 class Believes(AgentOperator):
     """``B[a] f``: f holds in the most plausible worlds agent a considers possible."""
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class ConditionalBelief(AgentOperator):
+    """``B[a]{c} f``: f holds in the most plausible worlds among those agent a considers possible where c
+    holds (vacuously true when there is none); ``B[a] f`` is ``B[a]{true} f``.
+
+    >>> str(ConditionalBelief("a", Atom("p"), Atom("q")))
+    'B[a]{q} p'
+    """
+
+    condition: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.condition, self.operand)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        condition, operand = children
+        return ConditionalBelief(self.agent, operand, condition)
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
+class SafeBelief(AgentOperator):
+    """``SB[a] f``: f holds in every world agent a considers possible and ranks at least as plausible
+    as the actual one (Baltag and Smets' safe belief, the Box of the plausibility order)."""
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)

@@ -96,6 +96,18 @@ def holds(m: NaiveModel, w: int, f: s.Formula, actions=None) -> bool:
             return any(holds(m, v, g, actions) for v in m.successors(a, w))
         case s.Believes(agent=a, operand=g):
             return all(holds(m, v, g, actions) for v in m.believed(a, w))
+        case s.ConditionalBelief(agent=a, condition=c, operand=g):
+            if a not in m.ranks:  # no plausibility: K[a] (c -> g)
+                return all(holds(m, v, g, actions) for v in m.successors(a, w) if holds(m, v, c, actions))
+            seen = [v for v in m.successors(a, w) if holds(m, v, c, actions)]
+            if not seen:
+                return True
+            best = min(m.ranks[a][v] for v in seen)
+            return all(holds(m, v, g, actions) for v in seen if m.ranks[a][v] == best)
+        case s.SafeBelief(agent=a, operand=g):
+            if a not in m.ranks:  # no plausibility: K[a] g
+                return all(holds(m, v, g, actions) for v in m.successors(a, w))
+            return all(holds(m, v, g, actions) for v in m.successors(a, w) if m.ranks[a][v] <= m.ranks[a][w])
         case s.BelievesPossible(agent=a, operand=g):
             return any(holds(m, v, g, actions) for v in m.believed(a, w))
         case s.KnowsWhether(agent=a, operand=g):

@@ -47,6 +47,8 @@ def formulas(
             st.builds(s.Believes, agent, children),
             st.builds(s.Possible, agent, children),
             st.builds(s.BelievesPossible, agent, children),
+            st.builds(s.ConditionalBelief, agent, children, children),
+            st.builds(s.SafeBelief, agent, children),
             st.builds(s.KnowsWhether, agent, children),
             st.builds(s.Everybody, groups(agents), children),
             st.builds(s.Common, groups(agents), children),
