@@ -23,13 +23,14 @@ from del_core.printing import to_text, to_unicode  # noqa: E402
 from del_core.relations import BlockRelation, EdgeRelation, FrameProperties, Relation  # noqa: E402
 from del_core.render import model_to_dot, render_model  # noqa: E402
 from del_core.syntax import *  # noqa: E402,F403
+from del_core.upgrades import conservative_upgrade, radical_upgrade  # noqa: E402
 
 __all__ = [
     "__version__",
     "parse", "parse_atom", "as_formula", "to_text", "to_unicode",
     "KripkeModel", "ModelBuilder", "Relation", "BlockRelation", "EdgeRelation", "FrameProperties",
     "evaluate", "load_model", "save_model", "model_from_dict", "model_to_dict", "render_model", "model_to_dot",
-    "puzzles",
+    "puzzles", "radical_upgrade", "conservative_upgrade",
     *_errors.__all__,
     *_syntax.__all__,
 ]
