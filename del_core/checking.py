@@ -196,6 +196,9 @@ class _Evaluator:
         if isinstance(node, s.Announce | s.AnnounceDual):
             sub = self._announcement_context(node.announced, ctx)
             return [((ctx.key, node.announced), ctx), ((sub.key, node.operand), sub)]
+        if isinstance(node, s.Upgrade):
+            sub = self._upgrade_context(node, ctx)
+            return [((ctx.key, node.upgrade), ctx), ((sub.key, node.operand), sub)]
         if isinstance(node, s.ActionBox | s.ActionDiamond):
             sub = self._action_context(node.action, ctx)
             return [((sub.key, node.operand), sub)]
@@ -226,6 +229,10 @@ class _Evaluator:
                 return [(node.announced, ctx)]
             sub = self._announcement_context(node.announced, ctx)
             return [(node.operand, sub)]
+        if isinstance(node, s.Upgrade):
+            if (ctx.key, node.upgrade) not in self.values:
+                return [(node.upgrade, ctx)]
+            return [(node.operand, self._upgrade_context(node, ctx))]
         if isinstance(node, s.ActionBox | s.ActionDiamond):
             action = self.actions[node.action]
             local = [(f, ctx) for f in action.formulas()]
@@ -241,6 +248,21 @@ class _Evaluator:
             truth = self._value(announced, ctx)
             alive = truth.copy() if ctx.alive is None else truth & ctx.alive
             sub = self._new_context(ctx.model, "announcement", alive=alive, model_key=ctx.model_key)
+            sub.cache_key = key
+            self.children[key] = sub
+            self.contexts[sub.key] = sub
+        return sub
+
+    def _upgrade_context(self, node: s.Upgrade, ctx: _Context) -> _Context:
+        """The same worlds (and alive ones), every agent's ranks upgraded by the upgrade formula."""
+        key = (ctx.key, s.Upgrade(node.kind, node.upgrade, s.TOP))
+        sub = self.children.get(key)
+        if sub is None:
+            from del_core.upgrades import upgraded
+
+            assert ctx.model is not None
+            model = upgraded(ctx.model, self._value(node.upgrade, ctx), node.kind, ctx.alive)
+            sub = self._new_context(model, "upgrade", alive=ctx.alive)
             sub.cache_key = key
             self.children[key] = sub
             self.contexts[sub.key] = sub
@@ -289,6 +311,8 @@ class _Evaluator:
             return np.zeros(n, dtype=bool)
         if isinstance(node, s.Announce | s.AnnounceDual):
             return self._announce(node, ctx)
+        if isinstance(node, s.Upgrade):  # same worlds: the operand's value there is the answer
+            return self._value(node.operand, self._upgrade_context(node, ctx))
         if isinstance(node, s.ActionBox | s.ActionDiamond):
             return self._act(node, ctx)
         kids = [self._value(c, ctx) for c in node.children()]

@@ -46,6 +46,8 @@ _TOKEN_WORDS: dict[str, str] = {
     "_COMMON_BELIEF": "'CB['",
     "_SAFE_BELIEF": "'SB['",
     "_LBRACE": "'{'",
+    "_RADICAL": "'^^'",
+    "_CONSERVATIVE": "'^'",
     "_RBRACE": "'}'",
     "KNOWS_SUB": "'K_agent'",
     "BELIEVES_SUB": "'B_agent'",
@@ -156,6 +158,12 @@ class _Builder(Transformer):  # type: ignore[type-arg]
 
     def believes(self, items: list[Any]) -> s.Formula:
         return self._share(s.Believes(items[0], items[1]))
+
+    def radical(self, items: list[Any]) -> s.Formula:
+        return self._share(s.Upgrade("radical", items[0], items[1]))
+
+    def conservative(self, items: list[Any]) -> s.Formula:
+        return self._share(s.Upgrade("conservative", items[0], items[1]))
 
     def conditional_belief(self, items: list[Any]) -> s.Formula:
         return self._share(s.ConditionalBelief(items[0], items[2], items[1]))

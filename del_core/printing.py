@@ -98,6 +98,8 @@ def _render(formula: s.Formula, sym: Symbols) -> str:
                 pieces = [f"{_GROUP_PREFIX[kind]}[{','.join(node.group)}] ", operand_piece]
             elif isinstance(node, s.Announce):
                 pieces = ["[!", (node.announced, False), "] ", operand_piece]
+            elif isinstance(node, s.Upgrade):
+                pieces = ["[^^" if node.kind == "radical" else "[^", (node.upgrade, False), "] ", operand_piece]
             elif isinstance(node, s.AnnounceDual):
                 pieces = ["<!", (node.announced, False), "> ", operand_piece]
             elif isinstance(node, s.ActionBox):

@@ -39,6 +39,7 @@ __all__ = [
     "BelievesPossible",
     "ConditionalBelief",
     "SafeBelief",
+    "Upgrade",
     "KnowsWhether",
     "Everybody",
     "Common",
@@ -398,6 +399,36 @@ class Announce(Formula):
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
+class Upgrade(Formula):
+    """``[^^psi] f`` (``kind="radical"``, Unicode ``[⇑psi]``) or ``[^psi] f`` (``"conservative"``,
+    ``[↑psi]``): f holds after every agent's plausibility is upgraded with psi (see
+    :mod:`del_core.upgrades`); knowledge is unchanged and an upgrade can always happen.
+
+    >>> str(Upgrade("radical", Atom("p"), Believes("a", Atom("p"))))
+    '[^^p] B[a] p'
+    """
+
+    kind: str
+    upgrade: Formula
+    operand: Formula
+
+    def children(self) -> tuple[Formula, ...]:
+        return (self.upgrade, self.operand)
+
+    def with_children(self, children: tuple[Formula, ...]) -> Formula:
+        upgrade, operand = children
+        return Upgrade(self.kind, upgrade, operand)
+
+    def _validate(self) -> None:
+        if self.kind not in ("radical", "conservative"):
+            raise InvalidFormulaError(f"an upgrade is 'radical' or 'conservative', got {self.kind!r}")
+        Formula._validate(self)
+
+    def _label(self) -> tuple[Any, ...]:
+        return (self.kind,)
+
+
+@dataclass(frozen=True, slots=True, eq=False, repr=False)
 class AnnounceDual(Formula):
     """``<!announced> operand``: announced is true and, after announcing it, operand."""
 
@@ -566,7 +597,7 @@ def size(formula: Formula) -> int:
     return fold(formula, lambda _node, kids: 1 + sum(kids))
 
 
-_MODAL = (AgentOperator, GroupOperator, Announce, AnnounceDual, ActionBox, ActionDiamond)
+_MODAL = (AgentOperator, GroupOperator, Announce, AnnounceDual, Upgrade, ActionBox, ActionDiamond)
 
 
 def modal_depth(formula: Formula) -> int:

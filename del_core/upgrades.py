@@ -30,7 +30,7 @@ from del_core.parsing import as_formula
 from del_core.relations import BlockRelation
 from del_core.syntax import Formula
 
-__all__ = ["radical_upgrade", "conservative_upgrade"]
+__all__ = ["radical_upgrade", "conservative_upgrade", "upgraded"]
 
 
 def _cells(model: KripkeModel, agent: str) -> np.ndarray:
@@ -49,9 +49,12 @@ def _dense_within(cells: np.ndarray, keys: np.ndarray) -> np.ndarray:
     return (np.arange(len(unique)) - first)[inverse.reshape(-1)].astype(np.int64)
 
 
-def _upgrade(model: KripkeModel, psi: Formula | str, kind: str) -> KripkeModel:
-    truth = model.truth_vector(as_formula(psi))
+def upgraded(model: KripkeModel, truth: np.ndarray, kind: str, alive: np.ndarray | None = None) -> KripkeModel:
+    """``model`` with every agent's ranks upgraded (``kind``: ``"radical"`` or ``"conservative"``) by the
+    worlds where ``truth`` holds; with ``alive`` (the worlds left by announcements, as the checker has
+    them) the best psi-worlds of a cell are its best *alive* psi-worlds."""
     ranks: dict[str, np.ndarray] = {}
+    psi = truth if alive is None else truth & alive
     for agent in model.agents:
         cells = _cells(model, agent)
         old = model.plausibility(agent)
@@ -60,8 +63,8 @@ def _upgrade(model: KripkeModel, psi: Formula | str, kind: str) -> KripkeModel:
             keys = np.where(truth, 0, model.size + 1) + old
         else:
             best = np.full(int(cells.max()) + 1, np.iinfo(np.int64).max, dtype=np.int64)
-            np.minimum.at(best, cells[truth], old[truth])
-            top = truth & (old == best[cells])
+            np.minimum.at(best, cells[psi], old[psi])
+            top = psi & (old == best[cells])
             keys = np.where(top, 0, 1 + old)
         ranks[agent] = _dense_within(cells, keys)
     return KripkeModel(model.worlds, model.agents, {a: model.truth(a) for a in model.atoms},
@@ -70,9 +73,9 @@ def _upgrade(model: KripkeModel, psi: Formula | str, kind: str) -> KripkeModel:
 
 def radical_upgrade(model: KripkeModel, psi: Formula | str) -> KripkeModel:
     """``⇑psi`` for every agent (see the module docstring)."""
-    return _upgrade(model, psi, "radical")
+    return upgraded(model, model.truth_vector(as_formula(psi)), "radical")
 
 
 def conservative_upgrade(model: KripkeModel, psi: Formula | str) -> KripkeModel:
     """``↑psi`` for every agent (see the module docstring)."""
-    return _upgrade(model, psi, "conservative")
+    return upgraded(model, model.truth_vector(as_formula(psi)), "conservative")

@@ -130,6 +130,8 @@ def holds(m: NaiveModel, w: int, f: s.Formula, actions=None) -> bool:
                 return True
             sub = m.restrict({v for v in m.worlds if holds(m, v, g, actions)})
             return holds(sub, w, h, actions)
+        case s.Upgrade(kind=kind, upgrade=g, operand=h):
+            return holds(upgrade(m, {v for v in m.worlds if holds(m, v, g, actions)}, kind), w, h, actions)
         case s.AnnounceDual(announced=g, operand=h):
             if not holds(m, w, g, actions):
                 return False
@@ -205,3 +207,21 @@ def action_rule(action_or_map):
         return all(outcomes) if isinstance(f, s.ActionBox) else any(outcomes)
 
     return rule
+
+
+def upgrade(m: NaiveModel, good: set[int], kind: str) -> NaiveModel:
+    """Every agent's order upgraded by the worlds in ``good``, per information cell, by the definitions:
+    radical puts every good world before every other (each group in its old order); conservative puts
+    the most plausible good worlds first and keeps the rest in its old order. Ranks start all equal."""
+    ranks: dict[str, dict[int, int]] = {}
+    for agent in m.knowledge:
+        old = m.ranks.get(agent, {w: 0 for w in m.worlds})
+        new: dict[int, int] = {}
+        for w in m.worlds:
+            cell = set(m.successors(agent, w))
+            best = min((old[v] for v in cell if v in good), default=None)
+            keys = {v: ((0 if v in good else 1, old[v]) if kind == "radical"
+                        else (0, 0) if v in good and old[v] == best else (1, old[v])) for v in cell | {w}}
+            new[w] = sorted(set(keys[v] for v in cell)).index(keys[w])
+        ranks[agent] = new
+    return NaiveModel(m.worlds, m.true_atoms, m.knowledge, ranks, {})

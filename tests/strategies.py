@@ -31,6 +31,7 @@ def formulas(
     announcements: bool = True,
     actions: tuple[str, ...] = (),
     events: tuple[str, ...] = EVENTS,
+    upgrades: bool = False,
 ) -> st.SearchStrategy[s.Formula]:
     """Random formulas over the given atoms and agents, using every construct of the language."""
     leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
@@ -57,6 +58,8 @@ def formulas(
         ]
         if announcements:
             options += [st.builds(s.Announce, children, children), st.builds(s.AnnounceDual, children, children)]
+        if upgrades:  # (only where every agent's knowledge is a partition)
+            options += [st.builds(s.Upgrade, st.sampled_from(["radical", "conservative"]), children, children)]
         if actions:
             event = st.one_of(st.none(), st.sampled_from(events))
             options += [

@@ -12,7 +12,8 @@ from del_core.errors import ModelError
 from del_core.models import KripkeModel
 from del_core.relations import EdgeRelation
 from del_core.upgrades import conservative_upgrade, radical_upgrade
-from tests.strategies import ATOMS, kripke_models
+from tests import reference
+from tests.strategies import ATOMS, formulas, kripke_models
 
 factual = st.recursive(st.sampled_from(ATOMS[:3]), lambda kids: st.one_of(
     kids.map(s.Not), st.builds(s.And, kids, kids), st.builds(s.Or, kids, kids)), max_leaves=4)
@@ -84,3 +85,22 @@ def test_an_agent_without_information_cells_cannot_be_upgraded():
                     {"a": EdgeRelation.from_pairs(np.array([0]), np.array([1]), 2)}, [0])
     with pytest.raises(ModelError, match="'a'"):
         radical_upgrade(m, "p")
+
+
+@settings(max_examples=150, deadline=None)
+@given(partition_models, formulas(max_leaves=8, upgrades=True))
+def test_the_checker_agrees_with_the_naive_reference_on_upgrades(model, formula):
+    fast = set(np.flatnonzero(model.truth_vector(formula)).tolist())
+    assert fast == reference.extension(model, formula)
+
+
+def test_upgrade_operators_parse_print_and_hand_derived_truths():
+    from del_core import ModelBuilder, parse
+
+    m = (ModelBuilder(["a"]).world("w", "p").world("v").world("u", "q").partition("a", [["w", "v", "u"]])
+         .designate("w").build())
+    assert str(parse("[⇑p] B[a] p")) == "[^^p] B[a] p" and str(parse("[↑p] p")) == "[^p] p"
+    assert m.holds("~B[a] p & [^^p] (B[a] p & ~K[a] p)")       # a soft change: no knowledge gained
+    assert m.holds("[^^p][^^q] B[a] q & [^^q][^^p] B[a] p")     # the last radical upgrade wins
+    assert m.holds("[^^p][^q] (B[a] q & B[a]{p} p)")            # conservative: only the best q-world moves up
+    assert m.holds("[^p] B[a] p") and not m.holds("[^q] B[a] p")
