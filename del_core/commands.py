@@ -7,6 +7,7 @@ import json
 from typing import Any
 
 from del_core.cli import EXIT_FALSE, EXIT_OK
+from del_core.errors import ConfigError
 
 __all__ = ["REGISTRARS"]
 
@@ -137,22 +138,42 @@ def register_render(subparsers: Any) -> None:
     p.set_defaults(handler=_cmd_render)
 
 
+def _upgrade_spec(text: str) -> tuple[str, str]:
+    """``"^^psi"`` / ``"⇑psi"`` -> ("radical", psi); ``"^psi"`` / ``"↑psi"`` -> ("conservative", psi)."""
+    spec = text.strip()
+    for prefix, kind in (("^^", "radical"), ("⇑", "radical"), ("^", "conservative"), ("↑", "conservative")):
+        if spec.startswith(prefix) and spec[len(prefix):].strip():
+            return kind, spec[len(prefix):]
+    raise ConfigError(f"--upgrade: expected ^^FORMULA (radical) or ^FORMULA (conservative), got {text!r}")
+
+
 def _cmd_update(args: argparse.Namespace) -> int:
     from del_core.actions import load_action
     from del_core.files import load_model, save_model
+    from del_core.parsing import parse
     from del_core.update import product_update
+    from del_core.upgrades import conservative_upgrade, radical_upgrade
 
+    if not args.actions and not args.upgrade:
+        raise ConfigError("give at least one action file or --upgrade")
+    upgrades = [(kind, parse(formula)) for kind, formula in map(_upgrade_spec, args.upgrade)]
     model = load_model(args.model)
-    result = product_update(model, load_action(args.action), contract=args.contract)
+    result = model
+    for path in args.actions:  # in order, then the upgrades in order
+        result = product_update(result, load_action(path), contract=args.contract)
+    for kind, formula in upgrades:
+        result = (radical_upgrade if kind == "radical" else conservative_upgrade)(result, formula)
     save_model(result, args.output)
     print(f"wrote {args.output}: {result.size} worlds (from {model.size}), designated {', '.join(result.designated)}")
     return EXIT_OK
 
 
 def register_update(subparsers: Any) -> None:
-    p = subparsers.add_parser("update", help="product update of a model file with an action file")
+    p = subparsers.add_parser("update", help="product updates of a model file with action files, and upgrades")
     p.add_argument("model", help="model file (.toml or .json)")
-    p.add_argument("action", help="action-model file (.toml or .json)")
+    p.add_argument("actions", nargs="*", help="action-model files (.toml or .json), applied in order")
+    p.add_argument("--upgrade", action="append", default=[], metavar="^^F|^F",
+                   help="a radical (^^F) or conservative (^F) upgrade with formula F, after the actions; repeatable")
     p.add_argument("-o", "--output", required=True, help="where to write the updated model (.toml or .json)")
     p.add_argument("--contract", action="store_true", help="reduce the result by bisimulation contraction")
     p.set_defaults(handler=_cmd_update)

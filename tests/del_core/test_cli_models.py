@@ -1,6 +1,7 @@
 """``epiplan check``, ``show`` and ``render`` on model files."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -81,3 +82,21 @@ def test_render_png(model_file, tmp_path):
     out = tmp_path / "m.png"
     assert main(["render", model_file, "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "puzzles"
+
+
+def test_update_with_upgrades_and_several_actions(tmp_path, capsys):
+    out = tmp_path / "up.toml"
+    assert main(["update", str(EXAMPLES / "coin.toml"), "--upgrade", "^^~p", "-o", str(out)]) == 0
+    assert main(["check", str(out), "B[a] ~p & B[b] ~p & ~K[a] ~p"]) == 0  # a soft change: belief only
+    assert main(["update", str(EXAMPLES / "coin.toml"), "--upgrade", "^^~p", "--upgrade", "^p", "-o", str(out)]) == 0
+    assert main(["check", str(out), "B[a] p"]) == 0  # the later upgrade wins
+    both = tmp_path / "both.toml"
+    assert main(["update", str(EXAMPLES / "coin.toml"), str(EXAMPLES / "peek.toml"), str(EXAMPLES / "peek.toml"),
+                 "-o", str(both)]) == 0
+    capsys.readouterr()
+    for argv in (["--upgrade", "p"], ["--upgrade", "^^p &"], []):
+        assert main(["update", str(EXAMPLES / "coin.toml"), *argv, "-o", str(out)]) == 2
+    assert "expected ^^FORMULA" in capsys.readouterr().err
