@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from typing import Any
 
 from del_core.cli import EXIT_FALSE, EXIT_OK
@@ -56,11 +57,15 @@ def _load_actions(paths: list[str] | None) -> dict[str, Any]:
 def _cmd_check(args: argparse.Namespace) -> int:
     from del_core.files import load_model
     from del_core.parsing import parse
+    from del_core.syntax import atoms_of
 
     model = load_model(args.model)
     formula = parse(args.formula)
     actions = _load_actions(args.actions)
     vector = model.truth_vector(formula, actions=actions)
+    assigned = frozenset().union(*(a.assigned_atoms() for a in (actions or {}).values()))
+    for atom in sorted(atoms_of(formula) - model.atoms - assigned, key=str):
+        print(f"note: atom {atom} occurs in no world of {args.model} (it is false everywhere)", file=sys.stderr)
     worlds = args.world or list(model.designated)
     results = {w: bool(vector[model.index(w)]) for w in worlds}
     extension = [model.worlds[i] for i in range(model.size) if vector[i]]

@@ -19,3 +19,15 @@ def test_robotics_adapter_exports_resolve_without_collisions():
     for name in ("Robot", "Task", "AllocationProblem", "allocate", "solve_exact", "evaluate"):
         assert getattr(robotics_adapter, name) is getattr(allocation, name)
     assert robotics_adapter.MissionTask is not robotics_adapter.Task
+
+
+def test_the_distribution_name_imports_and_runs():
+    import subprocess
+    import sys
+
+    import epiplan
+
+    assert epiplan.parse("B[a]{q} p") == epiplan.ConditionalBelief("a", epiplan.Atom("p"), epiplan.Atom("q"))
+    assert epiplan.robotics_adapter.run_mission is not None
+    done = subprocess.run([sys.executable, "-m", "epiplan", "--version"], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.startswith("epiplan ")
