@@ -100,3 +100,11 @@ def test_update_with_upgrades_and_several_actions(tmp_path, capsys):
     for argv in (["--upgrade", "p"], ["--upgrade", "^^p &"], []):
         assert main(["update", str(EXAMPLES / "coin.toml"), *argv, "-o", str(out)]) == 2
     assert "expected ^^FORMULA" in capsys.readouterr().err
+
+
+def test_check_notes_an_atom_the_model_never_mentions(model_file, capsys):
+    assert main(["check", model_file, "zzz | K[a] p"]) == 0
+    err = capsys.readouterr().err
+    assert "atom zzz occurs in no world" in err
+    main(["check", model_file, "K[a] p"])
+    assert "occurs in no world" not in capsys.readouterr().err
