@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 from del_core.cli import EXIT_FALSE, EXIT_OK
@@ -93,9 +94,39 @@ def register_check(subparsers: Any) -> None:
     p.set_defaults(handler=_cmd_check)
 
 
-def _cmd_show(args: argparse.Namespace) -> int:
-    from del_core.files import load_model
+def _show_action(args: argparse.Namespace) -> int:
+    from del_core.actions import load_action
 
+    action = load_action(args.model)
+    relations = {a: action.relation(a).frame_properties().to_dict() for a in action.agents}
+    if action.others is not None:
+        relations["(others)"] = action.others.frame_properties().to_dict()
+    info: dict[str, Any] = {
+        "action": action.name,
+        "events": {e: {"pre": str(action.precondition(e)),
+                       "post": {str(a): str(f) for a, f in action.postcondition(e).items()}}
+                   for e in action.events},
+        "designated": list(action.designated),
+        "relations": relations,
+    }
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return EXIT_OK
+    print(f"action {action.name}: {len(action.events)} events, designated {', '.join(action.designated)}")
+    for event, parts in info["events"].items():
+        post = ", ".join(f"{a} := {f}" for a, f in parts["post"].items())
+        print(f"  {event}: pre {parts['pre']}" + (f"; post {post}" if post else ""))
+    for agent, props in relations.items():
+        flags = ", ".join(k for k, v in props.items() if v is True)
+        print(f"relation {agent}: {props['logic']} ({flags or 'no frame property'})")
+    return EXIT_OK
+
+
+def _cmd_show(args: argparse.Namespace) -> int:
+    from del_core.files import load_model, read_document
+
+    if "events" in read_document(Path(args.model)):  # an action model file
+        return _show_action(args)
     model = load_model(args.model)
     info: dict[str, Any] = {
         "worlds": model.size,
@@ -120,8 +151,8 @@ def _cmd_show(args: argparse.Namespace) -> int:
 
 
 def register_show(subparsers: Any) -> None:
-    p = subparsers.add_parser("show", help="summarise a model file: sizes, agents, frame properties")
-    p.add_argument("model", help="model file (.toml or .json)")
+    p = subparsers.add_parser("show", help="summarise a model or action file: sizes, agents, frame properties")
+    p.add_argument("model", help="model or action-model file (.toml or .json)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(handler=_cmd_show)
 

@@ -108,3 +108,12 @@ def test_check_notes_an_atom_the_model_never_mentions(model_file, capsys):
     assert "atom zzz occurs in no world" in err
     main(["check", model_file, "K[a] p"])
     assert "occurs in no world" not in capsys.readouterr().err
+
+
+def test_show_summarises_an_action_file(capsys):
+    assert main(["show", str(EXAMPLES / "peek.toml")]) == 0
+    text = capsys.readouterr().out
+    assert "action peek: 2 events, designated saw_p, saw_not_p" in text and "saw_p: pre p" in text
+    assert main(["show", str(EXAMPLES / "peek.toml"), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["events"]["saw_not_p"]["pre"] == "~p" and info["relations"]["a"]["logic"] == "S5"
