@@ -71,13 +71,21 @@ def _cmd_check(args: argparse.Namespace) -> int:
     results = {w: bool(vector[model.index(w)]) for w in worlds}
     extension = [model.worlds[i] for i in range(model.size) if vector[i]]
     holds = all(results.values())
+    trees = []
+    if args.explain or args.explain_true:
+        from del_core.explain import explain
+
+        trees = [explain(model, formula, w) for w, value in results.items()
+                 if (not value and args.explain) or (value and args.explain_true)]
     if args.json:
-        print(json.dumps({"formula": str(formula), "holds": holds, "worlds": results, "extension": extension},
-                         indent=2))
+        print(json.dumps({"formula": str(formula), "holds": holds, "worlds": results, "extension": extension,
+                          **({"explanations": [t.to_dict() for t in trees]} if trees else {})}, indent=2))
     else:
         for world, value in results.items():
             print(f"{world}: {'true' if value else 'false'}")
         print(f"extension ({len(extension)} of {model.size}): {', '.join(extension) if extension else '(empty)'}")
+        for tree in trees:
+            print(tree)
     return EXIT_OK if holds else EXIT_FALSE
 
 
@@ -90,6 +98,8 @@ def register_check(subparsers: Any) -> None:
     p.add_argument("--world", action="append", metavar="W", help="world to check (repeatable; default: designated)")
     p.add_argument("--actions", action="append", metavar="FILE",
                    help="action-model file for [act] modalities (repeatable); the file's stem names the action")
+    p.add_argument("--explain", action="store_true", help="print why the formula fails at each requested world")
+    p.add_argument("--explain-true", action="store_true", help="... and why it holds where it holds")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(handler=_cmd_check)
 

@@ -220,6 +220,12 @@ class KripkeModel:
             raise UnknownWorldError(f"unknown world {world!r}") from None
 
     # -- queries -------------------------------------------------------------------------------
+    def explain(self, formula: Formula | str, world: str) -> Any:
+        """Why ``formula`` holds or fails at ``world``: a :class:`del_core.explain.Explanation` tree."""
+        from del_core.explain import explain
+
+        return explain(self, formula, world)
+
     def truth_vector(self, formula: Formula | str, actions: Mapping[str, Any] | None = None) -> np.ndarray:
         """The formula's truth value at every world, as a boolean vector."""
         from del_core.checking import evaluate
