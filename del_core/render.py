@@ -1,12 +1,14 @@
 """Pictures of Kripke models in the style of Hintikka's World: PNG/SVG through matplotlib, or DOT text.
 
-Worlds are labelled with their true atoms, each agent has its own edge colour, S5 relations are drawn
-as undirected links without loops, other relations as arrows (loops included), and designated worlds
-have a double border. No window is ever opened (the Agg backend).
+Worlds are labelled with their true atoms (wrapped, the node sized to its label) and the agents'
+plausibility ranks, each agent has its own edge colour, S5 relations are drawn as undirected links
+without loops, other relations as arrows with their loops as rings above the node, and designated
+worlds have a thick border (shown in the legend). No window is ever opened (the Agg backend).
 """
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +22,14 @@ MAX_RENDERED_WORLDS = 300
 _PALETTE = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#bcbd22"]
 
 
-def _label(model: KripkeModel, i: int) -> str:
+def _label(model: KripkeModel, i: int, width: int = 16) -> str:
+    """World name, its true atoms wrapped to ``width`` characters, and the agents' ranks if any."""
     atoms = sorted(str(a) for a in model.true_atoms(i))
-    return f"{model.worlds[i]}\n" + (", ".join(atoms) if atoms else "∅")
+    lines = [str(model.worlds[i]), *(textwrap.wrap(", ".join(atoms), width, break_on_hyphens=False) or ["∅"])]
+    ranks = [f"{a}:{int(r[i])}" for a in model.agents if (r := model.plausibility(a)) is not None]
+    if ranks:
+        lines.append("rank " + " ".join(ranks))
+    return "\n".join(lines)
 
 
 def _links(model: KripkeModel, agent: str) -> tuple[list[tuple[int, int]], bool]:
@@ -83,6 +90,7 @@ def render_model(model: KripkeModel, path: str | Path, *, seed: int = 0) -> Path
     import matplotlib.pyplot as plt
     import networkx as nx
     from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle
 
     graph = nx.MultiDiGraph()
     graph.add_nodes_from(range(model.size))
@@ -96,24 +104,39 @@ def render_model(model: KripkeModel, path: str | Path, *, seed: int = 0) -> Path
     fig, ax = plt.subplots(figsize=(width, width * 0.75))
     designated = set(model.designated_indices.tolist())
     handles = []
+    labels = {i: _label(model, i) for i in range(model.size)}
+    longest = max((max(len(line) for line in text.split("\n")) for text in labels.values()), default=4)
+    rows = max((text.count("\n") + 1 for text in labels.values()), default=1)
+    node_size = 120.0 * max(longest, 6) * max(rows, 2)  # room for the label inside the node
+    loops: dict[str, tuple[str, list[int]]] = {}
     for k, agent in enumerate(model.agents):
         pairs, undirected = links[agent]
         colour = _PALETTE[k % len(_PALETTE)]
         rad = 0.08 * (k - (len(model.agents) - 1) / 2)
-        nx.draw_networkx_edges(graph, pos, edgelist=pairs, ax=ax, edge_color=colour, width=1.6,
-                               arrows=not undirected or None, arrowstyle="-" if undirected else "-|>",
-                               connectionstyle=f"arc3,rad={rad}", node_size=1800)
+        nx.draw_networkx_edges(graph, pos, edgelist=[(a, b) for a, b in pairs if a != b], ax=ax, edge_color=colour,
+                               width=1.6, arrows=not undirected or None, arrowstyle="-" if undirected else "-|>",
+                               connectionstyle=f"arc3,rad={rad}", node_size=node_size)
+        loops[agent] = (colour, [a for a, b in pairs if a == b])
         handles.append(Line2D([0], [0], color=colour, lw=2, label=agent))
     plain = [i for i in range(model.size) if i not in designated]
     nx.draw_networkx_nodes(graph, pos, nodelist=plain, ax=ax, node_color="white", edgecolors="black",
-                           node_size=1800)
+                           node_size=node_size)
     nx.draw_networkx_nodes(graph, pos, nodelist=sorted(designated), ax=ax, node_color="#fff3c4",
-                           edgecolors="black", linewidths=3.0, node_size=1800)
-    nx.draw_networkx_labels(graph, pos, labels={i: _label(model, i) for i in range(model.size)}, ax=ax,
-                            font_size=8)
+                           edgecolors="black", linewidths=3.0, node_size=node_size)
+    nx.draw_networkx_labels(graph, pos, labels=labels, ax=ax, font_size=8)
+    ax.margins(0.15)
+    ax.autoscale_view()
+    per_pixel = abs(ax.transData.inverted().transform((0, 1))[1] - ax.transData.inverted().transform((0, 0))[1])
+    radius = np.sqrt(node_size) / 2 * 120 / 72 * per_pixel  # the node's radius in data units (dpi 120)
+    for k, (colour, worlds) in enumerate(loops.values()):  # a ring on top of the node, one per agent
+        ring = (6 + 3 * k) * 120 / 72 * per_pixel
+        for w in worlds:
+            centre = np.asarray(pos[w]) + np.array([0.0, radius + ring * 0.6])
+            ax.add_patch(Circle(centre, ring, fill=False, edgecolor=colour, linewidth=1.6, zorder=5))
+    handles.append(Line2D([0], [0], marker="o", color="white", markeredgecolor="black", markerfacecolor="#fff3c4",
+                          markeredgewidth=3.0, markersize=10, label="designated"))
     ax.legend(handles=handles, title="agents", loc="best", fontsize=8)
     ax.set_axis_off()
-    ax.margins(0.15)
     fig.tight_layout()
     fig.savefig(path, dpi=120, metadata={"Software": None} if suffix == ".png" else {"Date": None})
     plt.close(fig)
