@@ -168,17 +168,21 @@ def register_show(subparsers: Any) -> None:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from del_core.files import load_model
-    from del_core.render import render_model
+    from del_core.actions import load_action
+    from del_core.files import load_model, read_document
+    from del_core.render import render_action, render_model
 
-    out = render_model(load_model(args.model), args.output, seed=args.seed)
+    if "events" in read_document(Path(args.model)):  # an action model file
+        out = render_action(load_action(args.model), args.output, seed=args.seed)
+    else:
+        out = render_model(load_model(args.model), args.output, seed=args.seed)
     print(f"wrote {out}")
     return EXIT_OK
 
 
 def register_render(subparsers: Any) -> None:
-    p = subparsers.add_parser("render", help="draw a model (png, svg or dot)")
-    p.add_argument("model", help="model file (.toml or .json)")
+    p = subparsers.add_parser("render", help="draw a model or an action model (png, svg or dot)")
+    p.add_argument("model", help="model or action-model file (.toml or .json)")
     p.add_argument("-o", "--output", required=True, help="OUT.png, OUT.svg or OUT.dot")
     p.add_argument("--seed", type=int, default=0, help="layout seed")
     p.set_defaults(handler=_cmd_render)

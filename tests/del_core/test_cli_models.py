@@ -117,3 +117,12 @@ def test_show_summarises_an_action_file(capsys):
     assert main(["show", str(EXAMPLES / "peek.toml"), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert info["events"]["saw_not_p"]["pre"] == "~p" and info["relations"]["a"]["logic"] == "S5"
+
+
+def test_render_draws_an_action_file(tmp_path, capsys):
+    png, dot = tmp_path / "peek.png", tmp_path / "peek.dot"
+    assert main(["render", str(EXAMPLES / "peek.toml"), "-o", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["render", str(EXAMPLES / "peek.toml"), "-o", str(dot)]) == 0
+    text = dot.read_text()
+    assert 'label="saw_p\\npre p", peripheries=2' in text and 'label="others"' in text
