@@ -133,6 +133,15 @@ class ActionModel:
     def assigned_atoms(self) -> frozenset[Atom]:
         return frozenset(a for post in self._post for a in post)
 
+    def _repr_svg_(self) -> str:
+        """The picture of :func:`del_core.render.render_action`, for Jupyter."""
+        import tempfile
+
+        from del_core.render import render_action
+
+        with tempfile.TemporaryDirectory() as folder:
+            return render_action(self, Path(folder) / "action.svg").read_text(encoding="utf-8")
+
     def relation(self, agent: str) -> Relation:
         """The agent's event relation (its own, or ``others``)."""
         found = self._relations.get(agent, self._others)

@@ -220,6 +220,18 @@ class KripkeModel:
             raise UnknownWorldError(f"unknown world {world!r}") from None
 
     # -- queries -------------------------------------------------------------------------------
+    def _repr_svg_(self) -> str | None:
+        """The picture of :func:`del_core.render.render_model`, for Jupyter (None above its size limit)."""
+        import tempfile
+        from pathlib import Path
+
+        from del_core.render import MAX_RENDERED_WORLDS, render_model
+
+        if self.size > MAX_RENDERED_WORLDS:
+            return None
+        with tempfile.TemporaryDirectory() as folder:
+            return render_model(self, Path(folder) / "model.svg").read_text(encoding="utf-8")
+
     def explain(self, formula: Formula | str, world: str) -> Any:
         """Why ``formula`` holds or fails at ``world``: a :class:`del_core.explain.Explanation` tree."""
         from del_core.explain import explain

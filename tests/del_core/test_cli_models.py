@@ -126,3 +126,11 @@ def test_render_draws_an_action_file(tmp_path, capsys):
     assert main(["render", str(EXAMPLES / "peek.toml"), "-o", str(dot)]) == 0
     text = dot.read_text()
     assert 'label="saw_p\\npre p", peripheries=2' in text and 'label="others"' in text
+
+
+def test_models_and_actions_draw_themselves_in_notebooks():
+    from del_core.actions import load_action
+    from del_core.files import load_model
+
+    assert "<svg" in load_model(str(BASIC_MODEL))._repr_svg_()
+    assert "<svg" in load_action(EXAMPLES / "peek.toml")._repr_svg_()
