@@ -371,39 +371,26 @@ class _Evaluator:
         return relation
 
     def _conditional_belief(self, ctx: _Context, agent: str, condition: Vector, operand: Vector) -> Vector:
-        """``B[a]{c} f``: at w, f at every most plausible (least rank) world among the alive c-worlds a
-        considers possible at w; vacuously true without one. Without ranks: ``K[a] (c -> f)``."""
+        """``B[a]{c} f``: f at every most plausible world among the alive c-worlds a considers possible
+        (vacuously true without one): belief with the c-worlds as the alive ones. Without ranks:
+        ``K[a] (c -> f)``."""
         model = ctx.model
         assert model is not None
         ranks = model.plausibility(agent)
-        knowledge = model.knowledge(agent)
         if ranks is None:
-            return knowledge.box(~condition | operand, ctx.alive)
-        src, dst = knowledge.pairs()
-        keep = condition[dst] if ctx.alive is None else condition[dst] & ctx.alive[dst]
-        src, dst = src[keep], dst[keep]
-        best = np.full(model.size, np.iinfo(np.int64).max, dtype=np.int64)
-        np.minimum.at(best, src, ranks[dst])
-        refuted = np.zeros(model.size, dtype=bool)
-        refuted[src[(ranks[dst] == best[src]) & ~operand[dst]]] = True
-        return ~refuted
+            return model.knowledge(agent).box(~condition | operand, ctx.alive)
+        alive = condition if ctx.alive is None else condition & ctx.alive
+        return model.knowledge(agent).most_plausible(ranks, alive).box(operand)  # (only alive targets)
 
     def _safe_belief(self, ctx: _Context, agent: str, operand: Vector) -> Vector:
-        """``SB[a] f``: at w, f at every alive world a considers possible at w with rank <= w's rank.
+        """``SB[a] f``: f at every alive world a considers possible with rank <= the actual one's.
         Without ranks: ``K[a] f``."""
         model = ctx.model
         assert model is not None
         ranks = model.plausibility(agent)
-        knowledge = model.knowledge(agent)
         if ranks is None:
-            return knowledge.box(operand, ctx.alive)
-        src, dst = knowledge.pairs()
-        keep = ranks[dst] <= ranks[src]
-        if ctx.alive is not None:
-            keep &= ctx.alive[dst]
-        refuted = np.zeros(model.size, dtype=bool)
-        refuted[src[keep & ~operand[dst]]] = True
-        return ~refuted
+            return model.knowledge(agent).box(operand, ctx.alive)
+        return model.knowledge(agent).box_at_least_as_plausible(ranks, operand, ctx.alive)
 
     def _distributed(self, ctx: _Context, group: tuple[str, ...]) -> Relation:
         model = ctx.model

@@ -93,6 +93,11 @@ class Relation(ABC):
         """``w R' v`` iff ``w R v`` and ``v`` has the least rank among the (alive) successors of ``w``."""
 
     @abstractmethod
+    def box_at_least_as_plausible(self, ranks: Index, truth: Mask, alive: Mask | None = None) -> Mask:
+        """Worlds w at which ``truth`` holds at every (alive) successor v with ``ranks[v] <= ranks[w]``
+        (the box of safe belief)."""
+
+    @abstractmethod
     def factored_edges(self, aux_offset: int) -> tuple[Index, Index, int]:
         """Edges of a graph whose world-to-world paths are this relation's steps.
 
@@ -206,6 +211,15 @@ class BlockRelation(Relation):
         best = np.full(self.block_count, np.iinfo(np.int64).max, dtype=np.int64)
         np.minimum.at(best, self.labels[candidates], ranks[candidates])
         return BlockRelation(self.labels, candidates & (ranks == best[self.labels]))
+
+    def box_at_least_as_plausible(self, ranks: Index, truth: Mask, alive: Mask | None = None) -> Mask:
+        # every world of a block has the same successors: it fails iff the block's most plausible
+        # (alive) refuting successor is at least as plausible as the world itself
+        bad = _and_masks(self.targets, alive)
+        bad = ~truth if bad is None else ~truth & bad
+        least = np.full(self.block_count, np.iinfo(np.int64).max, dtype=np.int64)
+        np.minimum.at(least, self.labels[bad], ranks[bad])
+        return least[self.labels] > ranks
 
     def factored_edges(self, aux_offset: int) -> tuple[Index, Index, int]:
         worlds = np.arange(self.size, dtype=np.int64)
@@ -330,6 +344,11 @@ class EdgeRelation(Relation):
         if alive is not None:
             keep &= alive[self.indices]
         return EdgeRelation.from_pairs(self.rows[keep], self.indices[keep], self.size)
+
+    def box_at_least_as_plausible(self, ranks: Index, truth: Mask, alive: Mask | None = None) -> Mask:
+        bad = ~truth if alive is None else ~truth & alive
+        hit = bad[self.indices] & (ranks[self.indices] <= ranks[self.rows])
+        return np.bincount(self.rows[hit], minlength=self.size) == 0
 
     def factored_edges(self, aux_offset: int) -> tuple[Index, Index, int]:
         return self.rows, self.indices, 0
