@@ -104,6 +104,13 @@ def register_check(subparsers: Any) -> None:
     p.set_defaults(handler=_cmd_check)
 
 
+def _is_action_file(path: str) -> bool:
+    """Whether a model-or-action file argument is an action model (it lists ``events``)."""
+    from del_core.files import read_document
+
+    return "events" in read_document(Path(path))
+
+
 def _show_action(args: argparse.Namespace) -> int:
     from del_core.actions import load_action
 
@@ -133,9 +140,9 @@ def _show_action(args: argparse.Namespace) -> int:
 
 
 def _cmd_show(args: argparse.Namespace) -> int:
-    from del_core.files import load_model, read_document
+    from del_core.files import load_model
 
-    if "events" in read_document(Path(args.model)):  # an action model file
+    if _is_action_file(args.model):
         return _show_action(args)
     model = load_model(args.model)
     info: dict[str, Any] = {
@@ -169,10 +176,10 @@ def register_show(subparsers: Any) -> None:
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from del_core.actions import load_action
-    from del_core.files import load_model, read_document
+    from del_core.files import load_model
     from del_core.render import render_action, render_model
 
-    if "events" in read_document(Path(args.model)):  # an action model file
+    if _is_action_file(args.model):
         out = render_action(load_action(args.model), args.output, seed=args.seed)
     else:
         out = render_model(load_model(args.model), args.output, seed=args.seed)

@@ -32,7 +32,7 @@ from robotics_adapter.geometry import GridSpec, segment_clear
 from robotics_adapter.mapping import OccupancyGrid
 from robotics_adapter.planning import astar, inflate, inflation_offsets, smooth_path
 
-__all__ = ["Navigator", "NAV_IDLE", "NAV_MOVING", "NAV_ARRIVED", "NAV_UNREACHABLE"]
+__all__ = ["Navigator", "NAV_IDLE", "NAV_MOVING", "NAV_ARRIVED", "NAV_UNREACHABLE", "retire_goal"]
 
 NAV_IDLE = "idle"
 NAV_MOVING = "moving"
@@ -191,3 +191,12 @@ class Navigator:
             return to_target / max(gap, 1e-9) * min(speed, gap / dt)
         return apf_velocity(position, target, occupied, self.grid, speed, dt,
                             repulsion=self.motion.apf_repulsion, influence_m=self.motion.apf_influence_m)
+
+
+def retire_goal(grid: GridSpec, goal: np.ndarray | None, status: str, dead: np.ndarray) -> np.ndarray | None:
+    """An exploring goal after a step: ``None`` once the robot reached it (the cells within 2 m of it
+    are then marked in ``dead``, in place) or found it unreachable (within 1 m); else ``goal``."""
+    if goal is not None and status in (NAV_ARRIVED, NAV_UNREACHABLE):
+        dead |= grid.cells_within(goal, 2.0 if status == NAV_ARRIVED else 1.0)
+        return None
+    return goal

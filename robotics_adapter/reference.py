@@ -22,7 +22,7 @@ import numpy as np
 
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import CostFunction, euclidean_cost, frontier_goal
-from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
+from robotics_adapter.navigation import retire_goal
 from robotics_adapter.tasks import can_staff, staffed_slots
 
 __all__ = ["ReferenceController"]
@@ -132,10 +132,7 @@ class ReferenceController(Controller):
     def _frontier(self, time_s: float, view: RobotView, views: Group) -> np.ndarray | None:
         r = view.id
         grid = self.info.grid
-        goal = self.goal[r]
-        if goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
-            self._kill(r, goal, 2.0 if view.nav_status == NAV_ARRIVED else 1.0)
-            goal = None
+        goal = retire_goal(grid, self.goal[r], view.nav_status, self.dead[r])
         frontier = view.map.frontiers() & ~self.dead[r]
         if goal is not None:
             if frontier[grid.to_cell(goal)] and time_s - self.goal_time[r] < self.reassign_s:
@@ -170,5 +167,3 @@ class ReferenceController(Controller):
                 positions.append(np.asarray(view.teammates[j].position))
         return ids, np.array(positions)
 
-    def _kill(self, robot: int, goal: np.ndarray, radius_m: float) -> None:
-        self.dead[robot] |= self.info.grid.cells_within(goal, radius_m)

@@ -29,7 +29,7 @@ from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.travel import GridTravelTimes
-from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
+from robotics_adapter.navigation import retire_goal
 from robotics_adapter.planning import inflate
 
 __all__ = ["FlockController"]
@@ -131,9 +131,7 @@ class FlockController(Controller):
     def _frontier_goal(self, time_s: float, view: RobotView) -> np.ndarray | None:
         """The leader's frontier goal on the shared map (kept until reached, dead or stale)."""
         grid = self.info.grid
-        if self.goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
-            self.dead |= grid.cells_within(self.goal, 2.0 if view.nav_status == NAV_ARRIVED else 1.0)
-            self.goal = None
+        self.goal = retire_goal(grid, self.goal, view.nav_status, self.dead)
         frontier = view.map.frontiers() & ~self.dead
         if self.goal is not None and frontier[grid.to_cell(self.goal)] and \
                 time_s - self.goal_time < self.reassign_s:

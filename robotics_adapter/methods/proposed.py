@@ -65,7 +65,7 @@ from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
 from robotics_adapter.epistemic.grounding import EpistemicState
 from robotics_adapter.epistemic.travel import GridTravelTimes
-from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE
+from robotics_adapter.navigation import retire_goal
 from robotics_adapter.planning import inflate
 from robotics_adapter.tasks import can_staff
 
@@ -742,10 +742,7 @@ class EpistemicController(Controller):
         """A frontier goal on the (group-merged) map among the group's explorers (weighted Voronoi)."""
         view = group[m.index]
         grid = self.info.grid
-        goal = m.goal
-        if goal is not None and view.nav_status in (NAV_ARRIVED, NAV_UNREACHABLE):
-            m.dead |= grid.cells_within(goal, 2.0 if view.nav_status == NAV_ARRIVED else 1.0)
-            goal = None
+        goal = retire_goal(grid, m.goal, view.nav_status, m.dead)
         frontier = self._frontier_cells(m, view)
         if goal is not None and frontier[grid.to_cell(goal)] and \
                 time_s - m.goal_time < self.info.epistemic.reassign_s:
