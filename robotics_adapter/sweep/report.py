@@ -137,7 +137,8 @@ def _box_plot(cells: dict[tuple[str, int], Any], methods: list[str], faults: lis
     for k, method in enumerate(methods):
         data = [cells.get((method, f), {}).get("times") or [math.nan] for f in faults]
         places = [i + (k - (len(methods) - 1) / 2) * width for i in range(len(faults))]
-        parts = ax.boxplot(data, positions=places, widths=width * 0.9, patch_artist=True, showfliers=True)
+        parts = ax.boxplot(data, positions=places, widths=width * 0.9, patch_artist=True, showfliers=True,
+                           medianprops={"color": "black", "linewidth": 1.5})
         for box in parts["boxes"]:
             box.set_facecolor(colours(k))
             box.set_alpha(0.7)
