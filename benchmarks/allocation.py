@@ -7,15 +7,19 @@ Instances are :func:`~robotics_adapter.allocation.instances.mission_problem`: dr
 mission hands the allocator (a random UAV/UGV make-up with both types, tasks needing {aerial 1, ground 1},
 {ground 2}, {aerial 2} or one robot, and in 60% of them one or two disconnected robots with 2 or 3
 belief particles); never padded with one-robot or one-task cases. Size classes: 2-3 robots x 2-5 tasks,
-3-4 x 4-6, and 5 x 8. The optimum comes from :func:`~robotics_adapter.allocation.solve_exact` (CP-SAT,
-``--exact-limit`` seconds on 2 workers); instances it does not prove in time are counted apart and their
-gap is bounded against CP-SAT's lower bound. Gaps are reported for all instances and for those with and
-without disconnected robots, over ``--seeds`` allocator seeds per instance.
+3-4 x 4-6, and 5 x 8. The optimum comes from the exact branch and bound
+(:func:`~robotics_adapter.allocation.branch_bound.solve_branch_bound`, at most ``--exact-limit`` seconds);
+instances it does not prove in time are counted apart and their gap is bounded against its lower bound.
+Gaps are reported for all instances and for those with and without disconnected robots, over ``--seeds``
+allocator seeds per instance.
 
 Table 2 compares the parts of the search on the 3-4 x 4-6 class: the paper's plain GA (Algorithm 1 warm
 start, roulette selection, one-point crossover, point mutation), plus one local-search descent when it
-stalls, and the default (descent, iterated kicks, all under the evaluation budget). Table 3: run time of
-``allocate`` at 8 x 10, 16 x 20, 32 x 40 and 64 x 80 (median and p95 over ``--repeats`` instances).
+stalls, with iterated kicks (all under the evaluation budget), and the default, whose first population
+also holds the beam search's plan. Table 3: run time of ``allocate`` at 8 x 10, 16 x 20, 32 x 40 and
+64 x 80 (median and p95 over ``--repeats`` instances). Table 4: the exact solvers on the 5 x 8 class:
+the branch and bound, and the CP-SAT model with ``--cpsat-limit`` seconds on 2 workers (when OR-Tools is
+installed).
 """
 
 from __future__ import annotations
@@ -27,7 +31,8 @@ import time
 import numpy as np
 
 from robotics_adapter.allocation import GAConfig, allocate
-from robotics_adapter.allocation.cpsat import solve_cpsat
+from robotics_adapter.allocation.branch_bound import solve_branch_bound
+from robotics_adapter.allocation.cpsat import cpsat_available, solve_cpsat
 from robotics_adapter.allocation.instances import mission_problem
 
 CLASSES: dict[str, tuple[tuple[int, int], tuple[int, int]]] = {  # robots (lo, hi), tasks (lo, hi)
@@ -37,9 +42,10 @@ CLASSES: dict[str, tuple[tuple[int, int], tuple[int, int]]] = {  # robots (lo, h
 }
 TIMING_SIZES = ((8, 10), (16, 20), (32, 40), (64, 80))
 PARTS = {
-    "plain GA (paper)": GAConfig(local_search=False, restarts=0, stall=30),
-    "GA + one descent": GAConfig(kicks=0, stall=30),
-    "default (GA, descent, kicks)": GAConfig(),
+    "plain GA (paper)": GAConfig(local_search=False, restarts=0, stall=30, beam=0),
+    "GA + one descent": GAConfig(kicks=0, stall=30, beam=0),
+    "GA + descent + kicks": GAConfig(beam=0),
+    "default (+ beam warm start)": GAConfig(),
 }
 
 
@@ -51,12 +57,35 @@ def instances(size_class: str, count: int, seed: int = 2026) -> list:
 
 
 def optima(problems: list, limit_s: float) -> list[tuple[float, float, bool]]:
-    """(best cost, lower bound, proven) per problem, by CP-SAT started from the default allocator's plan."""
+    """(best cost, lower bound, proven) per problem, by the branch and bound started from the default
+    allocator's plan."""
     found = []
     for problem in problems:
-        result = solve_cpsat(problem, time_limit_s=limit_s, workers=2, initial=allocate(problem, seed=0))
+        result = solve_branch_bound(problem, time_limit_s=limit_s, initial=allocate(problem, seed=0))
         found.append((result.allocation.cost, result.bound, result.proven))
     return found
+
+
+def exact_table(count: int, limit_s: float, cpsat_limit_s: float) -> str:
+    """Table 4: how fast each exact solver proves the 5 x 8 optima."""
+    problems = instances("5 x 8", count)
+    lines = [f"Table 4: exact solvers on {count} instances of 5 x 8 (with gossip in "
+             f"{sum(bool(p.disconnected) for p in problems)})",
+             f"{'':<28}{'proven':>8}{'median s':>10}{'p95 s':>8}{'max s':>8}"]
+    solvers = {"branch and bound": lambda p, start: solve_branch_bound(p, time_limit_s=limit_s, initial=start)}
+    if cpsat_available():
+        solvers[f"CP-SAT (2 workers, {cpsat_limit_s:g} s)"] = lambda p, start: solve_cpsat(
+            p, time_limit_s=cpsat_limit_s, workers=2, initial=start)
+    for label, solve in solvers.items():
+        times, proven = [], 0
+        for problem in problems:
+            start = allocate(problem, seed=0)
+            began = time.perf_counter()
+            proven += solve(problem, start).proven
+            times.append(time.perf_counter() - began)
+        lines.append(f"{label:<28}{f'{proven}/{count}':>8}{statistics.median(times):10.2f}"
+                     f"{np.percentile(times, 95):8.2f}{max(times):8.2f}")
+    return "\n".join(lines)
 
 
 def _gaps(problems: list, exact: list, config: GAConfig, seeds: int) -> tuple[list[float], list[bool], list[float]]:
@@ -82,7 +111,7 @@ def _row(label: str, gaps: list[float]) -> str:
 
 def gap_table(count: int, big: int = 0, limit_s: float = 10.0, seeds: int = 2) -> str:
     """Table 1: gap of ``allocate`` at its defaults against the proven optimum, per size class."""
-    lines = ["Table 1: allocate() gap to the optimum (CP-SAT), per size class; n = instances x seeds",
+    lines = ["Table 1: allocate() gap to the optimum (branch and bound), per size class; n = instances x seeds",
              f"{'':<28}{'n':>5}{'median':>9}{'p95':>9}{'worst':>9}{'optimal':>9}"]
     for size_class in CLASSES:
         number = big if size_class == "5 x 8" else count
@@ -96,7 +125,7 @@ def gap_table(count: int, big: int = 0, limit_s: float = 10.0, seeds: int = 2) -
         kept = [(p, e) for p, e in zip(problems, exact, strict=True) if e[2]]
         gaps, disconnected, _ = _gaps([p for p, _ in kept], [e for _, e in kept], GAConfig(), seeds)
         lines.append(f"{size_class}: optimum proven for {proven} of {number} "
-                     f"(CP-SAT {spent / number:.1f} s per instance, limit {limit_s:g} s)")
+                     f"(exact {spent / number:.1f} s per instance, limit {limit_s:g} s)")
         lines.append(_row("  all proven", gaps))
         lines.append(_row("  all connected", [g for g, d in zip(gaps, disconnected, strict=True) if not d]))
         lines.append(_row("  with disconnected robots", [g for g, d in zip(gaps, disconnected, strict=True) if d]))
@@ -144,18 +173,21 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--instances", type=int, default=60, help="instances per small and middle class")
     parser.add_argument("--big", type=int, default=20, help="5 x 8 instances")
-    parser.add_argument("--exact-limit", type=float, default=10.0, help="CP-SAT seconds per instance")
+    parser.add_argument("--exact-limit", type=float, default=60.0, help="branch-and-bound seconds per instance")
+    parser.add_argument("--cpsat-limit", type=float, default=10.0, help="CP-SAT seconds per instance (Table 4)")
     parser.add_argument("--seeds", type=int, default=2, help="allocator seeds per instance")
     parser.add_argument("--repeats", type=int, default=6, help="instances per timing row")
     parser.add_argument("--quick", action="store_true", help="a few instances of each, for a smoke run")
     args = parser.parse_args(argv)
     if args.quick:
-        args.instances, args.big, args.repeats, args.seeds, args.exact_limit = 6, 2, 2, 1, 5.0
+        args.instances, args.big, args.repeats, args.seeds, args.exact_limit, args.cpsat_limit = 6, 2, 2, 1, 5.0, 1.0
     print(gap_table(args.instances, args.big, args.exact_limit, args.seeds), flush=True)
     print()
     print(parts_table(args.instances, args.exact_limit, args.seeds), flush=True)
     print()
-    print(timing_table(args.repeats, TIMING_SIZES if not args.quick else TIMING_SIZES[:2]))
+    print(timing_table(args.repeats, TIMING_SIZES if not args.quick else TIMING_SIZES[:2]), flush=True)
+    print()
+    print(exact_table(args.big, args.exact_limit, args.cpsat_limit))
     return 0
 
 

@@ -21,18 +21,21 @@ be exactly stable and refined again (new weights) in the astronomically unlikely
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from scipy import sparse
 from scipy.sparse import csgraph
 
 from del_core.errors import ModelError
-from del_core.models import KripkeModel, SubsetNames
+from del_core.kripke import KripkeStructure, SubsetNames
 from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation
 from del_core.syntax import TOP, BelievesPossible, Formula, Not, Possible, conjunction
 
 __all__ = ["bisimulation_classes", "bisimulation_contraction", "bisimilar", "distinguishing_formula",
            "disjoint_union"]
+
+M = TypeVar("M", bound=KripkeStructure)
 
 
 @dataclass(frozen=True)
@@ -68,7 +71,7 @@ def _levels(src: np.ndarray, dst: np.ndarray, ranks: np.ndarray) -> np.ndarray:
     return levels.astype(np.int64)
 
 
-def _structure(model: KripkeModel, *, plausibility_order: bool = True) -> list[_Edges]:
+def _structure(model: KripkeStructure, *, plausibility_order: bool = True) -> list[_Edges]:
     found: list[_Edges] = []
     seen: set[tuple[int, int, int]] = set()  # agents with the very same relations add nothing new
     for agent in model.agents:
@@ -115,12 +118,12 @@ def _unique_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np
     return keys // width, keys % width
 
 
-def _ranked_off_partition(model: KripkeModel) -> list[str]:
+def _ranked_off_partition(model: KripkeStructure) -> list[str]:
     """Agents with plausibility ranks whose knowledge is not a partition (their ranks must match)."""
     return [a for a in model.agents if model.plausibility(a) is not None and not model.knowledge(a).is_partition()]
 
 
-def _valuation_classes(model: KripkeModel, *, equal_ranks: bool = False) -> np.ndarray:
+def _valuation_classes(model: KripkeStructure, *, equal_ranks: bool = False) -> np.ndarray:
     """Initial classes: same valuation (and, with ``equal_ranks``, same dense rank for the agents of
     :func:`_ranked_off_partition`, so that a quotient can carry one rank per class)."""
     atoms = sorted(model.atoms, key=str)
@@ -264,7 +267,7 @@ def _refine(structure: list[_Edges], initial: np.ndarray, rng: np.random.Generat
         history.append(ids)
 
 
-def bisimulation_classes(model: KripkeModel, *, equal_ranks: bool = False) -> np.ndarray:
+def bisimulation_classes(model: KripkeStructure, *, equal_ranks: bool = False) -> np.ndarray:
     """The coarsest bisimulation as a block id per world (ids numbered in order of first appearance).
 
     ``equal_ranks`` (used by contraction) also separates worlds of different dense rank for agents whose
@@ -293,7 +296,7 @@ def _quotient_relation(relation: Relation, ids: np.ndarray, size: int) -> Relati
     return EdgeRelation.from_pairs(ids[src], ids[dst], size)
 
 
-def bisimulation_contraction(model: KripkeModel) -> KripkeModel:
+def bisimulation_contraction(model: M) -> M:
     """The quotient of the model by its coarsest bisimulation (the smallest bisimilar model).
 
     Each class is named after its first world; plausibility ranks become, per class, the number of
@@ -320,11 +323,12 @@ def bisimulation_contraction(model: KripkeModel) -> KripkeModel:
         pairs = np.unique(np.stack([ids[src[keep]], ids[dst[keep]]], axis=1), axis=0)
         plausibility[agent] = np.bincount(pairs[:, 0], minlength=size).astype(np.int64)
     designated = np.unique(ids[model.designated_indices])
-    return KripkeModel(names, model.agents, valuation, knowledge, designated, plausibility, belief)
+    return type(model)(names, model.agents, valuation, knowledge, designated, plausibility, belief)
 
 
-def disjoint_union(first: KripkeModel, second: KripkeModel) -> tuple[KripkeModel, int]:
-    """Both models side by side (worlds of the second renamed ``'2:'+name``); returns it and the offset."""
+def disjoint_union(first: M, second: KripkeStructure) -> tuple[M, int]:
+    """Both models side by side (worlds renamed ``'1:'+name`` and ``'2:'+name``), of the class of the
+    first; returns it and the offset of the second's worlds."""
     if set(first.agents) != set(second.agents):
         raise ModelError("bisimulation compares models with the same agents")
     if any((first.plausibility(a) is None) != (second.plausibility(a) is None)
@@ -353,17 +357,17 @@ def disjoint_union(first: KripkeModel, second: KripkeModel) -> tuple[KripkeModel
         if r1 is not None and r2 is not None:
             plausibility[a] = np.concatenate([r1, r2])
     designated = np.concatenate([first.designated_indices, second.designated_indices + n1])
-    return KripkeModel(names, first.agents, valuation, knowledge, designated, plausibility, belief), n1
+    return type(first)(names, first.agents, valuation, knowledge, designated, plausibility, belief), n1
 
 
-def bisimilar(first: KripkeModel, first_world: str, second: KripkeModel, second_world: str) -> bool:
+def bisimilar(first: KripkeStructure, first_world: str, second: KripkeStructure, second_world: str) -> bool:
     """Whether the pointed models ``(first, first_world)`` and ``(second, second_world)`` are bisimilar."""
     union, offset = disjoint_union(first, second)
     ids = bisimulation_classes(union)
     return bool(ids[first.index(first_world)] == ids[offset + second.index(second_world)])
 
 
-def distinguishing_formula(first: KripkeModel, first_world: str, second: KripkeModel,
+def distinguishing_formula(first: KripkeStructure, first_world: str, second: KripkeStructure,
                            second_world: str) -> Formula | None:
     """A formula true at ``(first, first_world)`` and false at ``(second, second_world)``, or ``None`` if
     they are bisimilar. Built from the refinement rounds: atoms, ``M[a]`` and ``Bd[a]``.
@@ -407,7 +411,7 @@ def distinguishing_formula(first: KripkeModel, first_world: str, second: KripkeM
     return memo[(w, v)]
 
 
-def _successor_lists(model: KripkeModel, structure: list[_Edges]) -> list[tuple[str, str, list[list[int]]]]:
+def _successor_lists(model: KripkeStructure, structure: list[_Edges]) -> list[tuple[str, str, list[list[int]]]]:
     lists = []
     for edges in structure:
         succ: list[list[int]] = [[] for _ in range(model.size)]

@@ -19,17 +19,18 @@ True
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from graphlib import CycleError, TopologicalSorter
+from typing import Any
 
 import numpy as np
 
 from del_core import syntax as s
 from del_core.errors import ActionError, UnknownAgentError
+from del_core.events import ActionStructure
+from del_core.kripke import KripkeStructure
+from del_core.product import full_product
 from del_core.relations import Relation, union_reachability
-
-if TYPE_CHECKING:
-    from del_core.actions import ActionModel
-    from del_core.models import KripkeModel
+from del_core.upgrades import upgraded
 
 __all__ = ["evaluate"]
 
@@ -42,7 +43,7 @@ class _Context:
     __slots__ = ("key", "model_key", "model", "alive", "kind", "event_of", "world_of", "event_count", "live",
                  "cache_key")
 
-    def __init__(self, key: int, model: KripkeModel | None, kind: str, alive: np.ndarray | None = None,
+    def __init__(self, key: int, model: KripkeStructure | None, kind: str, alive: np.ndarray | None = None,
                  **links: Any) -> None:
         self.key = key  # a number unique within one evaluation
         self.model_key = links.get("model_key", key)  # contexts sharing one model share this
@@ -56,7 +57,7 @@ class _Context:
         self.event_count = links.get("event_count", 0)
 
 
-def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[str, ActionModel]) -> None:
+def _check_vocabulary(model: KripkeStructure, formula: s.Formula, actions: Mapping[str, ActionStructure]) -> None:
     """Unknown agents, actions and events are errors before any work is done."""
     used = _used_actions(formula, actions)
     formulas = [formula] + [f for name in used for f in actions[name].formulas()]
@@ -82,7 +83,7 @@ def _check_vocabulary(model: KripkeModel, formula: s.Formula, actions: Mapping[s
                     action.relation(agent)  # raises ActionError if the action says nothing of an agent
 
 
-def _used_actions(formula: s.Formula, actions: Mapping[str, ActionModel]) -> list[str]:
+def _used_actions(formula: s.Formula, actions: Mapping[str, ActionStructure]) -> list[str]:
     """The actions the formula uses, directly or through their pre/postconditions (unknown names skipped)."""
     seen: dict[str, None] = {}
     stack = sorted(s.actions_of(formula))
@@ -95,10 +96,8 @@ def _used_actions(formula: s.Formula, actions: Mapping[str, ActionModel]) -> lis
     return list(seen)
 
 
-def _check_well_founded(actions: Mapping[str, ActionModel]) -> None:
+def _check_well_founded(actions: Mapping[str, ActionStructure]) -> None:
     """An action whose pre/postconditions mention itself (directly or through others) has no meaning."""
-    from graphlib import CycleError, TopologicalSorter
-
     graph = {name: {used for f in action.formulas() for used in s.actions_of(f) if used in actions}
              for name, action in actions.items()}
     try:
@@ -108,8 +107,8 @@ def _check_well_founded(actions: Mapping[str, ActionModel]) -> None:
         raise ActionError(f"actions refer to themselves through their pre/postconditions: {cycle}") from None
 
 
-def _with_requirements(actions: Mapping[str, ActionModel]) -> dict[str, ActionModel]:
-    found: dict[str, ActionModel] = dict(actions)
+def _with_requirements(actions: Mapping[str, ActionStructure]) -> dict[str, ActionStructure]:
+    found: dict[str, ActionStructure] = dict(actions)
     stack = [item for action in actions.values() for item in action.requires.items()]
     while stack:
         name, action = stack.pop()
@@ -122,8 +121,8 @@ def _with_requirements(actions: Mapping[str, ActionModel]) -> dict[str, ActionMo
     return found
 
 
-def evaluate(model: KripkeModel, formula: s.Formula,
-             actions: Mapping[str, ActionModel] | None = None) -> Vector:
+def evaluate(model: KripkeStructure, formula: s.Formula,
+             actions: Mapping[str, ActionStructure] | None = None) -> Vector:
     """The truth value of ``formula`` at every world of ``model``, as a boolean vector.
 
     ``actions`` names the action models that ``[name] phi`` refers to; actions that a given action
@@ -142,7 +141,7 @@ class _Evaluator:
     holds no more vectors. Anything dropped and asked for again is simply recomputed.
     """
 
-    def __init__(self, model: KripkeModel, actions: Mapping[str, ActionModel]) -> None:
+    def __init__(self, model: KripkeStructure, actions: Mapping[str, ActionStructure]) -> None:
         self.actions = actions
         self.next_key = 0
         self.root = self._new_context(model, "root")
@@ -153,7 +152,7 @@ class _Evaluator:
         self.relation_cache: dict[tuple[int, str, Any], Relation] = {}
         self.parents: dict[s.Formula, int] = {}
 
-    def _new_context(self, model: KripkeModel | None, kind: str, **links: Any) -> _Context:
+    def _new_context(self, model: KripkeStructure | None, kind: str, **links: Any) -> _Context:
         self.next_key += 1
         return _Context(self.next_key, model, kind, **links)
 
@@ -258,8 +257,6 @@ class _Evaluator:
         key = (ctx.key, s.Upgrade(node.kind, node.upgrade, s.TOP))
         sub = self.children.get(key)
         if sub is None:
-            from del_core.upgrades import upgraded
-
             assert ctx.model is not None
             model = upgraded(ctx.model, self._value(node.upgrade, ctx), node.kind, ctx.alive)
             sub = self._new_context(model, "upgrade", alive=ctx.alive)
@@ -272,18 +269,16 @@ class _Evaluator:
         key = (ctx.key, s.ActionBox(name, None, s.TOP))
         sub = self.children.get(key)
         if sub is None:
-            from del_core.update import product_update_with_origins
-
             action = self.actions[name]
             truth = {f: self._value(f, ctx) for f in action.formulas()}
             assert ctx.model is not None
-            model: KripkeModel | None = ctx.model
+            model: KripkeStructure | None = ctx.model
             alive = ctx.alive
             if alive is not None:  # materialise the announcements' submodel before updating it
                 kept = np.flatnonzero(alive)
                 model = ctx.model.restrict(alive) if kept.size else None
                 truth = {f: v[kept] for f, v in truth.items()}
-            result = None if model is None else product_update_with_origins(model, action, truth=truth)
+            result = None if model is None else full_product(model, action, truth)
             if result is not None and alive is not None:
                 result = (result[0], kept[result[1]], result[2])
             if result is None:

@@ -4,8 +4,8 @@ Each sub-command lives in a small ``register(subparsers)`` function that adds it
 ``handler``; packages other than ``del_core`` contribute sub-commands through the
 ``epiplan.commands`` entry-point group (``del_core`` never imports them).
 
-Exit status: 0 success (for queries: the formula holds), 1 the queried formula does not hold,
-2 bad input (a clear one-line message on stderr, never a traceback).
+Exit status (:mod:`del_core.exitcodes`): 0 success (for queries: the formula holds), 1 the queried
+formula does not hold, 2 bad input (a clear one-line message on stderr, never a traceback).
 
 >>> main(["--version"])  # doctest: +ELLIPSIS
 epiplan ...
@@ -20,13 +20,11 @@ import sys
 from collections.abc import Callable, Sequence
 from importlib import metadata
 
+from del_core import __version__, commands
 from del_core.errors import EpiplanError
+from del_core.exitcodes import EXIT_BAD_INPUT
 
-__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_FALSE", "EXIT_BAD_INPUT"]
-
-EXIT_OK = 0
-EXIT_FALSE = 1
-EXIT_BAD_INPUT = 2
+__all__ = ["main", "build_parser"]
 
 Registrar = Callable[["argparse._SubParsersAction[argparse.ArgumentParser]"], None]
 
@@ -35,15 +33,7 @@ def _version() -> str:
     try:
         return metadata.version("epiplan")
     except metadata.PackageNotFoundError:
-        from del_core import __version__
-
         return __version__
-
-
-def _builtin_registrars() -> list[Registrar]:
-    from del_core import commands
-
-    return list(commands.REGISTRARS)
 
 
 def _plugin_registrars() -> list[Registrar]:
@@ -65,7 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"epiplan {_version()}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for register in _builtin_registrars() + _plugin_registrars():
+    for register in [*commands.REGISTRARS, *_plugin_registrars()]:
         register(subparsers)
     return parser
 

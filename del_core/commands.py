@@ -1,4 +1,4 @@
-"""Built-in sub-commands of ``epiplan``: parse, check, show, render, update."""
+"""Built-in sub-commands of ``epiplan``: parse, check, show, render, update, convert."""
 
 from __future__ import annotations
 
@@ -8,19 +8,23 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from del_core.cli import EXIT_FALSE, EXIT_OK
 from del_core.errors import ConfigError
+from del_core.events import ActionStructure
+from del_core.exitcodes import EXIT_FALSE, EXIT_OK
+from del_core.explain import explain
+from del_core.files import load_action, load_actions, load_model, read_document, save_model
+from del_core.parsing import parse
+from del_core.printing import to_unicode
+from del_core.render import render_action, render_model
+from del_core.smcdel import convert_smcdel_file, looks_like_smcdel, run_smcdel_file
+from del_core.symbolic.files import check_structure_file, is_structure_file
+from del_core.syntax import agents_of, atoms_of, modal_depth, size
+from del_core.update import conservative_upgrade, product_update, radical_upgrade
 
 __all__ = ["REGISTRARS"]
 
-Subparsers = "argparse._SubParsersAction[argparse.ArgumentParser]"
-
 
 def _cmd_parse(args: argparse.Namespace) -> int:
-    from del_core.parsing import parse
-    from del_core.printing import to_unicode
-    from del_core.syntax import agents_of, atoms_of, modal_depth, size
-
     formula = parse(args.formula)
     if args.json:
         print(json.dumps({
@@ -44,22 +48,42 @@ def register_parse(subparsers: Any) -> None:
     p.set_defaults(handler=_cmd_parse)
 
 
-def _load_actions(paths: list[str] | None) -> dict[str, Any]:
-    if not paths:
-        return {}
-    from del_core.actions import load_actions
-
-    found: dict[str, Any] = {}
-    for path in paths:
+def _load_actions(paths: list[str] | None) -> dict[str, ActionStructure]:
+    found: dict[str, ActionStructure] = {}
+    for path in paths or ():
         found.update(load_actions(path))
     return found
 
 
-def _cmd_check(args: argparse.Namespace) -> int:
-    from del_core.files import load_model
-    from del_core.parsing import parse
-    from del_core.syntax import atoms_of
+def _check_symbolic(args: argparse.Namespace) -> int | None:
+    """``check`` on an SMCDEL file (its own queries) or a knowledge-structure file; None for a model."""
+    if looks_like_smcdel(args.model):
+        if args.formula is not None or args.explain or args.explain_true or args.world or args.json:
+            raise ConfigError(f"{args.model}: an SMCDEL file carries its own queries: give no formula or options")
+        print("\n".join(run_smcdel_file(args.model)))
+        return EXIT_OK
+    if not is_structure_file(args.model):
+        return None
+    if args.formula is None:
+        raise ConfigError("check: give a formula to check on the knowledge structure")
+    if args.explain or args.explain_true or args.world or args.json:
+        raise ConfigError("check: --explain, --world and --json are for model files, not knowledge structures "
+                          "(use --state)")
+    holds, text = check_structure_file(args.model, args.formula, actions=_load_actions(args.actions),
+                                      state=None if args.state is None else
+                                      [a.strip() for a in args.state.split(",") if a.strip()])
+    print(text)
+    return EXIT_OK if holds else EXIT_FALSE
 
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    symbolic = _check_symbolic(args)
+    if symbolic is not None:
+        return symbolic
+    if args.state is not None:
+        raise ConfigError("check: --state is for knowledge-structure files (use --world on a model)")
+    if args.formula is None:
+        raise ConfigError("check: give a formula to check on the model")
     model = load_model(args.model)
     formula = parse(args.formula)
     actions = _load_actions(args.actions)
@@ -73,8 +97,6 @@ def _cmd_check(args: argparse.Namespace) -> int:
     holds = all(results.values())
     trees = []
     if args.explain or args.explain_true:
-        from del_core.explain import explain
-
         trees = [explain(model, formula, w) for w, value in results.items()
                  if (not value and args.explain) or (value and args.explain_true)]
     if args.json:
@@ -90,11 +112,16 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
 
 def register_check(subparsers: Any) -> None:
-    p = subparsers.add_parser("check", help="check a formula on a model file",
-                              description="Exit status 0 if the formula holds at every requested world, "
-                                          "1 if not, 2 on bad input.")
-    p.add_argument("model", help="model file (.toml or .json)")
-    p.add_argument("formula", help="formula text")
+    p = subparsers.add_parser("check", help="check a formula on a model or knowledge-structure file, or run an "
+                                            "SMCDEL file's queries",
+                              description="Exit status 0 if the formula holds at every requested world (or "
+                                          "state), 1 if not, 2 on bad input. A knowledge-structure file "
+                                          "(vocabulary, law, observables) is checked symbolically (BDDs); an "
+                                          "SMCDEL file (FILE.smcdel.txt) answers its own queries in order.")
+    p.add_argument("model", help="model or knowledge-structure file (.toml or .json), or an SMCDEL .smcdel.txt")
+    p.add_argument("formula", nargs="?", help="formula text (not for SMCDEL files)")
+    p.add_argument("--state", metavar="P,Q", help="knowledge structures: the true atoms of the state to check "
+                                                   "(default: the file's state, else every state)")
     p.add_argument("--world", action="append", metavar="W", help="world to check (repeatable; default: designated)")
     p.add_argument("--actions", action="append", metavar="FILE",
                    help="action-model file for [act] modalities (repeatable); the file's stem names the action")
@@ -106,14 +133,10 @@ def register_check(subparsers: Any) -> None:
 
 def _is_action_file(path: str) -> bool:
     """Whether a model-or-action file argument is an action model (it lists ``events``)."""
-    from del_core.files import read_document
-
     return "events" in read_document(Path(path))
 
 
 def _show_action(args: argparse.Namespace) -> int:
-    from del_core.actions import load_action
-
     action = load_action(args.model)
     relations = {a: action.relation(a).frame_properties().to_dict() for a in action.agents}
     if action.others is not None:
@@ -140,8 +163,6 @@ def _show_action(args: argparse.Namespace) -> int:
 
 
 def _cmd_show(args: argparse.Namespace) -> int:
-    from del_core.files import load_model
-
     if _is_action_file(args.model):
         return _show_action(args)
     model = load_model(args.model)
@@ -175,10 +196,6 @@ def register_show(subparsers: Any) -> None:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from del_core.actions import load_action
-    from del_core.files import load_model
-    from del_core.render import render_action, render_model
-
     if _is_action_file(args.model):
         out = render_action(load_action(args.model), args.output, seed=args.seed)
     else:
@@ -205,12 +222,6 @@ def _upgrade_spec(text: str) -> tuple[str, str]:
 
 
 def _cmd_update(args: argparse.Namespace) -> int:
-    from del_core.actions import load_action
-    from del_core.files import load_model, save_model
-    from del_core.parsing import parse
-    from del_core.update import product_update
-    from del_core.upgrades import conservative_upgrade, radical_upgrade
-
     if not args.actions and not args.upgrade:
         raise ConfigError("give at least one action file or --upgrade")
     upgrades = [(kind, parse(formula)) for kind, formula in map(_upgrade_spec, args.upgrade)]
@@ -236,4 +247,19 @@ def register_update(subparsers: Any) -> None:
     p.set_defaults(handler=_cmd_update)
 
 
-REGISTRARS = [register_parse, register_check, register_show, register_render, register_update]
+def _cmd_convert(args: argparse.Namespace) -> int:
+    if not looks_like_smcdel(args.file):
+        raise ConfigError(f"{args.file}: convert reads SMCDEL files (FILE.smcdel.txt, starting with VARS)")
+    convert_smcdel_file(args.file, args.output)
+    print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def register_convert(subparsers: Any) -> None:
+    p = subparsers.add_parser("convert", help="write an SMCDEL file as an epiplan knowledge-structure file")
+    p.add_argument("file", help="SMCDEL input (FILE.smcdel.txt)")
+    p.add_argument("-o", "--output", required=True, help="OUT.toml or OUT.json (its queries become comments)")
+    p.set_defaults(handler=_cmd_convert)
+
+
+REGISTRARS = [register_parse, register_check, register_show, register_render, register_update, register_convert]

@@ -26,9 +26,11 @@ from typing import Any
 import numpy as np
 
 from del_core import syntax as s
-from del_core.models import KripkeModel
+from del_core.checking import evaluate
+from del_core.kripke import KripkeStructure
 from del_core.parsing import as_formula
 from del_core.relations import Relation
+from del_core.upgrades import upgraded
 
 __all__ = ["Explanation", "explain"]
 
@@ -44,7 +46,7 @@ class Explanation:
     holds: bool
     note: str = ""
     because: tuple[Explanation, ...] = ()
-    model: KripkeModel | None = field(default=None, compare=False, repr=False)
+    model: KripkeStructure | None = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """``{"formula", "world", "holds", "note", "because": [...]}`` (JSON-ready)."""
@@ -74,14 +76,14 @@ class _Explainer:
     def __init__(self) -> None:
         self.truth: dict[tuple[int, s.Formula], np.ndarray] = {}
 
-    def value(self, model: KripkeModel, formula: s.Formula, w: int) -> bool:
+    def value(self, model: KripkeStructure, formula: s.Formula, w: int) -> bool:
         key = (id(model), formula)
         vector = self.truth.get(key)
         if vector is None:
-            vector = self.truth[key] = model.truth_vector(formula)
+            vector = self.truth[key] = evaluate(model, formula)
         return bool(vector[w])
 
-    def node(self, model: KripkeModel, f: s.Formula, w: int, depth: int) -> Explanation:
+    def node(self, model: KripkeStructure, f: s.Formula, w: int, depth: int) -> Explanation:
         holds = self.value(model, f, w)
         name = model.worlds[w]
         if depth >= MAX_DEPTH:
@@ -89,7 +91,7 @@ class _Explainer:
         note, because = self._why(model, f, w, holds, depth + 1)
         return Explanation(f, name, holds, note, tuple(because), model)
 
-    def _why(self, model: KripkeModel, f: s.Formula, w: int, holds: bool, d: int
+    def _why(self, model: KripkeStructure, f: s.Formula, w: int, holds: bool, d: int
              ) -> tuple[str, list[Explanation]]:
         sub = lambda g, v=w, m=model: self.node(m, g, v, d)  # noqa: E731
         match f:
@@ -132,13 +134,11 @@ class _Explainer:
             case s.Announce(announced=g, operand=h) | s.AnnounceDual(announced=g, operand=h):
                 if not self.value(model, g, w):
                     return "the announcement cannot be made here", [sub(g)]
-                after = model.restrict(model.truth_vector(g))
+                after = model.restrict(evaluate(model, g))
                 v = list(after.worlds).index(model.worlds[w])
                 return f"after it, the worlds are {', '.join(after.worlds)}", [sub(g), self.node(after, h, v, d)]
             case s.Upgrade(kind=kind, upgrade=g, operand=h):
-                from del_core.upgrades import upgraded
-
-                after = upgraded(model, model.truth_vector(g), kind)
+                after = upgraded(model, evaluate(model, g), kind)
                 return f"after the {kind} upgrade with {g}", [self.node(after, h, w, d)]
         return "(not explained further)", []
 
@@ -147,12 +147,12 @@ class _Explainer:
         src, dst = relation.pairs()
         return set(dst[src == w].tolist())
 
-    def _modal(self, model: KripkeModel, f: s.Formula, relation: Relation, g: s.Formula, w: int, holds: bool,
+    def _modal(self, model: KripkeStructure, f: s.Formula, relation: Relation, g: s.Formula, w: int, holds: bool,
                box: bool, d: int, verb: str) -> tuple[str, list[Explanation]]:
         return self._over(model, g, w, self._successors(relation, w), holds if box else not holds, d, verb,
                           box=box)
 
-    def _over(self, model: KripkeModel, g: s.Formula, w: int, worlds: set[int], all_hold: bool, d: int,
+    def _over(self, model: KripkeStructure, g: s.Formula, w: int, worlds: set[int], all_hold: bool, d: int,
               verb: str, box: bool = True, suffix: str = " possible") -> tuple[str, list[Explanation]]:
         """A box over ``worlds`` (or a diamond, ``box=False``): a refuting (or witnessing) world, or all."""
         ordered = sorted(worlds)
@@ -166,7 +166,8 @@ class _Explainer:
             return f"{verb} no world{suffix}", []
         return f"{verb} {model.worlds[witness]}{suffix}", [self.node(model, g, witness, d)]
 
-    def _ranked(self, model: KripkeModel, f: s.Formula, w: int, holds: bool, d: int) -> tuple[str, list[Explanation]]:
+    def _ranked(self, model: KripkeStructure, f: s.Formula, w: int, holds: bool, d: int
+                ) -> tuple[str, list[Explanation]]:
         assert isinstance(f, s.ConditionalBelief | s.SafeBelief)
         ranks = model.plausibility(f.agent)
         seen = self._successors(model.knowledge(f.agent), w)
@@ -182,7 +183,7 @@ class _Explainer:
             verb = f"{f.agent} finds at least as plausible:"
         return self._over(model, f.operand, w, seen, holds, d, verb, suffix="")
 
-    def _path(self, model: KripkeModel, relations: list[Relation], g: s.Formula, w: int, holds: bool, d: int
+    def _path(self, model: KripkeStructure, relations: list[Relation], g: s.Formula, w: int, holds: bool, d: int
               ) -> tuple[str, list[Explanation]]:
         if holds:
             return "it holds wherever the group's arrows lead", []
@@ -212,6 +213,6 @@ class _Explainer:
         return f"the path {names}", [self.node(model, g, found, d)]
 
 
-def explain(model: KripkeModel, formula: s.Formula | str, world: str) -> Explanation:
+def explain(model: KripkeStructure, formula: s.Formula | str, world: str) -> Explanation:
     """Why ``formula`` holds or fails at ``world`` of ``model`` (see the module docstring)."""
     return _Explainer().node(model, as_formula(formula), model.index(world), 0)

@@ -1,4 +1,7 @@
-"""Model files: TOML and JSON with one schema, read with errors that name the file, the key and the problem.
+"""Model and action files: TOML and JSON, one schema each, read with errors that name the file, the key
+and the problem.
+
+A model file:
 
 ```toml
 agents = ["a", "b"]
@@ -16,6 +19,7 @@ a = { w1 = 0, w2 = 1, w3 = 0 }
 b = { edges = [["w1", "w1"], ["w2", "w1"], ["w3", "w3"]] }
 ```
 
+An action file (the schema is in :func:`action_from_dict`) lists ``events`` instead of ``worlds``.
 Atoms are read with the formula grammar's atom rule, so ``status(ugv1,exploring)`` and
 ``status(ugv1, exploring)`` are the same atom. A file is checked completely before a model is made.
 """
@@ -30,14 +34,17 @@ from typing import Any
 
 import numpy as np
 
-from del_core.errors import FormulaSyntaxError, ModelError, ModelFileError
-from del_core.models import KripkeModel
-from del_core.parsing import parse_atom
+from del_core.errors import ActionError, FormulaSyntaxError, ModelError, ModelFileError
+from del_core.events import ActionStructure
+from del_core.kripke import KripkeStructure
+from del_core.models import ActionModel, KripkeModel
+from del_core.parsing import parse, parse_atom
 from del_core.relations import BlockRelation, EdgeRelation, Relation
-from del_core.syntax import Atom
+from del_core.syntax import Atom, Formula
 
-__all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "read_document", "write_document",
-           "SchemaReader", "relation_to_data"]
+__all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "load_action", "load_actions",
+           "save_action", "action_from_dict", "action_to_dict", "read_document", "write_document", "SchemaReader",
+           "relation_to_data"]
 
 MAX_RANK = 2**63 - 1  # ranks are stored as int64 (they only order worlds: updates renumber them densely)
 _MODEL_KEYS = {"agents", "designated", "worlds", "knowledge", "plausibility", "belief"}
@@ -257,7 +264,7 @@ def relation_to_data(relation: Relation, names: Sequence[str]) -> list[list[str]
     return {"edges": [[names[s], names[d]] for s, d in zip(src[order].tolist(), dst[order].tolist(), strict=True)]}
 
 
-def model_to_dict(model: KripkeModel) -> dict[str, Any]:
+def model_to_dict(model: KripkeStructure) -> dict[str, Any]:
     """The model in the file schema (``model_from_dict(model_to_dict(m))`` rebuilds it)."""
     names = list(model.worlds)
     valuation = model.valuation
@@ -278,6 +285,124 @@ def model_to_dict(model: KripkeModel) -> dict[str, Any]:
     return data
 
 
-def save_model(model: KripkeModel, path: str | Path) -> None:
+def save_model(model: KripkeStructure, path: str | Path) -> None:
     """Write a model file (``.toml`` or ``.json``, by suffix)."""
     write_document(model_to_dict(model), path)
+
+
+# -- action files -----------------------------------------------------------------------------------
+
+_ACTION_KEYS = {"name", "events", "designated", "precondition", "postcondition", "relations", "others",
+                "plausibility"}
+
+
+def action_from_dict(data: Mapping[str, Any], source: str = "<action>", name: str | None = None) -> ActionModel:
+    """Build an action model from the file schema (same conventions as model files).
+
+    ```toml
+    name = "peek"                       # optional: default is the file's stem
+    events = ["e", "skip"]
+    designated = ["e"]
+    [precondition]                      # formulas; missing events: true
+    e = "p"
+    [postcondition]                     # optional: atom = formula, read in the old world
+    e = { "done(ugv1)" = "true" }
+    [relations]                         # per agent: blocks (partition) or { edges = [...] }
+    a = [["e"], ["skip"]]
+    others = { edges = [["e", "skip"], ["skip", "skip"]] }   # optional: every agent not listed
+    [plausibility]                      # optional, per agent: lower is more plausible
+    a = { e = 0, skip = 1 }
+    ```
+    """
+    r = SchemaReader(source)
+    r.only_keys(data, _ACTION_KEYS)
+    for required in ("events", "designated"):
+        if required not in data:
+            raise r.fail(required, "missing key")
+    events = r.names(data["events"], "events")
+    index = {e: i for i, e in enumerate(events)}
+    designated = r.names(data["designated"], "designated")
+    unknown = [e for e in designated if e not in index]
+    if unknown:
+        raise r.fail("designated", f"unknown event {unknown[0]!r}")
+
+    def formula(value: Any, key: str) -> Formula:
+        if not isinstance(value, str):
+            raise r.fail(key, f"a formula must be text, got {type(value).__name__}")
+        try:
+            return parse(value)
+        except FormulaSyntaxError as exc:
+            raise r.fail(key, f"bad formula: {exc}") from None
+
+    pre_table = r.table(data.get("precondition", {}), "precondition")
+    pre = {}
+    for event, text in pre_table.items():
+        if event not in index:
+            raise r.fail(f"precondition.{event}", f"unknown event {event!r}")
+        pre[event] = formula(text, f"precondition.{event}")
+    post_table = r.table(data.get("postcondition", {}), "postcondition")
+    post: dict[str, dict[Atom, Formula]] = {}
+    for event, assignment in post_table.items():
+        if event not in index:
+            raise r.fail(f"postcondition.{event}", f"unknown event {event!r}")
+        table = r.table(assignment, f"postcondition.{event}")
+        post[event] = {}
+        for atom_text, value in table.items():
+            [atom] = r.atoms([atom_text], f"postcondition.{event}")
+            post[event][atom] = formula(value, f"postcondition.{event}.{atom_text}")
+    relations_table = r.table(data.get("relations", {}), "relations")
+    relations = {agent: r.relation(value, f"relations.{agent}", index, what="event")
+                 for agent, value in relations_table.items()}
+    others = relations.pop("others", None)
+    if "others" in data:
+        if others is not None:
+            raise r.fail("others", "give 'others' once, at the top level or under [relations]")
+        others = r.relation(data["others"], "others", index, what="event")
+    ranks_table = r.table(data.get("plausibility", {}), "plausibility")
+    ranks = {agent: r.ranks(value, f"plausibility.{agent}", index, what="event")
+             for agent, value in ranks_table.items()}
+    action_name = data.get("name", name or "action")
+    if not isinstance(action_name, str) or not action_name.isidentifier():
+        raise r.fail("name", f"an action name must be an identifier, got {action_name!r}")
+    try:
+        return ActionModel(events, pre, relations, designated, post, ranks, others, name=action_name)
+    except ActionError as exc:
+        raise r.fail("", str(exc)) from None
+
+
+def action_to_dict(action: ActionStructure) -> dict[str, Any]:
+    """The action in the file schema (``action_from_dict(action_to_dict(a))`` rebuilds it)."""
+    names = list(action.events)
+    data: dict[str, Any] = {"name": action.name, "events": names, "designated": list(action.designated)}
+    data["precondition"] = {e: str(action.precondition(e)) for e in names}
+    post = {e: {str(a): str(f) for a, f in action.postcondition(e).items()} for e in names if action.postcondition(e)}
+    if post:
+        data["postcondition"] = post
+    relations = {a: relation_to_data(action.relation(a), names) for a in action.agents}
+    if action.others is not None:
+        relations["others"] = relation_to_data(action.others, names)
+    data["relations"] = relations
+    ranks = {a: {e: int(r) for e, r in zip(names, vec.tolist(), strict=True)}
+             for a in action.ranked if (vec := action.plausibility(a)) is not None}  # "others": the others' ranks
+    if ranks:
+        data["plausibility"] = ranks
+    return data
+
+
+def load_action(path: str | Path) -> ActionModel:
+    """Read an action file (``.toml`` or ``.json``); its name defaults to the file's stem."""
+    path = Path(path)
+    return action_from_dict(read_document(path), str(path), name=path.stem if path.stem.isidentifier() else None)
+
+
+def load_actions(path: str | Path) -> dict[str, ActionStructure]:
+    """``{name: action}`` for one action file (for ``[name] phi`` in formulas)."""
+    action = load_action(path)
+    return {action.name: action, **action.requires}
+
+
+def save_action(action: ActionStructure, path: str | Path) -> None:
+    """Write an action file (``.toml`` or ``.json``)."""
+    if action.requires:
+        raise ModelFileError(str(path), "", "a composed action refers to other actions and cannot be saved alone")
+    write_document(action_to_dict(action), path)

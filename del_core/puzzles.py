@@ -5,8 +5,15 @@
 * :func:`three_cards` -- the "hexa" model: cards 0, 1, 2 dealt to a, b, c;
 * :func:`consecutive_numbers` -- a and b are told consecutive natural numbers, each only its own.
 
+Their symbolic versions, as knowledge structures on BDDs for sizes no explicit model reaches (muddy
+children, dining cryptographers, drinking logicians, Sum and Product), are :mod:`symbolic`
+(:mod:`del_core.symbolic.puzzles`).
+
 >>> m = muddy_children(3, muddy=[1, 2])
 >>> m.holds(muddy_story(3, [1, 2]))
+True
+>>> kids = symbolic.muddy_children(30, muddy=range(1, 31))  # 2^30 states
+>>> kids.holds(symbolic.muddy_story(30, range(1, 31)), kids.state)
 True
 """
 
@@ -20,11 +27,12 @@ import numpy as np
 from del_core.errors import ModelError
 from del_core.models import KripkeModel
 from del_core.relations import BlockRelation
+from del_core.symbolic import puzzles as symbolic
 from del_core.syntax import Announce, Atom, Formula, Knows, KnowsWhether, Not, conjunction, disjunction
 
 __all__ = [
     "muddy_children", "muddy_atom", "child", "father_announcement", "nobody_knows", "muddy_children_know",
-    "muddy_story", "three_cards", "consecutive_numbers", "knows_number",
+    "muddy_story", "three_cards", "consecutive_numbers", "knows_number", "symbolic",
 ]
 
 

@@ -26,8 +26,8 @@ from functools import cached_property
 import numpy as np
 from scipy import sparse
 
-__all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "dense_matrix",
-           "dense_union", "dense_closure"]
+__all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "product_relation",
+           "dense_matrix", "dense_union", "dense_closure"]
 
 Mask = np.ndarray  # bool vector over worlds
 Index = np.ndarray  # int64 vector
@@ -422,6 +422,38 @@ def union_reachability(relations: list[Relation], bad: Mask, alive: Mask | None 
     result = np.zeros(n, dtype=bool)
     result[src[hit]] = True
     return result
+
+
+def product_relation(relation: Relation, other: Relation, first_of: Index, second_of: Index,
+                     pair_index: Index) -> Relation:
+    """``(w, e) R (v, f)`` iff ``w relation v`` and ``e other f``, over the listed pairs: pair ``k`` is
+    ``(first_of[k], second_of[k])`` and ``pair_index[w, e]`` is the index of pair ``(w, e)``, or -1.
+
+    The relations of a product update (worlds x events) and of a composed action (events x events).
+
+    >>> r = product_relation(BlockRelation(np.array([0, 0])), BlockRelation(np.array([0, 1])),
+    ...                      np.array([0, 0, 1]), np.array([0, 1, 0]), np.array([[0, 1], [2, -1]]))
+    >>> r.labels.tolist()
+    [0, 1, 0]
+    """
+    size = first_of.size
+    if relation.is_partition() and other.is_partition():
+        assert isinstance(relation, BlockRelation) and isinstance(other, BlockRelation)
+        labels = relation.labels[first_of] * other.block_count + other.labels[second_of]
+        return BlockRelation(BlockRelation.compact(labels))
+    # General case: every first edge (w, v) times every second edge (e, f), kept when both pairs exist.
+    src_w, dst_w = relation.pairs()
+    src_e, dst_e = other.pairs()
+    sources, targets = [], []
+    for e, f in zip(src_e.tolist(), dst_e.tolist(), strict=True):  # per second edge, vectorised over the first
+        a = pair_index[src_w, e]
+        b = pair_index[dst_w, f]
+        keep = (a >= 0) & (b >= 0)
+        sources.append(a[keep])
+        targets.append(b[keep])
+    if not sources:
+        return EdgeRelation.from_pairs(np.zeros(0, np.int64), np.zeros(0, np.int64), size)
+    return EdgeRelation.from_pairs(np.concatenate(sources), np.concatenate(targets), size)
 
 
 DENSE_LIMIT = 128

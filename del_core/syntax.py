@@ -54,7 +54,6 @@ __all__ = [
     "BinaryOperator",
     "TOP",
     "BOTTOM",
-    "atom",
     "conjunction",
     "disjunction",
     "walk",
@@ -162,15 +161,36 @@ class Formula:
         return result if result is NotImplemented else not result
 
     def __reduce__(self) -> tuple[Any, ...]:
-        # Pickle and copy through the canonical text: exact (parse(str(f)) == f) and safe at any depth.
-        from del_core.parsing import parse
+        # Pickle and copy as a flat table of the distinct nodes, children first: safe at any depth.
+        nodes = list(walk(self))
+        index = {node: i for i, node in enumerate(nodes)}
+        table = tuple((type(n), n._label(), tuple(index[c] for c in n.children())) for n in nodes)
+        return (_rebuild, (table,))
 
-        return (parse, (str(self),))
+    @classmethod
+    def _from_parts(cls, label: tuple[Any, ...], children: tuple[Formula, ...]) -> Formula:
+        """The node with this label and these children (the inverse of ``_label`` and ``children``)."""
+        return cls(*label, *children)
 
+    # -- text: the notations live in del_core.printing, which imports this module ---------------
     def __str__(self) -> str:
-        from del_core.printing import to_text
+        from del_core.printing import to_text  # printing dispatches on these classes: it sits above syntax
 
         return to_text(self)
+
+    def to_latex(self) -> str:
+        r"""The formula in LaTeX math (see :func:`del_core.printing.to_latex`).
+
+        >>> Knows("a", Atom("p") >> Bottom()).to_latex()
+        'K_{a} (p \\rightarrow \\bot)'
+        """
+        from del_core.printing import to_latex  # printing dispatches on these classes: it sits above syntax
+
+        return to_latex(self)
+
+    def _repr_latex_(self) -> str:
+        """The LaTeX picture of the formula, for Jupyter."""
+        return f"${self.to_latex()}$"
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}<{self}>"
@@ -315,6 +335,11 @@ class ConditionalBelief(AgentOperator):
     def with_children(self, children: tuple[Formula, ...]) -> Formula:
         condition, operand = children
         return ConditionalBelief(self.agent, operand, condition)
+
+    @classmethod
+    def _from_parts(cls, label: tuple[Any, ...], children: tuple[Formula, ...]) -> Formula:
+        (agent,), (condition, operand) = label, children
+        return cls(agent, operand, condition)
 
 
 @dataclass(frozen=True, slots=True, eq=False, repr=False)
@@ -498,15 +523,12 @@ TOP = Top()
 BOTTOM = Bottom()
 
 
-def atom(text: str) -> Atom:
-    """An atom from its text, read with the grammar's atom rule.
-
-    >>> atom("status(ugv1,exploring)") == Atom("status", ("ugv1", "exploring"))
-    True
-    """
-    from del_core.parsing import parse_atom
-
-    return parse_atom(text)
+def _rebuild(table: tuple[tuple[type[Formula], tuple[Any, ...], tuple[int, ...]], ...]) -> Formula:
+    """The formula of a ``Formula.__reduce__`` table (the root is the last row)."""
+    built: list[Formula] = []
+    for kind, label, children in table:
+        built.append(kind._from_parts(label, tuple(built[i] for i in children)))
+    return built[-1]
 
 
 def conjunction(formulas: list[Formula] | tuple[Formula, ...]) -> Formula:

@@ -1,39 +1,45 @@
 """Soft belief change on plausibility models (van Benthem; Baltag and Smets): radical and conservative
 upgrades. Knowledge never changes, only each agent's plausibility order within its information cells.
 
-* ``radical_upgrade(model, psi)`` (``⇑psi``): in every cell, every psi-world becomes strictly more
-  plausible than every non-psi-world; each group keeps its old order.
-* ``conservative_upgrade(model, psi)`` (``↑psi``): in every cell, the most plausible psi-worlds become
-  the most plausible worlds of the cell; everything else keeps its old order.
+* radical (``⇑psi``): in every cell, every psi-world becomes strictly more plausible than every
+  non-psi-world; each group keeps its old order.
+* conservative (``↑psi``): in every cell, the most plausible psi-worlds become the most plausible worlds
+  of the cell; everything else keeps its old order.
 
 An agent without ranks counts as finding all the worlds of a cell equally plausible before the upgrade
 (its explicit belief relation, if any, is replaced by the ranks). Ranks come out dense, ``0..k`` per
 cell, so they stay small integers after any number of upgrades. An agent whose knowledge is not a
 partition has no information cells: upgrading is then a :class:`~del_core.errors.ModelError` naming it.
 
+:func:`upgraded` takes psi's truth vector, so the checker can call it for ``[^^psi] f``; upgrading by a
+formula is :func:`del_core.update.radical_upgrade` / :func:`~del_core.update.conservative_upgrade`.
+
+>>> import numpy as np
 >>> from del_core import ModelBuilder
 >>> m = (ModelBuilder(["a"]).world("w", "p").world("v").partition("a", [["w", "v"]])
 ...      .designate("w", "v").build())
 >>> m.holds("~B[a] p")
 True
->>> radical_upgrade(m, "p").holds("B[a] p & ~K[a] p")
+>>> upgraded(m, np.array([True, False]), "radical").holds("B[a] p & ~K[a] p")
 True
 """
 
 from __future__ import annotations
 
+from typing import TypeVar
+
 import numpy as np
 
 from del_core.errors import ModelError
-from del_core.models import KripkeModel
-from del_core.parsing import as_formula
+from del_core.kripke import KripkeStructure
 from del_core.relations import BlockRelation
-from del_core.syntax import Formula
 
-__all__ = ["radical_upgrade", "conservative_upgrade", "upgraded"]
+__all__ = ["upgraded"]
+
+M = TypeVar("M", bound=KripkeStructure)
 
 
-def _cells(model: KripkeModel, agent: str) -> np.ndarray:
+def _cells(model: KripkeStructure, agent: str) -> np.ndarray:
     relation = model.knowledge(agent)
     if not (isinstance(relation, BlockRelation) and relation.is_partition()):
         raise ModelError(f"cannot upgrade agent {agent!r}: its knowledge is not a partition, so it has no "
@@ -49,7 +55,7 @@ def _dense_within(cells: np.ndarray, keys: np.ndarray) -> np.ndarray:
     return (np.arange(len(unique)) - first)[inverse.reshape(-1)].astype(np.int64)
 
 
-def upgraded(model: KripkeModel, truth: np.ndarray, kind: str, alive: np.ndarray | None = None) -> KripkeModel:
+def upgraded(model: M, truth: np.ndarray, kind: str, alive: np.ndarray | None = None) -> M:
     """``model`` with every agent's ranks upgraded (``kind``: ``"radical"`` or ``"conservative"``) by the
     worlds where ``truth`` holds; with ``alive`` (the worlds left by announcements, as the checker has
     them) the best psi-worlds of a cell are its best *alive* psi-worlds."""
@@ -67,15 +73,6 @@ def upgraded(model: KripkeModel, truth: np.ndarray, kind: str, alive: np.ndarray
             top = psi & (old == best[cells])
             keys = np.where(top, 0, 1 + old)
         ranks[agent] = _dense_within(cells, keys)
-    return KripkeModel(model.worlds, model.agents, {a: model.truth(a) for a in model.atoms},
+    return type(model)(model.worlds, model.agents, {a: model.truth(a) for a in model.atoms},
                        {a: model.knowledge(a) for a in model.agents}, model.designated_indices, ranks)
 
-
-def radical_upgrade(model: KripkeModel, psi: Formula | str) -> KripkeModel:
-    """``⇑psi`` for every agent (see the module docstring)."""
-    return upgraded(model, model.truth_vector(as_formula(psi)), "radical")
-
-
-def conservative_upgrade(model: KripkeModel, psi: Formula | str) -> KripkeModel:
-    """``↑psi`` for every agent (see the module docstring)."""
-    return upgraded(model, model.truth_vector(as_formula(psi)), "conservative")

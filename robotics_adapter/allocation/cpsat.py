@@ -165,6 +165,15 @@ def solve_cpsat(
                     arc = arcs[node, other] = model.new_bool_var(f"arc_{i}_{x}_{y}")
                     model.add(arrive[i, y] >= end(i, x) + int(travel[i, n + x, y]) + 1).only_enforce_if(arc)
         model.add_circuit([(a, b, lit) for (a, b), lit in arcs.items()])
+        # redundant, the bound that makes the relaxation useful: a robot that works finishes no sooner
+        # than its start plus its route's travel, ticks and task durations (waiting only adds)
+        work = sum(_arc_ticks(i, a, b, nodes, met_at, columns[i], c, travel, to_base) * lit
+                   for (a, b), lit in arcs.items() if a != b) + \
+            sum(duration[x] * visit[i, x] for x in columns[i] if x < m)
+        if c.connected[i]:
+            model.add(makespan[i] >= ticks(float(c.free_at[i])) * idle.negated() + work)
+        else:
+            model.add(makespan[i] >= leave[i] + work).only_enforce_if(idle.negated())
         arcs_of.append(arcs)
     model.add(sum(makespan) <= ticks(upper_bound) + 2 * len(visit) + n)  # no better than the bound given: pruned
     if initial is not None and initial.feasible:
@@ -184,6 +193,21 @@ def solve_cpsat(
                                   compiled=c)
     return CpSatResult(allocation, status == cp_model.OPTIMAL, solver.best_objective_bound / scale,
                        solver.wall_time)
+
+
+def _arc_ticks(i: int, a: int, b: int, nodes: dict[int, int], met_at: dict[int, int], columns: list[int],
+               c: Compiled, travel: np.ndarray, to_base: np.ndarray) -> int:
+    """The least time, in ticks, that robot ``i``'s route arc from node ``a`` to node ``b`` adds."""
+    n = c.n
+    column = {node: x for x, node in nodes.items()}
+    particle = {node: g for g, node in met_at.items()}
+    if a == 0:
+        return 0 if b in particle else int(travel[i, i, column[b]])
+    if b == 0:
+        return int(to_base[i, n + column[a]])
+    if a in particle:
+        return int(travel[i, n + particle[a], column[b]])
+    return int(travel[i, n + column[a], column[b]]) + 1
 
 
 def _hint(model, c: Compiled, start: Allocation, columns, visit, arcs_of) -> None:  # type: ignore[no-untyped-def]

@@ -1,4 +1,5 @@
-"""Exact allocation: enumeration for small instances, the CP-SAT model of :mod:`.cpsat` past them.
+"""Exact allocation: enumeration for small instances, the branch and bound of :mod:`.branch_bound` past
+them (or the CP-SAT model of :mod:`.cpsat`, which proves less in the same time).
 
 The enumeration covers every plan that can be optimal when travel times obey the triangle inequality
 (the default straight-line time does, and so do shortest-path distances): removing a robot from a task,
@@ -31,7 +32,9 @@ from collections.abc import Iterator
 import numpy as np
 
 from del_core.errors import ConfigError
+from robotics_adapter.allocation.branch_bound import solve_branch_bound
 from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
+from robotics_adapter.allocation.covers import minimal_covers
 from robotics_adapter.allocation.cpsat import solve_cpsat
 from robotics_adapter.allocation.genetic import allocate
 from robotics_adapter.allocation.objective import simulate
@@ -41,24 +44,6 @@ from robotics_adapter.allocation.result import Allocation, build_allocation
 __all__ = ["solve_exact"]
 
 _BATCH = 8192
-
-
-def _minimal_covers(compiled: Compiled, task: int) -> list[tuple[int, ...]]:
-    """Sets of robots with the least capability shortfall for a task (0 when it can be covered) from which
-    no robot can be dropped without raising it."""
-    need = compiled.requires[task]
-    useful = [i for i in range(compiled.n) if compiled.capabilities[i][need > 0].any()]
-
-    def shortfall(robots: tuple[int, ...]) -> int:
-        return int(np.clip(need - compiled.capabilities[list(robots)].sum(axis=0), 0, None).sum())
-
-    subsets = [s for size in range(len(useful) + 1) for s in itertools.combinations(useful, size)]
-    least = min(shortfall(s) for s in subsets)
-    return [
-        s
-        for s in subsets
-        if shortfall(s) == least and not any(shortfall(tuple(r for r in s if r != x)) == least for x in s)
-    ]
 
 
 def _gossip_options(compiled: Compiled, j: int) -> list[tuple[int, int] | None]:
@@ -79,7 +64,7 @@ def _reachable(compiled: Compiled, gossip: dict[int, tuple[int, int]], robot: in
 def _step_sets(compiled: Compiled) -> Iterator[list[list[int]]]:
     """Each robot's (unordered) steps, for every relevant assignment and gossip pattern."""
     n = compiled.n
-    covers = [_minimal_covers(compiled, t) for t in range(compiled.m)]
+    covers = [minimal_covers(compiled, t) for t in range(compiled.m)]
     disconnected = [j for j in range(n) if not compiled.connected[j]]
     options = [_gossip_options(compiled, j) for j in disconnected]
     for assignment in itertools.product(*covers):
@@ -111,7 +96,7 @@ def _orders(steps: list[list[int]], depth: int) -> np.ndarray:
 def _enumeration_size(compiled: Compiled) -> int | None:
     """How many plans enumeration would score, or None when it is clearly more than ever sensible
     (the covers and gossip patterns alone exceed ``_PATTERN_LIMIT``)."""
-    covers = [len(_minimal_covers(compiled, t)) for t in range(compiled.m)]
+    covers = [len(minimal_covers(compiled, t)) for t in range(compiled.m)]
     options = [len(_gossip_options(compiled, j)) for j in range(compiled.n) if not compiled.connected[j]]
     if math.prod(covers) * math.prod(options) > _PATTERN_LIMIT:
         return None
@@ -125,24 +110,34 @@ def solve_exact(problem: AllocationProblem, *, method: str = "auto", max_candida
                 time_limit_s: float = 60.0) -> Allocation:
     """The optimal allocation (same objective as :func:`allocate`).
 
-    ``method``: ``"enumerate"`` scores every candidate plan (see the module docstring); ``"cp-sat"`` solves
-    the constraint program of :mod:`.cpsat` (needs OR-Tools, the ``exact`` extra); ``"auto"`` enumerates
-    when at most ``max_candidates`` plans would be scored, else uses CP-SAT.
+    ``method``: ``"enumerate"`` scores every candidate plan (see the module docstring);
+    ``"branch-and-bound"`` searches the orders of events (:func:`.branch_bound.solve_branch_bound`);
+    ``"cp-sat"`` solves the constraint program of :mod:`.cpsat` (needs OR-Tools, the ``exact`` extra);
+    ``"auto"`` enumerates when at most ``max_candidates`` plans would be scored, else branches and bounds.
+    The searches start from the GA's plan, ``allocate(problem, seed=0)``.
 
     Raises :class:`del_core.errors.ConfigError` when enumeration would score more than ``max_candidates``
-    plans, or CP-SAT does not prove the optimum within ``time_limit_s``.
+    plans, or a search does not prove the optimum within ``time_limit_s``.
     """
-    if method not in ("auto", "enumerate", "cp-sat"):
-        raise ConfigError(f"unknown exact method {method!r}: choose 'auto', 'enumerate' or 'cp-sat'")
+    if method not in ("auto", "enumerate", "branch-and-bound", "cp-sat"):
+        raise ConfigError(f"unknown exact method {method!r}: choose 'auto', 'enumerate', 'branch-and-bound' "
+                          "or 'cp-sat'")
     compiled = compile_problem(problem)
-    total = _enumeration_size(compiled) if method != "cp-sat" else None
-    if method == "cp-sat" or (method == "auto" and (total is None or total > max_candidates)
-                              and not problem.infeasibility_reasons()):
-        result = solve_cpsat(problem, time_limit_s=time_limit_s, initial=allocate(problem, seed=0))
-        if not result.proven:
-            raise ConfigError(f"CP-SAT did not prove the optimum within {time_limit_s} s "
-                              f"(best {result.allocation.cost:.6g}, lower bound {result.bound:.6g})")
-        return result.allocation
+    total = _enumeration_size(compiled) if method in ("auto", "enumerate") else None
+    search = method if method != "auto" else "branch-and-bound"
+    if method in ("branch-and-bound", "cp-sat") or (method == "auto" and (total is None or total > max_candidates)
+                                                    and not problem.infeasibility_reasons()):
+        start = allocate(problem, seed=0)
+        if search == "cp-sat":
+            found = solve_cpsat(problem, time_limit_s=time_limit_s, initial=start)
+            proven, allocation, bound = found.proven, found.allocation, found.bound
+        else:
+            searched = solve_branch_bound(problem, time_limit_s=time_limit_s, initial=start)
+            proven, allocation, bound = searched.proven, searched.allocation, searched.bound
+        if not proven:
+            raise ConfigError(f"{search} did not prove the optimum within {time_limit_s} s "
+                              f"(best {allocation.cost:.6g}, lower bound {bound:.6g})")
+        return allocation
     if total is None or total > max_candidates:
         shown = "more than " + str(max_candidates) if total is None else str(total)
         raise ConfigError(f"instance too large for the exact solver: {shown} candidate plans > {max_candidates}")

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from del_core.errors import ConfigError
+from robotics_adapter.allocation.branch_bound import beam_schedule
 from robotics_adapter.allocation.compiled import Compiled, compile_problem, plans_of
 from robotics_adapter.allocation.local_search import descend, kick
 from robotics_adapter.allocation.objective import simulate
@@ -88,6 +89,9 @@ class GAConfig:
     restarts : int
         When the GA stalls on a plan that is already a local optimum, start again this many times from
         a fresh Algorithm 1 population (keeping the elite) instead of stopping.
+    beam : int
+        Width of the constructive beam search (:func:`~robotics_adapter.allocation.branch_bound.beam_schedule`)
+        whose plan joins the first population beside Algorithm 1's; 0 leaves it out (the paper's GA).
 
     Examples
     --------
@@ -110,12 +114,13 @@ class GAConfig:
     restarts: int = 0
     neighbourhood: int = 1500
     evaluations: int = 12_000
+    beam: int = 256
 
     def __post_init__(self) -> None:
         if self.population < 2 or not 0 <= self.elite < self.population:
             raise ConfigError("GA population must be >= 2 and elite in [0, population)")
-        if self.generations < 0 or self.stall < 1 or self.restarts < 0:
-            raise ConfigError("GA generations must be >= 0, stall >= 1 and restarts >= 0")
+        if self.generations < 0 or self.stall < 1 or self.restarts < 0 or self.beam < 0:
+            raise ConfigError("GA generations must be >= 0, stall >= 1, restarts >= 0 and beam >= 0")
         rates = (self.crossover_rate, self.mutation_rate, self.remove_rate, self.threshold)
         if not all(0.0 <= r <= 1.0 for r in rates) or self.beta <= 0:
             raise ConfigError("GA rates and threshold must lie in [0, 1] and beta must be positive")
@@ -217,6 +222,10 @@ def allocate(
     rng = as_generator(seed)
     compiled = compile_problem(problem)
     population = warm_start(compiled, rng, config.population, config.threshold)
+    if config.beam:
+        planned, _ = beam_schedule(compiled, config.beam)
+        if planned.size and (planned >= 0).sum(axis=1).max() <= population.shape[2]:
+            population[-1] = _encode(planned, population.shape[1:])
     costs = _costs(compiled, population)
     best = int(np.argmin(costs))
     current, current_cost = population[best].copy(), float(costs[best])  # this phase's incumbent

@@ -8,10 +8,13 @@ less often), or to the task itself when the plan sends them there. So the team m
 pace: a follower is faster and catches up. Whenever the graph of members closer than ``comms range -
 slack_m`` is not connected, the leader stops and the others, whose places on the ring are around it,
 close in (after ``regroup_s`` the leader drives to the farthest member itself: one may be walled
-in), until every member is within ``comms range - slack_m - 1`` of some other; that keeps the
-communication graph *connected* on every step (complete would need every pair within 10 m, which the
-ring and the task visits do not always keep, and the paper asks only that robots "travel within a
-10 m communication range of each other", which connectedness already gives for relaying).
+in), until every member is within ``comms range - slack_m - 1`` of some other. On top of that rule a
+guard (:meth:`FlockController._keep_connected`) keeps the communication graph *connected* on every
+step by construction: it overrules, for the ends of every spanning-tree link that one step could
+break, the commands with straight steps that cannot lengthen the link. (Complete would need every
+pair within 10 m, which the ring and the task visits do not always keep, and the paper asks only
+that robots "travel within a 10 m communication range of each other", which connectedness already
+gives for relaying.)
 
 Tasks are allocated with the same genetic allocator as the other methods, on the true team (everyone
 is connected, so there are no particles), whenever the set of open tasks changes; the flock visits
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+import networkx as nx
 import numpy as np
 
 from robotics_adapter.allocation import AllocationProblem, PerformTask, Robot, Task, allocate
@@ -29,10 +33,14 @@ from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.travel import GridTravelTimes
-from robotics_adapter.navigation import retire_goal
+from robotics_adapter.geometry import segment_clear
+from robotics_adapter.navigation import NAV_UNREACHABLE, retire_goal
 from robotics_adapter.planning import inflate
 
 __all__ = ["FlockController"]
+
+_GUARD_EPS_M = 0.05  # (the guard keeps tree links this far inside the range: motion noise bends a straight step)
+_GUARD_COS_MARGIN = 0.05  # (and asks a little more than the least cosine, for the same reason)
 
 
 class FlockController(Controller):
@@ -62,6 +70,8 @@ class FlockController(Controller):
         self.tight = False          # someone is near the edge of the range: the flock regroups
         self.tight_since = -np.inf
         self.dead = np.zeros(info.grid.shape, dtype=bool)
+        self.slide_side: dict[int, float] = {}  # per robot: the side it last slid to when closing in
+        self.follow_leader_until: dict[int, float] = {}  # per follower whose ring place was unreachable
 
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
         movable = [k for k in sorted(group) if group[k].speed_factor > 0]
@@ -102,8 +112,65 @@ class FlockController(Controller):
             elif going_home and float(np.hypot(*(view.position - view.home))) <= self.info.base_radius_m:
                 commands[k] = _goal(member.home)  # the leader is home: everyone to its own start
             else:
-                commands[k] = _goal(self.anchor + self.offsets[k])
+                if member.nav_status == NAV_UNREACHABLE:  # its place on the ring is walled off: for a
+                    self.follow_leader_until[k] = time_s + self.regroup_s  # while, drive to the leader
+                place = view.position if time_s < self.follow_leader_until.get(k, -np.inf) else \
+                    self.anchor + self.offsets[k]
+                commands[k] = _goal(place)
+        return self._keep_connected(group, commands)
+
+    def _keep_connected(self, group: Group, commands: dict[int, Command]) -> dict[int, Command]:
+        """Overrule the commands on the links of a spanning tree that one step could break.
+
+        A robot moves at most ``speed * dt`` per step, and a robot told to hold stays put (see
+        :func:`~robotics_adapter.control.step_dynamics`). So a link of the minimum spanning tree shorter
+        than ``range - (s_i + s_j) * dt`` survives any commands. On a longer one, each end takes a
+        straight step that brings it no farther from the other end *whatever that one does*: within
+        the angle ``theta`` of the line to it with ``cos(theta) >= (s_i + s_j) * dt / (2 d)`` (then the
+        two steps together shorten the link, or keep it), for every such link it has at once, and clear
+        on its map; a robot with no such step holds. Every tree link stays within range, so the graph
+        stays connected.
+        """
+        members = sorted(group)
+        if len(members) < 2:
+            return commands
+        positions = {k: group[k].position for k in members}
+        speeds = {k: group[k].speed_mps * max(group[k].speed_factor, 0.0) for k in members}
+        distance = {(i, j): float(np.hypot(*(positions[i] - positions[j]))) for i in members for j in members if i < j}
+        tree = nx.minimum_spanning_tree(nx.Graph([(i, j, {"weight": d}) for (i, j), d in distance.items()]))
+        dt, limit = self.info.dt_s, self.info.comms_range_m - _GUARD_EPS_M
+        links: dict[int, list[tuple[np.ndarray, float]]] = {}  # robot -> (unit vector to the other end, least cos)
+        for i, j in tree.edges:
+            d = distance[min(i, j), max(i, j)]
+            if d > limit - (speeds[i] + speeds[j]) * dt:
+                least = (speeds[i] + speeds[j]) * dt / (2 * d) + _GUARD_COS_MARGIN
+                links.setdefault(i, []).append(((positions[j] - positions[i]) / d, least))
+                links.setdefault(j, []).append(((positions[i] - positions[j]) / d, least))
+        for k, ends in links.items():
+            commands[k] = self._close_in(group[k], ends, speeds[k], k) if speeds[k] > 0 else Command()
         return commands
+
+    def _close_in(self, robot: RobotView, ends: list[tuple[np.ndarray, float]], speed: float, k: int) -> Command:
+        """A straight step within every link's cone (see :meth:`_keep_connected`), clear on the robot's
+        map: towards the other ends, else turned up to 80 degrees to one side (the side that worked last
+        first), else hold."""
+        total = np.sum([unit for unit, _ in ends], axis=0)
+        norm = float(np.hypot(total[0], total[1]))
+        aim = total / norm if norm > 1e-6 else ends[0][0]
+        reach = speed * self.info.dt_s
+        side = self.slide_side.get(k, 1.0)
+        for angle in (0.0, *(a * sign for a in np.radians((30.0, 55.0, 80.0)) for sign in (side, -side))):
+            c, s = np.cos(angle), np.sin(angle)
+            move = np.array([c * aim[0] - s * aim[1], s * aim[0] + c * aim[1]])
+            if any(float(move @ unit) < least for unit, least in ends):
+                continue
+            end = robot.position + move * reach
+            if self.info.grid.inside(end) and segment_clear(robot.map.occupied, self.info.grid, robot.position, end):
+                if angle:
+                    self.slide_side[k] = float(np.sign(angle))
+                velocity = move * speed
+                return Command(velocity=(float(velocity[0]), float(velocity[1])))
+        return Command()
 
     def _plan(self, time_s: float, group: Group, movable: list[int], open_tasks: Mapping) -> None:
         self.planned = frozenset(open_tasks)

@@ -51,7 +51,7 @@ def test_the_regression_case_reaches_its_optimum_for_every_seed():
 
 
 def test_the_plain_ga_of_the_paper_stays_available_and_is_weaker_here():
-    plain = GAConfig(local_search=False, restarts=0, stall=30)
+    plain = GAConfig(local_search=False, restarts=0, stall=30, beam=0)
     costs = [allocate(regression_problem(), seed=s, config=plain).cost for s in range(3)]
     assert min(costs) > OPTIMUM + 1  # the warm start and GA operators alone stay in a worse basin
 

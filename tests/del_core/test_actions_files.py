@@ -3,9 +3,9 @@
 import pytest
 
 from del_core import ModelFileError
-from del_core.actions import action_from_dict, action_to_dict, load_action, private_announcement, save_action
+from del_core.actions import private_announcement
 from del_core.cli import main
-from del_core.files import load_model
+from del_core.files import action_from_dict, action_to_dict, load_action, load_model, save_action
 
 PEEK = """
 name = "peek"

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 from del_core import ModelBuilder, parse
-from del_core.actions import ActionModel, action_from_dict, action_to_dict, public_announcement
+from del_core.actions import ActionModel, public_announcement
 from del_core.bisimulation import bisimilar, bisimulation_contraction, distinguishing_formula
 from del_core.errors import ActionError, FormulaSyntaxError, ModelFileError
-from del_core.files import model_from_dict
+from del_core.files import action_from_dict, action_to_dict, model_from_dict, model_to_dict
 from del_core.relations import BlockRelation
 from del_core.update import product_update
 
@@ -186,12 +186,12 @@ def test_product_world_names_are_distinct():
         return
     after = product_update(m, act)
     assert len(set(after.worlds)) == after.size
-    assert model_from_dict(after.to_dict()).size == after.size
+    assert model_from_dict(model_to_dict(after)).size == after.size
 
 
 # 13. syntax.py Formula.__reduce__ pickles node by node, so pickle/copy.deepcopy of a deep formula hits
-#     RecursionError (issue 2: deep input never hits RecursionError anywhere). Reducing to the canonical
-#     text, e.g. ``(parse, (str(self),))``, is iterative and round-trips exactly.
+#     RecursionError (issue 2: deep input never hits RecursionError anywhere). Reducing iteratively (to a
+#     flat table of the distinct nodes, children first) round-trips exactly.
 def test_deep_formula_pickles_and_deep_copies():
     import copy
     import pickle

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core import models, relations
+from del_core import kripke, relations
 from del_core.relations import EdgeRelation, union_reachability
 from tests.strategies import kripke_models, relations_over
 
@@ -38,12 +38,12 @@ def test_dense_reachability_equals_the_sparse_search(data):
 @given(kripke_models(max_worlds=7))
 def test_dense_generated_submodel_equals_the_sparse_one(model):
     dense = model.generated_submodel()
-    saved = models.DENSE_LIMIT, relations.DENSE_LIMIT
-    models.DENSE_LIMIT = relations.DENSE_LIMIT = 0
+    saved = kripke.DENSE_LIMIT, relations.DENSE_LIMIT
+    kripke.DENSE_LIMIT = relations.DENSE_LIMIT = 0
     try:
         sparse = model.generated_submodel()
     finally:
-        models.DENSE_LIMIT, relations.DENSE_LIMIT = saved
+        kripke.DENSE_LIMIT, relations.DENSE_LIMIT = saved
     assert list(dense.worlds) == list(sparse.worlds)
     assert list(dense.designated) == list(sparse.designated)
 

@@ -11,7 +11,7 @@ from del_core import syntax as s
 from del_core.errors import ModelError
 from del_core.models import KripkeModel
 from del_core.relations import EdgeRelation
-from del_core.upgrades import conservative_upgrade, radical_upgrade
+from del_core.update import conservative_upgrade, radical_upgrade
 from tests import reference
 from tests.strategies import ATOMS, formulas, kripke_models
 

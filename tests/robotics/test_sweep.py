@@ -40,14 +40,12 @@ def small_base() -> Scenario:
 
 @settings(max_examples=4, deadline=None)
 @given(st.integers(0, 10_000), st.sampled_from([2, 3]), st.sampled_from([0, 1]))
-def test_ideal_keeps_the_team_connected_on_every_step_and_flock_nearly(seed, size, faults):
-    """Ideal: by construction. Flock: the regrouping rule keeps it connected on nearly every step (a
-    robot that A* sends around an obstacle can still drift out of range for a moment; the 540-mission
-    sweep measured it, see docs/DESIGN.md)."""
+def test_ideal_and_flock_keep_the_team_connected_on_every_step(seed, size, faults):
+    """Ideal: by construction. Flock: by its guard on the spanning tree's links."""
     scenario = sweep_scenario(small_base(), seed, MissionKey(size, 0, faults, "flock"))
     ideal, flock = run_mission(scenario, "ideal"), run_mission(scenario, "flock")
     assert ideal.connected_fraction == 1.0 and ideal.completed
-    assert flock.connected_fraction >= 0.95 and flock.completed
+    assert flock.connected_fraction == 1.0 and flock.completed
 
 
 def test_every_method_meets_the_same_world_team_and_faults():

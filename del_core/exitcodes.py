@@ -1,0 +1,12 @@
+"""The exit statuses of the ``epiplan`` command, for the built-in sub-commands and those of plug-ins."""
+
+from __future__ import annotations
+
+__all__ = ["EXIT_OK", "EXIT_FALSE", "EXIT_BAD_INPUT"]
+
+EXIT_OK = 0
+"""Success; for a query, the formula holds."""
+EXIT_FALSE = 1
+"""The queried formula does not hold (for a mission: it did not complete)."""
+EXIT_BAD_INPUT = 2
+"""Bad input: a one-line message on stderr, never a traceback."""

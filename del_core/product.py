@@ -1,0 +1,133 @@
+"""The product ``M ⊗ A`` of a Kripke structure with an action structure, given the truth of the action's
+conditions, vectorised over worlds.
+
+Worlds are the pairs ``(w, e)`` with ``M, w |= pre(e)``; ``(w, e) R_a (v, f)`` iff ``w R_a v`` and
+``e R_a f``; an atom assigned by ``e`` takes the value of its postcondition at ``w``, every other atom
+keeps its value; designated pairs are the designated worlds with designated events. Plausibility ranks
+follow Baltag and Smets' action-priority rule: the event's rank first, then the old world's. The work
+is numpy over arrays of pairs (one pass per event or per event edge, never per world pair).
+
+The truth of the pre- and postconditions comes from the caller (the checker, or
+:func:`del_core.update.product_update`), so this module evaluates no formula and sits below the checker.
+
+>>> import numpy as np
+>>> from del_core.actions import public_announcement
+>>> from del_core.puzzles import muddy_children
+>>> m = muddy_children(3, [1, 2])
+>>> action = public_announcement("m1 | m2 | m3")
+>>> anyone = m.truth("m1") | m.truth("m2") | m.truth("m3")
+>>> product, world_of, event_of = full_product(m, action, {action.precondition("e"): anyone})
+>>> product.size, world_of.tolist(), event_of.tolist()
+(7, [1, 2, 3, 4, 5, 6, 7], [0, 0, 0, 0, 0, 0, 0])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TypeVar
+
+import numpy as np
+
+from del_core.events import ActionStructure
+from del_core.kripke import KripkeStructure
+from del_core.relations import Relation, product_relation
+from del_core.syntax import Formula
+
+__all__ = ["full_product"]
+
+M = TypeVar("M", bound=KripkeStructure)
+
+
+class _PairNames(Sequence[str]):
+    """World names ``w:e`` of a product, made on demand."""
+
+    def __init__(self, worlds: Sequence[str], events: Sequence[str], world_of: np.ndarray, event_of: np.ndarray,
+                 single_event: bool) -> None:
+        self._worlds, self._events = worlds, events
+        self._world_of, self._event_of = world_of, event_of
+        self._single = single_event
+
+    def __len__(self) -> int:
+        return int(self._world_of.size)
+
+    def __getitem__(self, i: int) -> str:  # type: ignore[override]
+        world = self._worlds[int(self._world_of[i])]
+        return world if self._single else f"{world}:{self._events[int(self._event_of[i])]}"
+
+
+def _dense(ranks: np.ndarray | None, size: int) -> np.ndarray:
+    """Ranks renumbered 0, 1, 2... in the same order (so lexicographic products cannot overflow)."""
+    if ranks is None:
+        return np.zeros(size, dtype=np.int64)
+    return np.unique(ranks, return_inverse=True)[1].reshape(-1).astype(np.int64)
+
+
+def _event_belief(action: ActionStructure, agent: str) -> Relation:
+    relation = action.relation(agent)
+    ranks = action.plausibility(agent)
+    return relation if ranks is None else relation.most_plausible(ranks)
+
+
+def full_product(model: M, action: ActionStructure, truth: Mapping[Formula, np.ndarray]
+                 ) -> tuple[M, np.ndarray, np.ndarray] | None:
+    """The full product (every pair, reachable or not, of the class of ``model``) and, per new world, its
+    old world and event; ``truth`` gives every pre- and postcondition's truth vector over ``model``.
+
+    Returns ``None`` when no event can happen anywhere.
+    """
+    n, m = model.size, len(action.events)
+    pre = np.stack([truth[action.precondition(e)] for e in range(m)], axis=1)  # n x m
+    world_of, event_of = np.nonzero(pre)  # row-major: pairs sorted by world, then event
+    if world_of.size == 0:
+        return None
+    pair_index = np.full((n, m), -1, dtype=np.int64)
+    pair_index[world_of, event_of] = np.arange(world_of.size)
+
+    valuation: dict = {}
+    assigned = action.assigned_atoms()
+    for atom in set(model.atoms) | assigned:
+        vec = model.truth(atom)[world_of]
+        for e in range(m):
+            post = action.postcondition(e).get(atom)
+            if post is not None:
+                at_e = event_of == e
+                vec[at_e] = truth[post][world_of[at_e]]
+        valuation[atom] = vec
+
+    # Agents that share their world relation and event relation (the "others" of a private event, say)
+    # share the product too: it is computed once per distinct pair of objects.
+    products: dict[tuple[int, int], Relation] = {}
+
+    def product(relation: Relation, event_relation: Relation) -> Relation:
+        key = (id(relation), id(event_relation))
+        found = products.get(key)
+        if found is None:
+            found = products[key] = product_relation(relation, event_relation, world_of, event_of, pair_index)
+        return found
+
+    knowledge = {a: product(model.knowledge(a), action.relation(a)) for a in model.agents}
+    belief = {}
+    plausibility = {}
+    ranks_made: dict[tuple[int, int], np.ndarray] = {}
+    for agent in model.agents:
+        explicit = model.explicit_belief(agent)
+        world_ranks = model.plausibility(agent)
+        event_ranks = action.plausibility(agent)
+        if explicit is not None:
+            belief[agent] = product(explicit, _event_belief(action, agent))
+        elif world_ranks is not None or event_ranks is not None:
+            key = (id(world_ranks), id(event_ranks))
+            if key not in ranks_made:
+                wr = _dense(world_ranks, n)
+                er = _dense(event_ranks, m)
+                ranks_made[key] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
+            plausibility[agent] = ranks_made[key]
+
+    designated_world = np.zeros(n, dtype=bool)
+    designated_world[model.designated_indices] = True
+    designated_event = np.zeros(m, dtype=bool)
+    designated_event[action.designated_indices] = True
+    designated = np.flatnonzero(designated_world[world_of] & designated_event[event_of])
+    names = _PairNames(model.worlds, action.events, world_of, event_of, single_event=m == 1)
+    result = type(model)(names, model.agents, valuation, knowledge, designated, plausibility, belief)
+    return result, world_of, event_of

@@ -1,0 +1,143 @@
+"""Hypothesis strategies for the symbolic backend: knowledge structures, S5 models and S5 actions, and
+formulas over the operators a knowledge structure answers."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+from hypothesis import strategies as st
+
+from del_core import syntax as s
+from del_core.actions import ActionModel, public_announcement, semi_private_announcement
+from del_core.models import KripkeModel, partition_from_blocks
+from del_core.symbolic import KnowledgeStructure
+
+AGENTS = ("a", "b", "c")
+ATOMS = (s.Atom("p"), s.Atom("q"), s.Atom("r"), s.Atom("s"), s.Atom("muddy", (1,)), s.Atom("t"),
+         s.Atom("status", ("ugv1", "exploring")), s.Atom("u"))  # 8 atoms, predicates among them
+ACTIONS = ("act", "pub", "semi")
+
+
+@functools.cache  # strategies are immutable: build each once
+def boolean_formulas(atoms: tuple[s.Atom, ...], max_leaves: int = 6) -> st.SearchStrategy[s.Formula]:
+    leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
+
+    def extend(children: st.SearchStrategy[s.Formula]) -> st.SearchStrategy[s.Formula]:
+        return st.one_of(children.map(s.Not), st.builds(s.And, children, children),
+                         st.builds(s.Or, children, children), st.builds(s.Implies, children, children),
+                         st.builds(s.Iff, children, children))
+
+    return st.recursive(leaves, extend, max_leaves=max_leaves)
+
+
+@functools.cache
+def groups(agents: tuple[str, ...]) -> st.SearchStrategy[tuple[str, ...]]:
+    return st.lists(st.sampled_from(agents), min_size=1, max_size=3).map(tuple)
+
+
+@functools.cache
+def formulas(atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_leaves: int = 8,
+             actions: tuple[str, ...] = (), events: tuple[str, ...] = ()) -> st.SearchStrategy[s.Formula]:
+    """Random formulas over every operator a knowledge structure supports."""
+    leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
+
+    def extend(children: st.SearchStrategy[s.Formula]) -> st.SearchStrategy[s.Formula]:
+        agent = st.sampled_from(agents)
+        options = [
+            children.map(s.Not),
+            st.builds(s.And, children, children),
+            st.builds(s.Or, children, children),
+            st.builds(s.Implies, children, children),
+            st.builds(s.Iff, children, children),
+            st.builds(s.Knows, agent, children),
+            st.builds(s.Believes, agent, children),
+            st.builds(s.Possible, agent, children),
+            st.builds(s.BelievesPossible, agent, children),
+            st.builds(s.KnowsWhether, agent, children),
+            st.builds(s.Everybody, groups(agents), children),
+            st.builds(s.Common, groups(agents), children),
+            st.builds(s.Distributed, groups(agents), children),
+            st.builds(s.CommonBelief, groups(agents), children),
+            st.builds(s.Announce, children, children),
+            st.builds(s.AnnounceDual, children, children),
+        ]
+        for name in actions:
+            event = st.one_of(st.none(), st.sampled_from(events)) if name == "act" and events else st.none()
+            options += [st.builds(s.ActionBox, st.just(name), event, children),
+                        st.builds(s.ActionDiamond, st.just(name), event, children)]
+        return st.one_of(options)
+
+    return st.recursive(leaves, extend, max_leaves=max_leaves)
+
+
+@st.composite
+def knowledge_structures(draw: st.DrawFn, *, max_atoms: int = 8, agents: tuple[str, ...] = AGENTS):
+    """Random structures: a subset of ATOMS, a law with at least one state, random observables."""
+    k = draw(st.integers(1, max_atoms))
+    vocabulary = tuple(draw(st.permutations(ATOMS))[:k])
+    law = draw(boolean_formulas(vocabulary))
+    witness = draw(st.lists(st.booleans(), min_size=k, max_size=k))
+    law = s.Or(law, s.conjunction([a if v else s.Not(a) for a, v in zip(vocabulary, witness, strict=True)]))
+    count = draw(st.integers(1, len(agents)))
+    observables = {a: draw(st.lists(st.sampled_from(vocabulary), unique=True, max_size=k)) for a in agents[:count]}
+    return KnowledgeStructure(vocabulary, law, observables)
+
+
+@st.composite
+def s5_models(draw: st.DrawFn, *, max_worlds: int = 7, max_atoms: int = 8, agents: tuple[str, ...] = AGENTS):
+    """Random S5 models (duplicate valuations allowed: from_model must tell such worlds apart)."""
+    n = draw(st.integers(1, max_worlds))
+    k = draw(st.integers(0, max_atoms))
+    atoms = ATOMS[:k]
+    valuation = {a: np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)), dtype=bool) for a in atoms}
+    count = draw(st.integers(1, len(agents)))
+    knowledge = {}
+    for agent in agents[:count]:
+        labels = draw(st.lists(st.integers(0, n - 1), min_size=n, max_size=n))
+        blocks: dict[int, list[int]] = {}
+        for w, label in enumerate(labels):
+            blocks.setdefault(label, []).append(w)
+        knowledge[agent] = partition_from_blocks(list(blocks.values()), n)
+    designated = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
+    return KripkeModel([f"w{i}" for i in range(n)], list(agents[:count]), valuation, knowledge, designated)
+
+
+@st.composite
+def s5_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_events: int = 3,
+               name: str = "act") -> ActionModel:
+    """Random S5 action models: partitions over events, static preconditions, some factual change."""
+    m = draw(st.integers(1, max_events))
+    events = [f"e{i}" for i in range(m)]
+    pre = {e: draw(formulas(atoms, agents, max_leaves=3)) for e in events}
+    post = {}
+    for e in events:
+        changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
+        post[e] = {a: draw(boolean_formulas(atoms, max_leaves=2)) for a in changed}
+
+    def partition():
+        labels = draw(st.lists(st.integers(0, m - 1), min_size=m, max_size=m))
+        blocks: dict[int, list[int]] = {}
+        for i, label in enumerate(labels):
+            blocks.setdefault(label, []).append(i)
+        return partition_from_blocks(list(blocks.values()), m)
+
+    relations = {a: partition() for a in agents}
+    others = None
+    if len(agents) > 1 and draw(st.booleans()):
+        del relations[agents[-1]]
+        others = partition()
+    designated = draw(st.lists(st.sampled_from(events), min_size=1, max_size=m, unique=True))
+    return ActionModel(events, pre, relations, designated, post, None, others, name=name)
+
+
+@st.composite
+def action_sets(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...]) -> dict[str, ActionModel]:
+    """A random S5 action ``act`` (events e0..e2), a public and a semi-private announcement."""
+    return {
+        "act": draw(s5_actions(atoms, agents)),
+        "pub": public_announcement(draw(formulas(atoms, agents, max_leaves=3)), name="pub"),
+        "semi": semi_private_announcement(draw(boolean_formulas(atoms, 3)),
+                                          draw(st.lists(st.sampled_from(agents), max_size=2, unique=True)),
+                                          name="semi"),
+    }
