@@ -44,6 +44,7 @@ __all__ = ["BranchBoundResult", "solve_branch_bound"]
 
 _EPS = 1e-9
 _BEAM_PAIRS = 2_000_000
+_MAX_BITS = 62  # robots and tasks per problem: the sets of tasks done and robots told are int64 bit masks
 _INTO_CELLS = 20_000_000
 
 
@@ -312,6 +313,9 @@ def solve_branch_bound(
     reasons = problem.infeasibility_reasons()
     if reasons:
         raise ConfigError("the branch and bound needs a feasible problem: " + "; ".join(reasons))
+    if max(len(problem.robots), len(problem.tasks)) > _MAX_BITS:
+        raise ConfigError(f"the branch and bound handles at most {_MAX_BITS} robots and {_MAX_BITS} tasks "
+                          "(tasks done and robots told are bit masks)")
     began = time.perf_counter()
     c = compile_problem(problem)
     search = _Search(c)
@@ -377,8 +381,8 @@ def beam_schedule(compiled: Compiled, width: int = 256) -> tuple[np.ndarray, flo
     idle = np.full((compiled.n, 1), -1, dtype=np.int64)
     if compiled.m == 0:  # nothing to do: every robot stays idle
         return idle, 0.0
-    if compiled.problem.infeasibility_reasons():  # (left to the GA, which reports them)
-        return idle, np.inf
+    if compiled.problem.infeasibility_reasons() or max(compiled.n, compiled.m) > _MAX_BITS:
+        return idle, np.inf  # (infeasible: left to the GA, which reports why; too big: no beam)
     search = _Search(compiled)
     depth = compiled.m + int((~compiled.connected).sum())
     width = min(width, _BEAM_PAIRS // max(1, len(search.ev.column) * len(search.ev.task_of) * depth))

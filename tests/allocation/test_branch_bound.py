@@ -107,3 +107,11 @@ def test_minimal_covers_are_exactly_the_brute_force_ones(problem):
     compiled = compile_problem(problem)
     for task in range(compiled.m):
         assert sorted(minimal_covers(compiled, task)) == _covers_by_brute_force(compiled, task)
+
+
+def test_problems_past_the_bit_masks_are_refused_by_the_search_and_skipped_by_the_beam():
+    problem = mission_problem(1, 64, 3)
+    with pytest.raises(ConfigError, match="at most 62 robots"):
+        solve_branch_bound(problem, initial=allocate(problem, seed=0, config=POOR))
+    assert beam_schedule(compile_problem(problem))[1] == np.inf
+    assert allocate(problem, seed=0).feasible  # the GA alone, as before
