@@ -75,14 +75,16 @@ def read_document(path: str | Path) -> dict[str, Any]:
     return data
 
 
-def write_document(data: Mapping[str, Any], path: str | Path) -> None:
-    """Write a dict as TOML or JSON (chosen by suffix)."""
+def write_document(data: Mapping[str, Any], path: str | Path, *, comments: Sequence[str] = ()) -> None:
+    """Write a dict as TOML or JSON (chosen by suffix); a TOML file starts with ``comments`` as ``#``
+    lines (JSON has no comments: they are left out)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".toml":
         import tomli_w
 
-        path.write_text(tomli_w.dumps(dict(data)), encoding="utf-8")
+        header = "".join(f"# {line}\n" for line in comments) + ("\n" if comments else "")
+        path.write_text(header + tomli_w.dumps(dict(data)), encoding="utf-8")
     elif suffix == ".json":
         path.write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
     else:

@@ -19,15 +19,17 @@ from __future__ import annotations
 
 import functools
 import threading
+from collections.abc import Set
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from lark import Lark, Token, Transformer
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import LarkError, UnexpectedInput
 
 from del_core import syntax as s
 from del_core.errors import FormulaSyntaxError
+from del_core.syntax_errors import locate, snippet
 
 __all__ = ["parse", "parse_atom", "grammar_text", "as_formula"]
 
@@ -78,7 +80,6 @@ _FORMULA_START = frozenset({
     "_LSQB", "_LANGLE", "NAME",
 })
 _BINARY = ("_AND", "_OR", "_IMPLIES", "_IFF")
-_SNIPPET_WIDTH = 72
 
 
 def grammar_text() -> str:
@@ -221,7 +222,7 @@ def _parser() -> Lark:
                 transformer=_BUILDER, maybe_placeholders=False)
 
 
-def _describe_expected(names: set[str] | frozenset[str]) -> tuple[str, ...]:
+def _describe_expected(names: Set[str]) -> tuple[str, ...]:
     names = set(names)
     words: list[str] = []
     if _FORMULA_START <= names:
@@ -235,55 +236,10 @@ def _describe_expected(names: set[str] | frozenset[str]) -> tuple[str, ...]:
     return tuple(words)
 
 
-def _snippet(text: str, line: int, column: int) -> str:
-    lines = text.split("\n")  # Lark counts lines by \n only; other breaks show as '?'
-    source = lines[line - 1] if 0 < line <= len(lines) else ""
-    start = max(0, column - 1 - _SNIPPET_WIDTH // 2)
-    shown = "".join(c if c.isprintable() else " " if c == "\t" else "?" for c in source[start:start + _SNIPPET_WIDTH])
-    prefix = "..." if start else ""
-    suffix = "..." if start + _SNIPPET_WIDTH < len(source) else ""
-    caret = " " * (len(prefix) + column - 1 - start) + "^"
-    return f"{prefix}{shown}{suffix}\n{caret}"
-
-
-def _end_position(text: str) -> tuple[int, int]:
-    line = text.count("\n") + 1
-    return line, len(text) - (text.rfind("\n") + 1) + 1
-
-
-def _acceptable(error: UnexpectedInput, fallback: set[str] | frozenset[str]) -> set[str] | frozenset[str]:
-    """The tokens the parser really accepts here (LALR tables alone over-approximate)."""
-    interactive = getattr(error, "interactive_parser", None)
-    if interactive is None:
-        return fallback
-    try:
-        return interactive.accepts()
-    except LarkError:  # pragma: no cover - defensive: keep the table's approximation
-        return fallback
-
-
 def _translate(error: UnexpectedInput, text: str) -> FormulaSyntaxError:
-    if isinstance(error, UnexpectedCharacters):
-        line, column = error.line, error.column
-        pos = error.pos_in_stream
-        found = repr(text[pos]) if pos is not None and 0 <= pos < len(text) else "end of input"
-        expected = _describe_expected(_acceptable(error, error.allowed or set()))
-        reason = f"unexpected character {found}"
-    elif isinstance(error, UnexpectedToken) and error.token.type != "$END":
-        line, column = error.line, error.column
-        found = repr(str(error.token))
-        expected = _describe_expected(_acceptable(error, error.expected))
-        reason = f"unexpected {found}"
-    else:  # end of input (UnexpectedEOF, or UnexpectedToken on $END)
-        line, column = _end_position(text)
-        found = "end of input"
-        expected = _describe_expected(_acceptable(error, getattr(error, "expected", None) or set()))
-        reason = "unexpected end of input"
-    if expected:
-        reason += "; expected " + (expected[0] if len(expected) == 1 else ", ".join(expected[:-1]) + " or "
-                                   + expected[-1])
-    return FormulaSyntaxError(reason, line=line, column=column, found=found, expected=expected,
-                              snippet=_snippet(text, line, column))
+    found = locate(error, text, _describe_expected)
+    return FormulaSyntaxError(found.reason, line=found.line, column=found.column, found=found.found,
+                              expected=found.expected, snippet=found.snippet)
 
 
 def _coerce_text(text: object) -> str:
@@ -313,7 +269,7 @@ def _run(text: object, start: str) -> Any:
             expected = ("a formula",) if start == "start" else ("a name",)
             raise FormulaSyntaxError(f"unexpected operator word {str(exc.token)!r}; expected {expected[0]}", line=line,
                                      column=column, found=repr(str(exc.token)), expected=expected,
-                                     snippet=_snippet(source, line, column)) from None
+                                     snippet=snippet(source, line, column)) from None
         except LarkError as exc:  # any other parser failure is still the user's input
             raise FormulaSyntaxError(f"cannot parse formula: {exc}", line=1, column=1,
                                      found=source[:1]) from None

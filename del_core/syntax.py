@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from del_core.errors import InvalidFormulaError
+from del_core.nodes import Node
 
 __all__ = [
     "Formula",
@@ -100,14 +101,13 @@ def _check_atom(name: object, args: object) -> None:
             _check_name(arg, "an atom argument")
 
 
-class Formula:
-    """Base of every formula node.
+class Formula(Node):
+    """Base of every formula node (hashing and equality at any depth: :class:`~del_core.nodes.Node`).
 
     Python operators build formulas: ``f & g``, ``f | g``, ``~f``, ``f >> g`` (implication).
     """
 
-    __slots__ = ("_hash",)
-    _hash: int
+    __slots__ = ()
 
     # -- structure ------------------------------------------------------------------------------
     def children(self) -> tuple[Formula, ...]:
@@ -120,10 +120,6 @@ class Formula:
             raise ValueError(f"{type(self).__name__} has no sub-formulas")
         return self
 
-    def _label(self) -> tuple[Any, ...]:
-        """The node's non-formula data (agent, group, atom name...), used by equality and hashing."""
-        return ()
-
     def _validate(self) -> None:
         """Reject data the language cannot write (bad names); never simplifies."""
         for child in self.children():
@@ -134,32 +130,9 @@ class Formula:
         if type(self) in _BASES:
             raise TypeError(f"{type(self).__name__} is a base class; build one of its subclasses")
         self._validate()
-        child_hashes = tuple(c._hash for c in self.children())
-        object.__setattr__(self, "_hash", hash((type(self).__name__, self._label(), child_hashes)))
+        self._seal()
 
-    # -- value semantics ------------------------------------------------------------------------
-    def __hash__(self) -> int:
-        return self._hash
-
-    def __eq__(self, other: object) -> bool:
-        if self is other:
-            return True
-        if not isinstance(other, Formula):
-            return NotImplemented
-        stack: list[tuple[Formula, Formula]] = [(self, other)]
-        while stack:
-            a, b = stack.pop()
-            if a is b:
-                continue
-            if type(a) is not type(b) or a._hash != b._hash or a._label() != b._label():
-                return False
-            stack.extend(zip(a.children(), b.children(), strict=True))
-        return True
-
-    def __ne__(self, other: object) -> bool:
-        result = self.__eq__(other)
-        return result if result is NotImplemented else not result
-
+    # -- value semantics (hash and equality: Node's) --------------------------------------------
     def __reduce__(self) -> tuple[Any, ...]:
         # Pickle and copy as a flat table of the distinct nodes, children first: safe at any depth.
         nodes = list(walk(self))

@@ -31,9 +31,15 @@ def formulas(
     announcements: bool = True,
     actions: tuple[str, ...] = (),
     events: tuple[str, ...] = EVENTS,
+    evented: tuple[str, ...] | None = None,
     upgrades: bool = False,
+    plausibility: bool = True,
 ) -> st.SearchStrategy[s.Formula]:
-    """Random formulas over the given atoms and agents, using every construct of the language."""
+    """Random formulas over the given atoms and agents, using every construct of the language.
+
+    ``[act:e]`` names an event of ``events`` for the actions in ``evented`` (default: all of them);
+    ``plausibility=False`` leaves out conditional and safe belief (which need plausibility ranks).
+    """
     leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
 
     def extend(children: st.SearchStrategy[s.Formula]) -> st.SearchStrategy[s.Formula]:
@@ -48,24 +54,24 @@ def formulas(
             st.builds(s.Believes, agent, children),
             st.builds(s.Possible, agent, children),
             st.builds(s.BelievesPossible, agent, children),
-            st.builds(s.ConditionalBelief, agent, children, children),
-            st.builds(s.SafeBelief, agent, children),
             st.builds(s.KnowsWhether, agent, children),
             st.builds(s.Everybody, groups(agents), children),
             st.builds(s.Common, groups(agents), children),
             st.builds(s.Distributed, groups(agents), children),
             st.builds(s.CommonBelief, groups(agents), children),
         ]
+        if plausibility:
+            options += [st.builds(s.ConditionalBelief, agent, children, children),
+                        st.builds(s.SafeBelief, agent, children)]
         if announcements:
             options += [st.builds(s.Announce, children, children), st.builds(s.AnnounceDual, children, children)]
         if upgrades:  # (only where every agent's knowledge is a partition)
             options += [st.builds(s.Upgrade, st.sampled_from(["radical", "conservative"]), children, children)]
-        if actions:
-            event = st.one_of(st.none(), st.sampled_from(events))
-            options += [
-                st.builds(s.ActionBox, st.sampled_from(actions), event, children),
-                st.builds(s.ActionDiamond, st.sampled_from(actions), event, children),
-            ]
+        for name in actions:
+            named = events and (evented is None or name in evented)
+            event = st.one_of(st.none(), st.sampled_from(events)) if named else st.none()
+            options += [st.builds(s.ActionBox, st.just(name), event, children),
+                        st.builds(s.ActionDiamond, st.just(name), event, children)]
         return st.one_of(options)
 
     return st.recursive(leaves, extend, max_leaves=max_leaves)

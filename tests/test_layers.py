@@ -133,10 +133,12 @@ def _reaches(module: str) -> set[str]:
 
 @pytest.mark.parametrize(("module", "allowed"), [
     ("errors", set()),
+    ("nodes", set()),
+    ("syntax_errors", set()),
     ("relations", set()),
-    ("syntax", {"errors"}),  # syntax knows nothing of semantics (nor of its notations)
-    ("printing", {"syntax", "errors"}),
-    ("parsing", {"syntax", "errors"}),
+    ("syntax", {"nodes", "errors"}),  # syntax knows nothing of semantics (nor of its notations)
+    ("printing", {"syntax", "nodes", "errors"}),
+    ("parsing", {"syntax", "nodes", "errors", "syntax_errors"}),
 ])
 def test_the_language_and_the_relations_are_the_bottom_layers(module, allowed):
     assert _reaches(module) == {f"del_core.{name}" for name in allowed}
@@ -177,8 +179,8 @@ def test_the_symbolic_backend_never_reaches_the_smcdel_reader():
     # the bottom: BDDs and plain data over variable names, atoms and formulas
     ("symbolic.errors", {"errors"}),
     ("symbolic.bdd", {"symbolic.errors", "errors"}),
-    ("symbolic.frames", {"symbolic.bdd", "symbolic.errors", "syntax", "errors"}),
-    ("symbolic.laws", {"symbolic.bdd", "symbolic.errors", "syntax", "errors"}),
+    ("symbolic.frames", {"symbolic.bdd", "symbolic.errors", "syntax", "nodes", "errors"}),
+    ("symbolic.laws", {"symbolic.bdd", "symbolic.errors", "syntax", "nodes", "errors"}),
 ])
 def test_the_bottom_of_the_symbolic_backend(module, allowed):
     assert _reaches(module) == {f"del_core.{name}" for name in allowed}
@@ -201,8 +203,8 @@ def test_the_symbolic_layers(module, below):
 
 
 @pytest.mark.parametrize(("module", "allowed"), [
-    ("smcdel.syntax", set()),
-    ("smcdel.parsing", {"smcdel.syntax", "errors"}),
+    ("smcdel.syntax", {"nodes"}),
+    ("smcdel.parsing", {"smcdel.syntax", "nodes", "errors", "syntax_errors"}),
 ])
 def test_the_smcdel_reader_parses_below_what_it_translates_and_runs(module, allowed):
     assert _reaches(module) == {f"del_core.{name}" for name in allowed}

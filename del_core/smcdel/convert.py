@@ -22,11 +22,11 @@ comment says which semi-private announcement it is.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 from del_core import syntax as s
+from del_core.files import write_document
 from del_core.parsing import parse
 from del_core.smcdel.parsing import SmcdelFile, SmcdelFileError, load_smcdel
 from del_core.smcdel.translate import EpiplanStructure, translate_file
@@ -50,9 +50,10 @@ def _observables(translated: EpiplanStructure) -> dict[str, list[str]]:
     return {agent: list(dict.fromkeys(atoms)) for agent, atoms in translated.observables.items()}
 
 
-def structure_document(parsed: SmcdelFile) -> dict[str, Any]:
-    """The knowledge-structure file's data: ``vocabulary``, ``law`` (text), ``observables``."""
-    translated = translate_file(parsed)
+def structure_document(parsed: SmcdelFile, translated: EpiplanStructure | None = None) -> dict[str, Any]:
+    """The knowledge-structure file's data: ``vocabulary``, ``law`` (text), ``observables`` (from
+    ``translated``, the file's translation, when it is at hand)."""
+    translated = translated or translate_file(parsed)
     return {
         "vocabulary": translated.vocabulary,
         "law": _text(translated.law, parsed, "LAW"),
@@ -63,41 +64,35 @@ def structure_document(parsed: SmcdelFile) -> dict[str, Any]:
 def _query_comments(parsed: SmcdelFile, translated: EpiplanStructure) -> list[str]:
     if not translated.queries:
         return []
-    lines = ["# The queries of the SMCDEL file, in epiplan's language:"]
+    lines = ["The queries of the SMCDEL file, in epiplan's language:"]
     for query in translated.queries:
         text = _text(query.formula, parsed, query.kind)
         if query.kind == "TRUE?":
             state = ", ".join(sorted(query.state or (), key=lambda a: int(a[1:])))
-            lines.append(f"#   TRUE? at state [{state}]: {text}")
+            lines.append(f"  TRUE? at state [{state}]: {text}")
         elif query.kind == "VALID?":
-            lines.append(f"#   VALID? (at every state): {text}")
+            lines.append(f"  VALID? (at every state): {text}")
         else:
-            lines.append(f"#   WHERE? (the states where it holds): {text}")
+            lines.append(f"  WHERE? (the states where it holds): {text}")
     for name, action in translated.actions.items():
         pre = action.precondition("yes")
         group = ", ".join(a for a in action.agents)
-        lines.append(f"#   where {name} is the semi-private announcement of {pre} to {group} "
+        lines.append(f"  where {name} is the semi-private announcement of {pre} to {group} "
                      "(del_core.actions.semi_private_announcement)")
     return lines
 
 
 def to_structure_file(parsed: SmcdelFile, path: str | Path) -> None:
-    """Write epiplan's knowledge-structure file for a parsed SMCDEL file (``.toml`` or ``.json``)."""
+    """Write epiplan's knowledge-structure file for a parsed SMCDEL file (``.toml`` or ``.json``); a TOML
+    file lists the SMCDEL file's queries, in epiplan's language, as comments."""
     path = Path(path)
-    document = structure_document(parsed)
-    suffix = path.suffix.lower()
-    if suffix == ".json":
-        path.write_text(json.dumps(document, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
-        return
-    if suffix != ".toml":
-        raise SmcdelFileError(str(path), "", f"unknown file type {suffix or '(none)'!r}: use .toml or .json")
-    import tomli_w  # only writing TOML needs it (reading is the standard library's tomllib)
-
-    translated = translate_file(parsed)
+    if path.suffix.lower() not in (".toml", ".json"):
+        raise SmcdelFileError(str(path), "", f"unknown file type {path.suffix or '(none)'!r}: use .toml or .json")
     source = parsed.path or "SMCDEL text"
-    header = [f"# Knowledge structure converted from {source} by epiplan (SMCDEL's atom n is p<n>)."]
+    header = [f"Knowledge structure converted from {source} by epiplan (SMCDEL's atom n is p<n>)."]
+    translated = translate_file(parsed)
     header += _query_comments(parsed, translated)
-    path.write_text("\n".join(header) + "\n\n" + tomli_w.dumps(document), encoding="utf-8")
+    write_document(structure_document(parsed, translated), path, comments=header)
 
 
 def convert_smcdel_file(path: str | Path, out: str | Path) -> None:

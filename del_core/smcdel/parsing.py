@@ -37,17 +37,18 @@ del_core.smcdel.parsing.SmcdelSyntaxError: line 1, column 4: unexpected end of i
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping
+from collections.abc import Mapping, Set
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
 from lark import Lark, Token, Transformer
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import LarkError, UnexpectedInput
 
 from del_core.errors import FormulaSyntaxError, ModelFileError
 from del_core.smcdel import syntax as m
+from del_core.syntax_errors import locate, snippet
 
 __all__ = [
     "SmcdelFile", "Query", "QueryKind", "SmcdelSyntaxError", "SmcdelFileError", "parse_smcdel", "load_smcdel",
@@ -374,10 +375,9 @@ _FORMULA_START = frozenset({"TOP", "BOT", "INT", "NOT", "LPAR", "LSQB", "LANGLE"
                             "K", "KW", "FORALL", "EXISTS", "STR"})
 _BINARY = ("AND", "OR", "IMPL", "IFF")
 _QUERIES = ("TRUEQ", "VALIDQ", "WHEREQ", "UPDATEQ")
-_SNIPPET_WIDTH = 72
 
 
-def _describe_expected(names: set[str] | frozenset[str]) -> tuple[str, ...]:
+def _describe_expected(names: Set[str]) -> tuple[str, ...]:
     names = set(names)
     words: list[str] = []
     if _FORMULA_START <= names:
@@ -393,57 +393,10 @@ def _describe_expected(names: set[str] | frozenset[str]) -> tuple[str, ...]:
     return tuple(words)
 
 
-def _snippet(text: str, line: int, column: int) -> str:
-    lines = text.split("\n")
-    source = lines[line - 1] if 0 < line <= len(lines) else ""
-    start = max(0, column - 1 - _SNIPPET_WIDTH // 2)
-    shown = "".join(c if c.isprintable() else " " if c == "\t" else "?" for c in source[start:start + _SNIPPET_WIDTH])
-    prefix = "..." if start else ""
-    suffix = "..." if start + _SNIPPET_WIDTH < len(source) else ""
-    caret = " " * (len(prefix) + column - 1 - start) + "^"
-    return f"{prefix}{shown}{suffix}\n{caret}"
-
-
-def _end_position(text: str) -> Pos:
-    return text.count("\n") + 1, len(text) - (text.rfind("\n") + 1) + 1
-
-
-def _acceptable(error: UnexpectedInput, fallback: set[str] | frozenset[str]) -> set[str] | frozenset[str]:
-    interactive = getattr(error, "interactive_parser", None)
-    if interactive is None:
-        return fallback
-    try:
-        return interactive.accepts()
-    except LarkError:  # pragma: no cover - defensive: keep the table's approximation
-        return fallback
-
-
-def _with_expected(reason: str, expected: tuple[str, ...]) -> str:
-    if not expected:
-        return reason
-    return reason + "; expected " + (expected[0] if len(expected) == 1 else
-                                     ", ".join(expected[:-1]) + " or " + expected[-1])
-
-
 def _translate(error: UnexpectedInput, text: str, path: str) -> SmcdelSyntaxError:
-    if isinstance(error, UnexpectedCharacters):
-        line, column = error.line, error.column
-        pos = error.pos_in_stream
-        found = repr(text[pos]) if pos is not None and 0 <= pos < len(text) else "end of input"
-        expected = _describe_expected(_acceptable(error, error.allowed or set()))
-        reason = f"unexpected character {found}"
-    elif isinstance(error, UnexpectedToken) and error.token.type != "$END":
-        line, column = error.line, error.column
-        found = repr(str(error.token))
-        expected = _describe_expected(_acceptable(error, error.expected))
-        reason = f"unexpected {found}"
-    else:  # end of input
-        line, column = _end_position(text)
-        found = "end of input"
-        expected = _describe_expected(_acceptable(error, getattr(error, "expected", None) or set()))
-        reason = "unexpected end of input"
-    return SmcdelSyntaxError(_with_expected(reason, expected), line=line, column=column, found=found,
-                             expected=expected, snippet=_snippet(text, line, column), path=path)
+    found = locate(error, text, _describe_expected)
+    return SmcdelSyntaxError(found.reason, line=found.line, column=found.column, found=found.found,
+                             expected=found.expected, snippet=found.snippet, path=path)
 
 
 def _run(text: str, start: str, path: str) -> Any:
@@ -459,7 +412,7 @@ def _run(text: str, start: str, path: str) -> Any:
         expected = ("a formula",)
         reason = "a list of formulas (f, g, ...) can only follow 'knows whether'"
         raise SmcdelSyntaxError(reason, line=line, column=column, found="a list of formulas", expected=expected,
-                                snippet=_snippet(text, line, column), path=path) from None
+                                snippet=snippet(text, line, column), path=path) from None
     except LarkError as exc:  # pragma: no cover - any other parser failure is still the user's input
         raise SmcdelSyntaxError(f"cannot parse: {exc}", line=1, column=1, found=text[:1], path=path) from None
 
@@ -478,7 +431,7 @@ def parse_smcdel_formula(text: str) -> m.Form:
         line, column = result.pos
         raise SmcdelSyntaxError("a list of formulas (f, g, ...) can only follow 'knows whether'", line=line,
                                 column=column, found="a list of formulas", expected=("a formula",),
-                                snippet=_snippet(text, line, column))
+                                snippet=snippet(text, line, column))
     return result  # type: ignore[no-any-return]
 
 

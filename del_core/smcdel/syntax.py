@@ -9,8 +9,8 @@ The node classes mirror the constructors of SMCDEL's ``Form`` type (``Top``, ``B
 the expansion, and the translation to epiplan (:mod:`del_core.smcdel.translate`) gets a smaller,
 equivalent formula.
 
-Nodes are immutable and hashable; like :mod:`del_core.syntax`, each computes its hash once from its
-children's, and equality and printing walk with an explicit stack, so depth is unbounded.
+Nodes are immutable and hashable (:class:`del_core.nodes.Node`, the base of :mod:`del_core.syntax`'s
+nodes too), and printing walks with an explicit stack, so depth is unbounded.
 
 >>> f = Conj((K("alice", Prp(1)), Neg(Kw("bob", Prp(2)))))
 >>> pp_form(f)
@@ -25,6 +25,8 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+from del_core.nodes import Node
+
 __all__ = [
     "Form", "Top", "Bot", "Prp", "Neg", "Conj", "Disj", "Xor", "OneOf", "Impl", "Equi", "Forall", "Exists",
     "K", "Kw", "Ck", "Ckw", "Dk", "Dkw", "PubAnnounce", "PubAnnounceW", "PubAnnounceDia", "PubAnnounceWDia",
@@ -35,44 +37,14 @@ __all__ = [
 Pos = tuple[int, int]  # (line, column), both 1-based
 
 
-class Form:
-    """Base of SMCDEL formula nodes."""
+class Form(Node):
+    """Base of SMCDEL formula nodes (hashing and equality at any depth: :class:`~del_core.nodes.Node`)."""
 
-    __slots__ = ("_hash",)
-    _hash: int
+    __slots__ = ()
 
     def children(self) -> tuple[Form, ...]:
         """The direct sub-formulas, left to right."""
         return ()
-
-    def _label(self) -> tuple[Any, ...]:
-        return ()
-
-    def __post_init__(self) -> None:
-        kids = tuple(c._hash for c in self.children())
-        object.__setattr__(self, "_hash", hash((type(self).__name__, self._label(), kids)))
-
-    def __hash__(self) -> int:
-        return self._hash
-
-    def __eq__(self, other: object) -> bool:
-        if self is other:
-            return True
-        if not isinstance(other, Form):
-            return NotImplemented
-        stack: list[tuple[Form, Form]] = [(self, other)]
-        while stack:
-            a, b = stack.pop()
-            if a is b:
-                continue
-            if type(a) is not type(b) or a._hash != b._hash or a._label() != b._label():
-                return False
-            stack.extend(zip(a.children(), b.children(), strict=True))
-        return True
-
-    def __ne__(self, other: object) -> bool:
-        result = self.__eq__(other)
-        return result if result is NotImplemented else not result
 
     def __str__(self) -> str:
         return pp_form(self)

@@ -33,10 +33,12 @@ import logging
 import os
 import sys
 import weakref
-from collections.abc import Iterable, Iterator
-from typing import Any
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, TypeVar
 
 from del_core.symbolic.errors import SymbolicError
+
+T = TypeVar("T")
 
 __all__ = ["Manager", "backend_name", "available_backends"]
 
@@ -227,26 +229,32 @@ class Manager:
         """Satisfying assignments over every declared variable, by one pass over the nodes (iterative)."""
         n = self.declared
 
-        def level(u: Node) -> int:
-            return n if u == self.true or u == self.false else int(u.level)
+        def count(u: Node, low: tuple[int, int], high: tuple[int, int]) -> tuple[int, int]:
+            """(assignments to the variables from u's level down, u's level)."""
+            (c_low, l_low), (c_high, l_high), level = low, high, int(u.level)
+            return (c_low << (l_low - level - 1)) + (c_high << (l_high - level - 1)), level
 
-        cofactors = self.cofactors
-        counts: dict[Node, int] = {self.true: 1, self.false: 0}
+        total, level = self.fold(root, (0, n), (1, n), count)
+        return total << level
+
+    def fold(self, root: Node, false: T, true: T, combine: Callable[[Node, T, T], T]) -> T:
+        """Bottom-up over the nodes of ``root``: ``combine(u, value of u's low, value of u's high)``
+        once per node, the constants valued ``false`` and ``true`` (iterative: any depth)."""
+        values: dict[Node, T] = {self.false: false, self.true: true}
         stack = [root]
         while stack:
             u = stack[-1]
-            if u in counts:
+            if u in values:
                 stack.pop()
                 continue
-            low, high = cofactors(u)
-            missing = [c for c in (low, high) if c not in counts]
+            low, high = self.cofactors(u)
+            missing = [c for c in (low, high) if c not in values]
             if missing:
                 stack.extend(missing)
                 continue
-            lu = level(u)
-            counts[u] = (counts[low] << (level(low) - lu - 1)) + (counts[high] << (level(high) - lu - 1))
+            values[u] = combine(u, values[low], values[high])
             stack.pop()
-        return counts[root] << level(root)
+        return values[root]
 
     def cofactors(self, u: Node) -> tuple[Node, Node]:
         """``(u with its top variable false, ... true)`` for a non-constant ``u``. Both backends use

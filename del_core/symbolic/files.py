@@ -16,43 +16,20 @@ Errors are :class:`~del_core.errors.ModelFileError`\\ s naming the file, the key
 
 from __future__ import annotations
 
-import json
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from del_core.errors import EpiplanError, FormulaSyntaxError, ModelFileError
+from del_core.files import read_document, write_document
 from del_core.parsing import parse
 from del_core.symbolic.errors import LawError, StateError, VocabularyError
 from del_core.symbolic.structure import Actions, KnowledgeStructure
 
 __all__ = ["load_structure", "structure_from_dict", "structure_to_dict", "save_structure", "is_structure_file",
-           "is_structure_document", "check_structure_file", "read_structure_document"]
+           "is_structure_document", "check_structure_file"]
 
 _KEYS = {"vocabulary", "law", "observables", "state"}
-
-
-def read_structure_document(path: str | Path) -> dict[str, Any]:
-    """A TOML or JSON file (by suffix) as a dict; syntax errors name the file."""
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in (".toml", ".json"):
-        raise ModelFileError(str(path), "", f"unknown file type {suffix or '(none)'!r}: use .toml or .json")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ModelFileError(str(path), "", f"cannot read: {exc.strerror or exc}") from None
-    try:
-        text = raw.decode("utf-8")
-        data = tomllib.loads(text) if suffix == ".toml" else json.loads(text)
-    except UnicodeDecodeError:
-        raise ModelFileError(str(path), "", "not UTF-8 text") from None
-    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
-        raise ModelFileError(str(path), "", f"invalid {suffix[1:].upper()}: {exc}") from None
-    if not isinstance(data, dict):
-        raise ModelFileError(str(path), "", "the document must be a table (a JSON object)")
-    return data
 
 
 def is_structure_document(data: Mapping[str, Any]) -> bool:
@@ -63,7 +40,7 @@ def is_structure_document(data: Mapping[str, Any]) -> bool:
 def is_structure_file(path: str | Path) -> bool:
     """Whether a readable TOML/JSON file is a knowledge-structure file (``False`` for anything else)."""
     try:
-        return is_structure_document(read_structure_document(path))
+        return is_structure_document(read_document(path))
     except EpiplanError:
         return False
 
@@ -121,7 +98,7 @@ def structure_from_dict(data: Mapping[str, Any], source: str = "<structure>", *,
 def load_structure(path: str | Path, *, backend: str | None = None) -> KnowledgeStructure:
     """Read a knowledge-structure file (``.toml`` or ``.json``)."""
     path = Path(path)
-    return structure_from_dict(read_structure_document(path), str(path), backend=backend)
+    return structure_from_dict(read_document(path), str(path), backend=backend)
 
 
 def structure_to_dict(ks: KnowledgeStructure) -> dict[str, Any]:
@@ -138,19 +115,7 @@ def structure_to_dict(ks: KnowledgeStructure) -> dict[str, Any]:
 
 def save_structure(ks: KnowledgeStructure, path: str | Path) -> None:
     """Write a knowledge-structure file (``.toml`` or ``.json``)."""
-    path = Path(path)
-    data = structure_to_dict(ks)
-    if path.suffix.lower() == ".json":
-        path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-    elif path.suffix.lower() == ".toml":
-        import tomli_w  # only writing TOML needs it (reading is the standard library's tomllib)
-
-        state = data.pop("state", None)
-        observables = data.pop("observables")
-        head = {**data, **({"state": state} if state is not None else {})}
-        path.write_text(tomli_w.dumps({**head, "observables": observables}), encoding="utf-8")
-    else:
-        raise ModelFileError(str(path), "", f"unknown file type {path.suffix or '(none)'!r}: use .toml or .json")
+    write_document(structure_to_dict(ks), path)
 
 
 def check_structure_file(path: str | Path, formula_text: str, *, actions: Actions | None = None,

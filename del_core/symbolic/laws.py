@@ -28,24 +28,12 @@ def bdd_formula(manager: Manager, u: Node, atoms: Mapping[str, s.Atom], *, max_s
     >>> str(bdd_formula(m, m.var(x).equiv(m.var(y)), {x: s.Atom("p"), y: s.Atom("q")}))
     'p & q | ~p & ~q'
     """
-    m = manager
-    done: dict[Node, s.Formula] = {m.true: s.TOP, m.false: s.BOTTOM}
-    printed: dict[Node, int] = {m.true: 1, m.false: 1}
-    stack = [u]
-    while stack:
-        node = stack[-1]
-        if node in done:
-            stack.pop()
-            continue
-        low, high = m.cofactors(node)
-        missing = [c for c in (low, high) if c not in done]
-        if missing:
-            stack.extend(missing)
-            continue
+    def write(node: Node, low: tuple[s.Formula, int], high: tuple[s.Formula, int]) -> tuple[s.Formula, int]:
+        """(the node's formula, its printed size)."""
         atom = atoms.get(node.var)
         if atom is None:  # pragma: no cover - a law only mentions vocabulary variables
             raise StructureSizeError(f"variable {node.var} is not a vocabulary atom")
-        f_low, f_high = done[low], done[high]
+        (f_low, size_low), (f_high, size_high) = low, high
         if f_high is s.TOP and f_low is s.BOTTOM:
             result: s.Formula = atom
         elif f_high is s.BOTTOM and f_low is s.TOP:
@@ -60,9 +48,8 @@ def bdd_formula(manager: Manager, u: Node, atoms: Mapping[str, s.Atom], *, max_s
             result = s.Or(atom, f_low)
         else:
             result = s.Or(s.And(atom, f_high), s.And(s.Not(atom), f_low))
-        printed[node] = printed[low] + printed[high] + 4
-        if printed[node] > max_size:
+        if size_low + size_high + 4 > max_size:
             raise StructureSizeError(f"the law written as a formula would have more than {max_size} nodes")
-        done[node] = result
-        stack.pop()
-    return done[u]
+        return result, size_low + size_high + 4
+
+    return manager.fold(u, (s.BOTTOM, 1), (s.TOP, 1), write)[0]

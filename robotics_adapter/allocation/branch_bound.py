@@ -165,8 +165,7 @@ class _Search:
         c, n, m = self.c, self.c.n, self.c.m
         bound = np.where(s.worked, s.clock, 0.0).sum(axis=1)
         if self.c.problem.return_to_base:
-            here = np.take_along_axis(self.to_base[None].repeat(len(s), 0), s.loc[:, :, None], axis=2)[..., 0] \
-                if len(s) else np.zeros((0, n))
+            here = self.to_base[np.arange(n), s.loc]  # (K, n): home from where each robot is
             bound += np.where(s.worked, np.minimum(here, self.to_base_min[None]), 0.0).sum(axis=1)
         if not m or not len(self.task_ids):
             return bound
@@ -259,9 +258,24 @@ class _Search:
 
     def leaf_costs(self, s: _Nodes) -> np.ndarray:
         """The cost of finished schedules: every robot that worked, at its last end (and back at base)."""
-        back = np.take_along_axis(self.to_base[None].repeat(len(s), 0), s.loc[:, :, None], axis=2)[..., 0] \
-            if self.c.problem.return_to_base else 0.0
+        back = self.to_base[np.arange(self.c.n), s.loc] if self.c.problem.return_to_base else 0.0
         return np.where(s.worked, s.clock + back, 0.0).sum(axis=1)
+
+    def sift(self, child: _Nodes, best: float, slack: float = 0.0) -> tuple[float, np.ndarray | None, _Nodes]:
+        """What a search keeps of a batch of children: the cost and events of its cheapest leaf when it
+        beats ``best`` by more than ``slack`` (else ``best`` and None), and the other children whose
+        bound stays below the best cost then (the quick bound first), bounded, each state once."""
+        found = None
+        leaf = child.done == self.all_done
+        if leaf.any():
+            leaves = child.take(np.flatnonzero(leaf))
+            costs = self.leaf_costs(leaves)
+            k = int(np.argmin(costs))
+            if costs[k] < best - slack:
+                best, found = float(costs[k]), leaves.history[k].copy()
+        child = _unique(child.take(np.flatnonzero(~leaf & (self.quick_bounds(child) < best - slack))))
+        child.bound = self.bounds(child)
+        return best, found, child.take(np.flatnonzero(child.bound < best - slack))
 
     def routes(self, history: np.ndarray) -> np.ndarray:
         """Genes ``(n, T)`` of the schedule that took ``history``'s events, in order."""
@@ -338,18 +352,8 @@ def solve_branch_bound(
         if not len(s):
             continue
         nodes += len(s)
-        child = search.children(s)
-        leaf = child.done == search.all_done
-        if leaf.any():
-            leaves = child.take(np.flatnonzero(leaf))
-            costs = search.leaf_costs(leaves)
-            k = int(np.argmin(costs))
-            if costs[k] < best_cost - _EPS:
-                best_cost, best_history = float(costs[k]), leaves.history[k].copy()
-        child = child.take(np.flatnonzero(~leaf & (search.quick_bounds(child) < best_cost - _EPS)))
-        child = _unique(child)
-        child.bound = search.bounds(child)
-        child = child.take(np.flatnonzero(child.bound < best_cost - _EPS))
+        best_cost, found, child = search.sift(search.children(s), best_cost, _EPS)
+        best_history = found if found is not None else best_history
         if len(child):
             stack.append(child.take(np.argsort(-child.bound, kind="stable")))  # lowest bound on top
     left = [float(s.bound.min()) for s in stack if len(s)]
@@ -389,18 +393,9 @@ def beam_schedule(compiled: Compiled, width: int = 256) -> tuple[np.ndarray, flo
     layer = search.root() if width >= 1 else search.root().take(np.zeros(0, dtype=np.int64))
     best_cost, best_history = np.inf, None
     while len(layer):
-        child = search.children(layer, ordered=False)
-        leaf = child.done == search.all_done
-        if leaf.any():
-            leaves = child.take(np.flatnonzero(leaf))
-            costs = search.leaf_costs(leaves)
-            k = int(np.argmin(costs))
-            if costs[k] < best_cost:
-                best_cost, best_history = float(costs[k]), leaves.history[k].copy()
-        child = _unique(child.take(np.flatnonzero(~leaf & (search.quick_bounds(child) < best_cost))))
-        child.bound = search.bounds(child)
-        keep = np.flatnonzero(child.bound < best_cost)
-        layer = child.take(keep[np.argsort(child.bound[keep], kind="stable")[:width]])
+        best_cost, found, child = search.sift(search.children(layer, ordered=False), best_cost)
+        best_history = found if found is not None else best_history
+        layer = child.take(np.argsort(child.bound, kind="stable")[:width])
     if best_history is None:
         return idle, np.inf
     return search.routes(best_history), best_cost

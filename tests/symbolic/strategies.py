@@ -12,6 +12,7 @@ from del_core import syntax as s
 from del_core.actions import ActionModel, public_announcement, semi_private_announcement
 from del_core.models import KripkeModel, partition_from_blocks
 from del_core.symbolic import KnowledgeStructure
+from tests.strategies import formulas as all_formulas
 
 AGENTS = ("a", "b", "c")
 ATOMS = (s.Atom("p"), s.Atom("q"), s.Atom("r"), s.Atom("s"), s.Atom("muddy", (1,)), s.Atom("t"),
@@ -32,43 +33,12 @@ def boolean_formulas(atoms: tuple[s.Atom, ...], max_leaves: int = 6) -> st.Searc
 
 
 @functools.cache
-def groups(agents: tuple[str, ...]) -> st.SearchStrategy[tuple[str, ...]]:
-    return st.lists(st.sampled_from(agents), min_size=1, max_size=3).map(tuple)
-
-
-@functools.cache
 def formulas(atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_leaves: int = 8,
              actions: tuple[str, ...] = (), events: tuple[str, ...] = ()) -> st.SearchStrategy[s.Formula]:
-    """Random formulas over every operator a knowledge structure supports."""
-    leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
-
-    def extend(children: st.SearchStrategy[s.Formula]) -> st.SearchStrategy[s.Formula]:
-        agent = st.sampled_from(agents)
-        options = [
-            children.map(s.Not),
-            st.builds(s.And, children, children),
-            st.builds(s.Or, children, children),
-            st.builds(s.Implies, children, children),
-            st.builds(s.Iff, children, children),
-            st.builds(s.Knows, agent, children),
-            st.builds(s.Believes, agent, children),
-            st.builds(s.Possible, agent, children),
-            st.builds(s.BelievesPossible, agent, children),
-            st.builds(s.KnowsWhether, agent, children),
-            st.builds(s.Everybody, groups(agents), children),
-            st.builds(s.Common, groups(agents), children),
-            st.builds(s.Distributed, groups(agents), children),
-            st.builds(s.CommonBelief, groups(agents), children),
-            st.builds(s.Announce, children, children),
-            st.builds(s.AnnounceDual, children, children),
-        ]
-        for name in actions:
-            event = st.one_of(st.none(), st.sampled_from(events)) if name == "act" and events else st.none()
-            options += [st.builds(s.ActionBox, st.just(name), event, children),
-                        st.builds(s.ActionDiamond, st.just(name), event, children)]
-        return st.one_of(options)
-
-    return st.recursive(leaves, extend, max_leaves=max_leaves)
+    """Random formulas over every operator a knowledge structure supports (no plausibility, no
+    upgrades; events named for the action ``act`` only)."""
+    return all_formulas(atoms, agents, max_leaves=max_leaves, actions=actions, events=events, evented=("act",),
+                        plausibility=False)
 
 
 @st.composite
