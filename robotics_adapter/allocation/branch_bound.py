@@ -43,7 +43,8 @@ from robotics_adapter.allocation.result import Allocation, build_allocation
 __all__ = ["BranchBoundResult", "solve_branch_bound"]
 
 _EPS = 1e-9
-_BEAM_PAIRS = 2_000_000
+_BEAM_PAIRS = 4_000_000
+_PRESELECT = 8  # a beam gives the full bound only to this many children per node kept (lowest quick bound)
 _MAX_BITS = 62  # robots and tasks per problem: the sets of tasks done and robots told are int64 bit masks
 _INTO_CELLS = 20_000_000
 
@@ -145,10 +146,11 @@ class _Search:
         least = np.concatenate([self.duration[None, :m] + reach, np.zeros((1, m))])[crews, self.ev.task_of[:, None]]
         self.least_task_cost = np.zeros(m)
         self.least_task_cost[self.task_ids] = np.minimum.reduceat(least.sum(axis=1), self.task_start)
-        self.crew_real = (crews < n).astype(float)  # (E_tasks, W): which crew slots hold a robot
-        self.crew_robot = np.where(crews < n, crews, 0)
+        real = crews < n  # (E_tasks, W): which crew slots hold a robot
+        self.crew_rows = [np.flatnonzero(real[:, w]) for w in range(crews.shape[1])]  # events with a w-th member
+        self.crew_robot = np.where(real, crews, 0)
         self.crew_cell = self.crew_robot * m + self.ev.task_of[:, None]  # ... and its (robot, task) cell
-        self.crew_duration = self.duration[self.ev.task_of]
+        self.crew_work = self.duration[self.ev.task_of] * real.sum(axis=1)  # every member stays to the end
 
     def root(self) -> _Nodes:
         c = self.c
@@ -193,22 +195,21 @@ class _Search:
             into = np.broadcast_to(self.into_any, (len(s), n, m))
         # a cover starts the task once its last member is there; a member for which it is the first
         # open task adds the time from its clock to the task's end, any other member its travel from
-        # the previous step and the duration
-        arrive_cells = arrive.reshape(len(s), n * m)
-        into_cells = into.reshape(len(s), n * m)
-        start = np.full((len(s), len(self.crew_cell)), -np.inf)
-        for w in range(self.crew_cell.shape[1]):
-            start = np.maximum(start, np.where(self.crew_real[:, w] > 0, np.take(arrive_cells, self.crew_cell[:, w],
-                                                                                  axis=1), -np.inf))
-        base = np.where(s.worked, s.clock, 0.0)
-        per_event = np.zeros_like(start)
-        for w in range(self.crew_cell.shape[1]):
-            member = np.minimum(start - np.take(base, self.crew_robot[:, w], axis=1),
-                                np.take(into_cells, self.crew_cell[:, w], axis=1))
-            per_event += (member + self.crew_duration) * self.crew_real[:, w]
-        cheapest = np.minimum.reduceat(per_event, self.task_start, axis=1)  # (K, tasks with a cover)
-        open_ = ((s.done[:, None] >> self.task_ids[None]) & 1) == 0
-        return bound + np.where(open_, cheapest, 0.0).sum(axis=1)
+        # the previous step and the duration (cells-major layout: gathering rows is fast)
+        arrive_cells = np.ascontiguousarray(arrive.reshape(len(s), n * m).T)
+        into_cells = np.ascontiguousarray(into.reshape(len(s), n * m).T)
+        base = np.ascontiguousarray(np.where(s.worked, s.clock, 0.0).T)
+        cells, robot = self.crew_cell, self.crew_robot
+        start = arrive_cells[cells[:, 0]]  # (E_tasks, K): every cover has a first member
+        for w, rows in enumerate(self.crew_rows[1:], start=1):
+            start[rows] = np.maximum(start[rows], arrive_cells[cells[rows, w]])
+        per_event = np.minimum(start - base[robot[:, 0]], into_cells[cells[:, 0]])
+        for w, rows in enumerate(self.crew_rows[1:], start=1):
+            per_event[rows] += np.minimum(start[rows] - base[robot[rows, w]], into_cells[cells[rows, w]])
+        per_event += self.crew_work[:, None]
+        cheapest = np.minimum.reduceat(per_event, self.task_start, axis=0)  # (tasks with a cover, K)
+        open_ = ((s.done[None, :] >> self.task_ids[:, None]) & 1) == 0
+        return bound + np.where(open_, cheapest, 0.0).sum(axis=0)
 
     def children(self, s: _Nodes, ordered: bool = True) -> _Nodes:
         """Every child of every node (without bounds); ``ordered``: only events not earlier than the
@@ -261,10 +262,12 @@ class _Search:
         back = self.to_base[np.arange(self.c.n), s.loc] if self.c.problem.return_to_base else 0.0
         return np.where(s.worked, s.clock + back, 0.0).sum(axis=1)
 
-    def sift(self, child: _Nodes, best: float, slack: float = 0.0) -> tuple[float, np.ndarray | None, _Nodes]:
+    def sift(self, child: _Nodes, best: float, slack: float = 0.0,
+             keep: int | None = None) -> tuple[float, np.ndarray | None, _Nodes]:
         """What a search keeps of a batch of children: the cost and events of its cheapest leaf when it
         beats ``best`` by more than ``slack`` (else ``best`` and None), and the other children whose
-        bound stays below the best cost then (the quick bound first), bounded, each state once."""
+        bound stays below the best cost then (the quick bound first), bounded, each state once;
+        ``keep``: only that many, of the lowest quick bound, are given the full bound (a beam's filter)."""
         found = None
         leaf = child.done == self.all_done
         if leaf.any():
@@ -274,6 +277,8 @@ class _Search:
             if costs[k] < best - slack:
                 best, found = float(costs[k]), leaves.history[k].copy()
         child = _unique(child.take(np.flatnonzero(~leaf & (self.quick_bounds(child) < best - slack))))
+        if keep is not None and len(child) > keep:
+            child = child.take(np.sort(np.argsort(self.quick_bounds(child), kind="stable")[:keep]))
         child.bound = self.bounds(child)
         return best, found, child.take(np.flatnonzero(child.bound < best - slack))
 
@@ -372,8 +377,9 @@ def beam_schedule(compiled: Compiled, width: int = 256) -> tuple[np.ndarray, flo
     depth (a beam search), as genes ``(n, T)`` and their cost (``inf`` when it found none).
 
     Events may come in any order here (the order of times only prunes an exact search; a beam that
-    keeps it can run into nodes with no child). On big problems the width shrinks so that a layer
-    bounds at most ``_BEAM_CELLS`` (child, robot, task) cells, and no beam is run below width 1.
+    keeps it can run into nodes with no child). On big problems the width shrinks so that the beam
+    scores at most ``_BEAM_PAIRS`` (child, cover) pairs, and no beam is run below width 1. At each depth
+    only the ``_PRESELECT * width`` children of lowest quick bound get the full bound.
 
     >>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
     >>> p = AllocationProblem([Robot("a", ["ground"], position=(0, 0)), Robot("b", ["ground"], position=(10, 0))],
@@ -393,7 +399,8 @@ def beam_schedule(compiled: Compiled, width: int = 256) -> tuple[np.ndarray, flo
     layer = search.root() if width >= 1 else search.root().take(np.zeros(0, dtype=np.int64))
     best_cost, best_history = np.inf, None
     while len(layer):
-        best_cost, found, child = search.sift(search.children(layer, ordered=False), best_cost)
+        best_cost, found, child = search.sift(search.children(layer, ordered=False), best_cost,
+                                              keep=_PRESELECT * width)
         best_history = found if found is not None else best_history
         layer = child.take(np.argsort(child.bound, kind="stable")[:width])
     if best_history is None:

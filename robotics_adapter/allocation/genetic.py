@@ -223,8 +223,8 @@ def allocate(
     compiled = compile_problem(problem)
     population = warm_start(compiled, rng, config.population, config.threshold)
     if config.beam:
-        planned, _ = beam_schedule(compiled, config.beam)
-        if planned.size and (planned >= 0).sum(axis=1).max() <= population.shape[2]:
+        planned, planned_cost = beam_schedule(compiled, config.beam)
+        if np.isfinite(planned_cost) and (planned >= 0).sum(axis=1).max() <= population.shape[2]:
             population[-1] = _encode(planned, population.shape[1:])
     costs = _costs(compiled, population)
     best = int(np.argmin(costs))

@@ -2,20 +2,26 @@
 
 A plan is each robot's ordered columns (tasks and gossip steps, see :mod:`.compiled`). The moves:
 
+* ``drop``: remove one step;
 * ``shift``: move one step elsewhere in the same robot's order;
-* ``hand over``: give one step to another robot (a crew place, or a gossip step), at any position,
-  or a run of consecutive steps (up to a whole route, which frees a robot);
+* ``replace``: put another column in a step's place (another particle of the same teammate, another task);
+* ``hand over``: give one step to another robot (a crew place, or a gossip step), at any position;
 * ``swap``: exchange two steps of different robots, in place;
 * ``reorder``: exchange the order of two tasks in every robot that does both (a crew keeps meeting
   in the same order; reordering one robot alone would make its crew wait in a cycle);
-* ``replace``: put another column in a step's place (another particle of the same teammate, another task);
-* ``add``: insert a column a robot may take (a crew member more, a new gossip step), at any position;
-* ``drop``: remove one step.
+* ``hand over a run``: give two or more consecutive steps (up to a whole route, which frees a robot)
+  to another robot, at any position;
+* ``add``: insert a column a robot may take (a crew member more, a new gossip step), at any position.
 
-Only columns a robot may take (:attr:`Compiled.alleles`) are used. All neighbours are scored together
-by the vectorised evaluator; the descent takes the best strictly cheaper one until none is (a local
-optimum), so a move never makes a plan worse and a feasible plan stays feasible (an infeasible one
-carries the evaluator's penalty, which no feasible neighbour has).
+Only columns a robot may take (:attr:`Compiled.alleles`), and never one it already does, are used. All
+neighbours are scored together by the vectorised evaluator; the descent takes the best strictly cheaper
+one until none is (a local optimum), so a move never makes a plan worse and a feasible plan stays
+feasible (an infeasible one carries the evaluator's penalty, which no feasible neighbour has).
+
+Moves are enumerated and built with numpy, never one at a time (:class:`Moves`): every kind but
+``reorder`` is one or two *row edits* (cut a segment out of a robot's row, then insert a segment of
+some row, or one column, at a place of what is left), and ``reorder`` swaps two values in every row
+that holds both.
 
 >>> from robotics_adapter.allocation.compiled import compile_problem
 >>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
@@ -30,27 +36,170 @@ carries the evaluator's penalty, which no feasible neighbour has).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from robotics_adapter.allocation.compiled import Compiled
 from robotics_adapter.allocation.objective import simulate
 
-__all__ = ["neighbours", "descend", "costs_of"]
-
-Plan = list[list[int]]
+__all__ = ["Moves", "moves", "neighbours", "descend", "costs_of", "kick"]
 
 
-def _rows(genes: np.ndarray) -> Plan:
-    return [[int(x) for x in row if x >= 0] for row in genes]
+@dataclass(frozen=True, slots=True, eq=False)
+class Moves:
+    """Every move from one plan, not yet built (:func:`moves`); :meth:`build` makes plans of some.
+
+    ``plan`` ``(n, W)`` is the compacted plan and ``source`` the same rows plus a row ``0, 1, ..., C-1``
+    (so a single column ``y`` is the segment ``[y, y + 1)`` of row ``n``). ``edits[k, e]`` is move
+    ``k``'s ``e``-th row edit ``(row, cut_from, cut_to, insert_at, source_row, source_from, source_to)``
+    (``row = -1``: none); ``reorder[k] = (x, y)`` swaps tasks ``x`` and ``y`` in every row holding both
+    (``-1``: not a reorder).
+    """
+
+    plan: np.ndarray
+    source: np.ndarray
+    edits: np.ndarray
+    reorder: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.edits)
+
+    def build(self, chosen: np.ndarray | None = None) -> np.ndarray:
+        """The plans ``(K, n, W')`` of the ``chosen`` moves (all by default), steps first, ``-1`` after."""
+        edits = self.edits if chosen is None else self.edits[chosen]
+        reorder = self.reorder if chosen is None else self.reorder[chosen]
+        n, width = self.plan.shape
+        lengths = (self.plan >= 0).sum(axis=1)
+        row = edits[:, :, 0]
+        grown = np.where(row >= 0, lengths[np.maximum(row, 0)] - edits[:, :, 2] + edits[:, :, 1]
+                         + edits[:, :, 6] - edits[:, :, 5], 0)
+        out_width = max(1, width, int(grown.max(initial=0)))
+        out = np.full((len(edits), n, out_width), -1, dtype=np.int64)
+        out[:, :, :width] = self.plan
+        for e in range(edits.shape[1]):
+            k = np.flatnonzero(edits[:, e, 0] >= 0)
+            if k.size:
+                out[k, edits[k, e, 0]] = self._edited(edits[k, e], lengths, out_width)
+        k = np.flatnonzero(reorder[:, 0] >= 0)
+        if k.size:
+            x, y = reorder[k, 0][:, None, None], reorder[k, 1][:, None, None]
+            rows = out[k]
+            both = ((rows == x).any(axis=2) & (rows == y).any(axis=2))[:, :, None]
+            out[k] = np.where(both & (rows == x), y, np.where(both & (rows == y), x, rows))
+        return out
+
+    def _edited(self, edit: np.ndarray, lengths: np.ndarray, width: int) -> np.ndarray:
+        row, cut_from, cut_to, at, src, src_from, src_to = (edit[:, f, None] for f in range(7))
+        cut, inserted = cut_to - cut_from, src_to - src_from
+        j = np.arange(width)[None, :]
+        before = j < at
+        inside = ~before & (j < at + inserted)
+        rest = np.where(before, j, j - inserted)  # place in the row once the segment is cut
+        kept = self.source[row, np.clip(np.where(rest < cut_from, rest, rest + cut), 0, self.source.shape[1] - 1)]
+        new = self.source[src, np.clip(src_from + j - at, 0, self.source.shape[1] - 1)]
+        return np.where(j < lengths[row] - cut + inserted, np.where(inside, new, kept), -1)
 
 
-def _pack(plans: list[Plan], n: int, width: int = 0) -> np.ndarray:
-    width = max(width, 1, max((len(r) for plan in plans for r in plan), default=1))
-    out = np.full((len(plans), n, width), -1, dtype=np.int64)
-    for k, plan in enumerate(plans):
-        for i, row in enumerate(plan):
-            out[k, i, : len(row)] = row
+def _compact(genes: np.ndarray) -> np.ndarray:
+    """Each row's steps first (in their order), ``-1`` after, as narrow as the longest row (at least 1)."""
+    genes = np.asarray(genes, dtype=np.int64)
+    packed = np.take_along_axis(genes, np.argsort(genes < 0, axis=1, kind="stable"), axis=1)
+    return np.ascontiguousarray(packed[:, : max(1, int((packed >= 0).sum(axis=1).max(initial=0)))])
+
+
+def _allowed(compiled: Compiled) -> np.ndarray:
+    """``(n, C)`` bool: the columns each robot may take."""
+    mask = np.zeros((compiled.n, compiled.n_columns), dtype=bool)
+    alleles = compiled.alleles[:, 1:]
+    robot = np.broadcast_to(np.arange(compiled.n)[:, None], alleles.shape)
+    mask[robot[alleles >= 0], alleles[alleles >= 0]] = True
+    return mask
+
+
+def _edits(*fields: np.ndarray | int) -> np.ndarray:
+    """One row edit per move ``(K, 7)`` from its seven fields (arrays of one length, or constants)."""
+    out = np.empty((np.size(fields[0]), 7), dtype=np.int64)  # the first field (the row) is always an array
+    for column, field in enumerate(fields):
+        out[:, column] = field
     return out
+
+
+def moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> Moves:
+    """Every move from the plan ``genes`` ``(n, T)`` (the kinds of the module docstring, in that order).
+
+    ``feasible=True`` (the plan violates nothing) leaves out the moves that can never make such a plan
+    cheaper when travel times obey the triangle inequality (as the exact solvers also assume): every
+    ``add`` (an extra crew member, a detour or a gossip to a teammate already told or with nothing to
+    do), and a ``replace`` by anything but another particle of the same teammate (no cheaper than
+    dropping the step, which is a move too).
+
+    >>> from robotics_adapter.allocation.compiled import compile_problem
+    >>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
+    >>> c = compile_problem(AllocationProblem([Robot("a", ["ground"], position=(0, 0))],
+    ...                                       [Task("t", (1, 0), {"ground": 1}), Task("u", (2, 0), {"ground": 1})]))
+    >>> [plan[0].tolist() for plan in moves(c, np.array([[0]])).build()]  # drop t, replace by u, add u
+    [[-1, -1], [1, -1], [1, 0], [0, 1]]
+    """
+    plan = _compact(genes)
+    n, width = plan.shape
+    m, columns = compiled.m, compiled.n_columns
+    valid = plan >= 0
+    lengths = valid.sum(axis=1)
+    does = np.zeros((n, columns), dtype=bool)
+    does[np.nonzero(valid)[0], plan[valid]] = True
+    may = _allowed(compiled) & ~does  # (n, C)
+    source = np.full((n + 1, max(width, columns)), -1, dtype=np.int64)
+    source[:n, :width] = plan
+    source[n, :columns] = np.arange(columns)
+    position = np.arange(width + 1)
+    place = position[None, :] <= lengths[:, None]  # (i, q): a place to insert in row i
+    other = np.arange(n)[:, None] != np.arange(n)[None, :]
+    may_or_pad = np.concatenate([may, np.zeros((n, 1), dtype=bool)], axis=1)  # column C: a padding place
+    takes = may_or_pad[:, np.where(valid, plan, columns)] & other[:, :, None]  # (k, i, p): k may take i's step p
+    by_owner = takes.transpose(1, 2, 0)  # (i, p, k)
+    one: list[np.ndarray] = []
+    two: list[np.ndarray] = []
+
+    i, p = np.nonzero(valid)
+    one.append(_edits(i, p, p + 1, 0, n, 0, 0))  # drop
+    i, p, q = np.nonzero(valid[:, :, None] & (position[None, None, :width] < lengths[:, None, None])
+                         & (position[:width, None] != position[None, :width])[None])
+    one.append(_edits(i, p, p + 1, q, i, p, p + 1))  # shift
+    replaces = valid[:, :, None] & may[:, None, :]
+    if feasible:  # only another particle of the teammate the step gossips
+        target = compiled.target
+        replaces &= (np.r_[target, -1][np.where(valid, plan, columns)][:, :, None] == target[None, None, :]) \
+            & (target >= 0)
+    i, p, y = np.nonzero(replaces)
+    one.append(_edits(i, p, p + 1, p, n, y, y + 1))  # replace
+    i, p, k, q = np.nonzero(by_owner[:, :, :, None] & place[None, None])
+    two.append(np.stack([_edits(i, p, p + 1, 0, n, 0, 0), _edits(k, 0, 0, q, i, p, p + 1)], axis=1))  # hand over
+    lower = (np.arange(n)[:, None] < np.arange(n)[None, :])[:, None, :, None]
+    i, p, k, r = np.nonzero(by_owner[:, :, :, None] & takes[:, None] & lower)
+    two.append(np.stack([_edits(i, p, p + 1, p, k, r, r + 1), _edits(k, r, r + 1, r, i, p, p + 1)], axis=1))  # swap
+    task_rows = does[:, :m].astype(np.int64)
+    x, y = np.nonzero(np.triu(task_rows.T @ task_rows > 0, 1))  # two tasks some robot does both of
+    reorders = np.stack([x, y], axis=1)
+    blocked = np.concatenate([np.zeros((n, n, 1), dtype=np.int64),
+                              np.cumsum(~takes.transpose(1, 0, 2), axis=2)], axis=2)  # (i, k, p + 1)
+    run = (position[None, :, None] + 2 <= position[None, None, :]) & place[:, None, :]  # (i, p, q)
+    clear = blocked[:, :, None, :] == blocked[:, :, :, None]  # (i, k, p, q): k may take all of i's p..q-1
+    i, p, q, k, r = np.nonzero(run[:, :, :, None, None] & clear.transpose(0, 2, 3, 1)[..., None]
+                               & other[:, None, None, :, None] & place[None, None, None])
+    two.append(np.stack([_edits(i, p, q, 0, n, 0, 0), _edits(k, 0, 0, r, i, p, q)], axis=1))  # hand over a run
+    i, y, q = np.nonzero(may[:, :, None] & place[:, None, :] & (not feasible))
+    one.append(_edits(i, 0, 0, q, n, y, y + 1))  # add
+
+    none = np.full((1, 7), -1, dtype=np.int64)
+    singles = [np.stack([e, np.repeat(none, len(e), axis=0)], axis=1) for e in one]
+    order = [singles[0], singles[1], singles[2], two[0], two[1], np.zeros((len(reorders), 2, 7), np.int64) - 1,
+             two[2], singles[3]]
+    edits = np.concatenate(order)
+    reorder = np.full((len(edits), 2), -1, dtype=np.int64)
+    start = sum(len(e) for e in order[:5])
+    reorder[start : start + len(reorders)] = reorders
+    return Moves(plan, source, edits, reorder)
 
 
 def costs_of(compiled: Compiled, genes: np.ndarray) -> np.ndarray:
@@ -59,70 +208,16 @@ def costs_of(compiled: Compiled, genes: np.ndarray) -> np.ndarray:
     return simulate(compiled, genes, returns).cost
 
 
-def _allowed(compiled: Compiled) -> list[set[int]]:
-    return [set(int(x) for x in compiled.alleles[i, 1 : compiled.n_alleles[i]]) for i in range(compiled.n)]
-
-
-def _all_moves(plan: Plan, allowed: list[set[int]], tasks: int) -> list[dict[int, list[int]]]:
-    """Every move, as the rows it changes (columns below ``tasks`` are tasks)."""
-    out: list[dict[int, list[int]]] = []
-    with_rows = out.append
-    for i, row in enumerate(plan):
-        for p, x in enumerate(row):
-            rest = row[:p] + row[p + 1 :]
-            with_rows({i: rest})  # drop
-            for q in range(len(row)):  # shift
-                if q != p:
-                    with_rows({i: rest[:q] + [x] + rest[q:]})
-            for y in allowed[i] - set(row):  # replace
-                with_rows({i: row[:p] + [y] + row[p + 1 :]})
-            for k, other in enumerate(plan):
-                if k == i or x not in allowed[k] or x in other:
-                    continue
-                for q in range(len(other) + 1):  # hand over
-                    with_rows({i: rest, k: other[:q] + [x] + other[q:]})
-                for r, y in enumerate(other):  # swap
-                    if k > i and y in allowed[i] and y not in row:
-                        with_rows({i: row[:p] + [y] + row[p + 1 :], k: other[:r] + [x] + other[r + 1 :]})
-        for p in range(len(row)):  # exchange two tasks' order in every robot that does both (crews
-            for q in range(p + 1, len(row)):  # meet in the same order, so no one waits in a cycle)
-                x, y = row[p], row[q]
-                if x < tasks and y < tasks and not any(x in o and y in o for o in plan[:i]):
-                    with_rows({k: [y if z == x else x if z == y else z for z in other]
-                               for k, other in enumerate(plan) if x in other and y in other})
-        for p in range(len(row)):  # hand over a run of two or more steps (a whole route: a robot freed)
-            for q in range(p + 2, len(row) + 1):
-                run, rest = row[p:q], row[:p] + row[q:]
-                for k, other in enumerate(plan):
-                    if k != i and all(x in allowed[k] and x not in other for x in run):
-                        for r in range(len(other) + 1):
-                            with_rows({i: rest, k: other[:r] + run + other[r:]})
-        for y in allowed[i] - set(row):  # add
-            for q in range(len(row) + 1):
-                with_rows({i: row[:q] + [y] + row[q:]})
-    return out
-
-
 def neighbours(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator | None = None,
-               limit: int | None = None) -> np.ndarray:
+               limit: int | None = None, feasible: bool = False) -> np.ndarray:
     """Plans one move from ``genes`` ``(n, T)``, as genes ``(K, n, T')`` (see the module docstring):
     all of them, or -- when there are more than ``limit`` and an ``rng`` is given -- ``limit`` drawn at
-    random."""
-    plan = _rows(genes)
-    n = compiled.n
-    allowed = _allowed(compiled)
-    out = _all_moves(plan, allowed, compiled.m)
-    if limit is not None and rng is not None and len(out) > limit:
-        out = [out[k] for k in np.sort(rng.choice(len(out), size=limit, replace=False))]
-    if not out:
-        return np.zeros((0, n, 1), dtype=np.int64)
-    width = max(1, max(len(r) for r in plan), max(len(r) for changes in out for r in changes.values()))
-    result = np.repeat(_pack([plan], n, width), len(out), axis=0)
-    for k, changes in enumerate(out):
-        for i, row in changes.items():
-            result[k, i] = -1
-            result[k, i, : len(row)] = row
-    return result
+    random. ``feasible``: the plan violates nothing, so moves that cannot help are left out (:func:`moves`)."""
+    found = moves(compiled, genes, feasible=feasible)
+    chosen = None
+    if limit is not None and rng is not None and len(found) > limit:
+        chosen = np.sort(rng.choice(len(found), size=limit, replace=False))
+    return found.build(chosen)
 
 
 def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator | None = None,
@@ -133,11 +228,12 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
     With ``rng`` and ``limit``, a neighbourhood larger than ``limit`` is sampled (``limit`` random moves
     per round; the descent stops after three rounds without a better one). It also stops once
     ``budget`` neighbours have been scored (at a plan no worse than the start)."""
-    current = _pack([_rows(genes)], compiled.n)[0]
+    current = _compact(genes)
     cost = float(costs_of(compiled, current[None])[0])
     misses = scored = 0
     while budget is None or scored < budget:
-        candidates = neighbours(compiled, current, rng=rng, limit=limit)
+        feasible = cost < compiled.problem.penalty
+        candidates = neighbours(compiled, current, rng=rng, limit=limit, feasible=feasible)
         if not len(candidates):
             break
         costs = costs_of(compiled, candidates)
@@ -149,18 +245,16 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
             if not sampled or misses >= 3:
                 break
             continue
-        current, cost, misses = _pack([_rows(candidates[best])], compiled.n)[0], float(costs[best]), 0
+        current, cost, misses = _compact(candidates[best]), float(costs[best]), 0
     return current, cost, scored
 
 
-def kick(compiled: Compiled, genes: np.ndarray, rng: np.random.Generator, moves: int = 3) -> np.ndarray:
-    """``moves`` random moves in a row from ``genes`` (the perturbation of iterated local search)."""
-    plan = _rows(genes)
-    allowed = _allowed(compiled)
-    for _ in range(moves):
-        options = _all_moves(plan, allowed, compiled.m)
-        if not options:
+def kick(compiled: Compiled, genes: np.ndarray, rng: np.random.Generator, moves_made: int = 3) -> np.ndarray:
+    """``moves_made`` random moves in a row from ``genes`` (the perturbation of iterated local search)."""
+    plan = _compact(genes)
+    for _ in range(moves_made):
+        options = moves(compiled, plan)
+        if not len(options):
             break
-        move = options[int(rng.integers(len(options)))]
-        plan = [move.get(i, row) for i, row in enumerate(plan)]
-    return _pack([plan], compiled.n)[0]
+        plan = _compact(options.build(np.array([int(rng.integers(len(options)))]))[0])
+    return plan

@@ -46,8 +46,8 @@ class Simulation:
     makespan: np.ndarray  # (P, n)
     shortfall: np.ndarray  # (P, m, K) int: missing robots per task and capability
     duplicate_gossip: np.ndarray  # (P, n, T) bool: gossip steps that inform nobody
-    arrival: np.ndarray  # (P, n, T)
-    start: np.ndarray  # (P, n, T)
+    arrival: np.ndarray  # (P, n, T) (a read-only view of nan unless ``detail``)
+    start: np.ndarray  # (P, n, T) (idem)
     returned: np.ndarray  # (P, n) bool: the return-to-base step was made
 
 
@@ -86,7 +86,9 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     duplicate[told_step[~informs[told_step]]] = True
     duplicate = duplicate.reshape(pop, n, t)
 
-    flat = np.concatenate([genes, np.full((pop, n, 1), -1)], axis=2).ravel()  # a -1 after every row
+    flat = np.full((pop, n, t + 1), -1, dtype=np.int64)  # a -1 after every row
+    flat[:, :, :t] = genes
+    flat = flat.ravel()
     lengths = np.bincount(sp * n + si, minlength=size)
     robot = np.tile(np.arange(n), pop)
     member = np.repeat(np.arange(pop), n)
@@ -142,8 +144,8 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
         makespan,
         shortfall,
         duplicate,
-        arrival_at.reshape(pop, n, t) if detail else np.full((pop, n, t), np.nan),
-        start_at.reshape(pop, n, t) if detail else np.full((pop, n, t), np.nan),
+        arrival_at.reshape(pop, n, t) if detail else np.broadcast_to(np.nan, (pop, n, t)),
+        start_at.reshape(pop, n, t) if detail else np.broadcast_to(np.nan, (pop, n, t)),
         back.reshape(pop, n),
     )
 

@@ -6,7 +6,7 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from del_core.errors import ConfigError
@@ -37,7 +37,10 @@ def test_branch_and_bound_agrees_with_enumeration(problem):
 @given(st.integers(0, 10_000), st.integers(2, 4), st.integers(2, 5), st.booleans())
 def test_branch_and_bound_agrees_with_enumeration_on_mission_shaped_problems(seed, n, m, home):
     problem = mission_problem(seed, n, m, return_to_base=home)
-    enumerated = solve_exact(problem, method="enumerate", max_candidates=3_000_000)
+    try:
+        enumerated = solve_exact(problem, method="enumerate", max_candidates=3_000_000)
+    except ConfigError:  # too many plans to enumerate in a test (a few 4 x 5 problems with gossip)
+        assume(False)
     searched = solve_branch_bound(problem, initial=allocate(problem, seed=0, config=POOR))
     assert searched.proven and searched.allocation.cost == pytest.approx(enumerated.cost, abs=1e-9)
 

@@ -20,9 +20,10 @@ from robotics_adapter.allocation import (
 )
 from robotics_adapter.allocation.compiled import compile_problem, plans_of
 from robotics_adapter.allocation.instances import mission_problem
-from robotics_adapter.allocation.local_search import costs_of, descend, kick, neighbours
+from robotics_adapter.allocation.local_search import costs_of, descend, kick, moves, neighbours
 from robotics_adapter.allocation.warmstart import feasible_solution
 from tests.allocation.alloc_strategies import problems, reference
+from tests.allocation.reference_moves import all_moves
 
 
 def regression_problem() -> AllocationProblem:
@@ -75,6 +76,44 @@ def test_every_neighbour_is_a_well_formed_plan_of_allowed_columns(problem, seed)
             assert (row[: steps.size] >= 0).all() and (row[steps.size :] < 0).all()  # steps first, then -1
             assert len(set(steps.tolist())) == steps.size  # no column twice in one robot's plan
             assert set(steps.tolist()) <= set(compiled.alleles[i, 1 : compiled.n_alleles[i]].tolist())
+
+
+def _as_plans(genes: np.ndarray) -> list[tuple[tuple[int, ...], ...]]:
+    return sorted(tuple(tuple(int(x) for x in row if x >= 0) for row in plan) for plan in genes)
+
+
+def _allowed_sets(compiled) -> list[set[int]]:
+    return [set(compiled.alleles[i, 1 : compiled.n_alleles[i]].tolist()) for i in range(compiled.n)]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 10_000), st.integers(1, 6), st.integers(0, 8), st.integers(0, 2))
+def test_the_numpy_moves_are_the_plain_python_moves(seed, n, m, spare):
+    """Same plans, as many times each, as the one-at-a-time statement (also with spare -1 columns)."""
+    problem = mission_problem(seed, n, m)
+    compiled = compile_problem(problem)
+    genes = _plan_genes(problem, seed)
+    genes = np.concatenate([genes, np.full((compiled.n, spare), -1)], axis=1)
+    plan = [[int(x) for x in row if x >= 0] for row in genes]
+    expected = sorted(tuple(tuple(row) for row in p) for p in all_moves(plan, _allowed_sets(compiled), compiled.m))
+    assert _as_plans(neighbours(compiled, genes)) == expected
+    assert len(moves(compiled, genes)) == len(expected)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 10_000), st.integers(2, 5), st.integers(1, 7))
+def test_the_moves_left_out_of_a_feasible_plan_never_beat_the_best_kept_one(seed, n, m):
+    """With straight-line travel (the triangle inequality holds), leaving out additions and
+    replacements by another column loses no improving move: the best cost one move away is the same."""
+    problem = mission_problem(seed, n, m)
+    compiled = compile_problem(problem)
+    genes = _plan_genes(problem, seed)  # Algorithm 1: feasible
+    cost = float(costs_of(compiled, genes[None])[0])
+    assert cost < problem.penalty
+    every = costs_of(compiled, neighbours(compiled, genes))
+    kept = costs_of(compiled, neighbours(compiled, genes, feasible=True))
+    assert len(kept) <= len(every)
+    assert min(cost, kept.min(initial=np.inf)) == pytest.approx(min(cost, every.min(initial=np.inf)))
 
 
 @settings(max_examples=60, deadline=None)
