@@ -89,6 +89,15 @@ class GAConfig:
     restarts : int
         When the GA stalls on a plan that is already a local optimum, start again this many times from
         a fresh Algorithm 1 population (keeping the elite) instead of stopping.
+    kicks, kick_moves : int
+        Iterated local search: at most this many kicks in a row without improvement, of this many
+        random moves each.
+    neighbourhood, evaluations : int
+        Neighbourhoods above ``neighbourhood`` moves are sampled; all local search together scores at
+        most ``evaluations`` plans (so the work, and the plan for a seed, never depend on the machine).
+    chunk : int
+        The descent scores a neighbourhood ``chunk`` plans at a time in a random order and takes the
+        best of the first chunk that improves (0: best improvement over the whole neighbourhood).
     beam : int
         Width of the constructive beam search (:func:`~robotics_adapter.allocation.branch_bound.beam_schedule`)
         whose plan joins the first population beside Algorithm 1's; 0 leaves it out (the paper's GA).
@@ -113,14 +122,15 @@ class GAConfig:
     kick_moves: int = 4
     restarts: int = 0
     neighbourhood: int = 1500
-    evaluations: int = 12_000
+    evaluations: int = 6_000
+    chunk: int = 128
     beam: int = 256
 
     def __post_init__(self) -> None:
         if self.population < 2 or not 0 <= self.elite < self.population:
             raise ConfigError("GA population must be >= 2 and elite in [0, population)")
-        if self.generations < 0 or self.stall < 1 or self.restarts < 0 or self.beam < 0:
-            raise ConfigError("GA generations must be >= 0, stall >= 1, restarts >= 0 and beam >= 0")
+        if self.generations < 0 or self.stall < 1 or self.restarts < 0 or self.beam < 0 or self.chunk < 0:
+            raise ConfigError("GA generations must be >= 0, stall >= 1, restarts >= 0, beam >= 0 and chunk >= 0")
         rates = (self.crossover_rate, self.mutation_rate, self.remove_rate, self.threshold)
         if not all(0.0 <= r <= 1.0 for r in rates) or self.beta <= 0:
             raise ConfigError("GA rates and threshold must lie in [0, 1] and beta must be positive")
@@ -245,7 +255,8 @@ def allocate(
     def polish(genes: np.ndarray) -> bool:
         """Descend from ``genes`` (ordered columns); adopt the result if it beats the incumbent."""
         nonlocal spent
-        found, cost, scored = descend(compiled, genes, rng=rng, limit=config.neighbourhood, budget=share - spent)
+        found, cost, scored = descend(compiled, genes, rng=rng, limit=config.neighbourhood, budget=share - spent,
+                                      chunk=config.chunk or None)
         spent += scored
         if not cost < current_cost - 1e-9:
             return False

@@ -221,13 +221,18 @@ def neighbours(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generato
 
 
 def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator | None = None,
-            limit: int | None = None, budget: int | None = None) -> tuple[np.ndarray, float, int]:
-    """Best-improvement descent from ``genes`` ``(n, T)``: the local optimum reached, its cost, and
-    how many neighbours were scored.
+            limit: int | None = None, budget: int | None = None,
+            chunk: int | None = None) -> tuple[np.ndarray, float, int]:
+    """Descent from ``genes`` ``(n, T)``: the local optimum reached, its cost, and how many neighbours
+    were scored.
 
-    With ``rng`` and ``limit``, a neighbourhood larger than ``limit`` is sampled (``limit`` random moves
-    per round; the descent stops after three rounds without a better one). It also stops once
-    ``budget`` neighbours have been scored (at a plan no worse than the start)."""
+    Best improvement by default: every round scores the whole neighbourhood and takes its best plan.
+    With ``chunk`` and an ``rng``, each round scores the neighbourhood in a random order, ``chunk``
+    plans at a time, and takes the best plan of the first chunk that holds a cheaper one (a local
+    optimum still needs the whole neighbourhood scored once). With ``rng`` and ``limit``, a
+    neighbourhood larger than ``limit`` is sampled (``limit`` random moves per round; the descent stops
+    after three rounds without a better one). It also stops once ``budget`` neighbours have been scored
+    (at a plan no worse than the start)."""
     current = _compact(genes)
     cost = float(costs_of(compiled, current[None])[0])
     misses = scored = 0
@@ -236,8 +241,17 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
         candidates = neighbours(compiled, current, rng=rng, limit=limit, feasible=feasible)
         if not len(candidates):
             break
-        costs = costs_of(compiled, candidates)
-        scored += len(candidates)
+        if chunk and rng is not None and len(candidates) > chunk:
+            candidates = candidates[rng.permutation(len(candidates))]
+            for lo in range(0, len(candidates), chunk):
+                part = costs_of(compiled, candidates[lo : lo + chunk])
+                scored += len(part)
+                if part.min() < cost - 1e-9:
+                    break
+            candidates, costs = candidates[lo : lo + chunk], part
+        else:
+            costs = costs_of(compiled, candidates)
+            scored += len(candidates)
         best = int(np.argmin(costs))
         if not costs[best] < cost - 1e-9:
             sampled = limit is not None and rng is not None and len(candidates) >= limit
