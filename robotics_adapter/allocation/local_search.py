@@ -237,24 +237,26 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
     cost = float(costs_of(compiled, current[None])[0])
     misses = scored = 0
     while budget is None or scored < budget:
-        feasible = cost < compiled.problem.penalty
-        candidates = neighbours(compiled, current, rng=rng, limit=limit, feasible=feasible)
-        if not len(candidates):
+        found = moves(compiled, current, feasible=cost < compiled.problem.penalty)
+        chosen, sampled = np.arange(len(found)), False
+        if limit is not None and rng is not None and len(found) > limit:
+            chosen, sampled = np.sort(rng.choice(len(found), size=limit, replace=False)), True
+        if not len(chosen):
             break
-        if chunk and rng is not None and len(candidates) > chunk:
-            candidates = candidates[rng.permutation(len(candidates))]
-            for lo in range(0, len(candidates), chunk):
-                part = costs_of(compiled, candidates[lo : lo + chunk])
-                scored += len(part)
-                if part.min() < cost - 1e-9:
+        if chunk and rng is not None and len(chosen) > chunk:  # build and score a chunk at a time
+            chosen = chosen[rng.permutation(len(chosen))]
+            for lo in range(0, len(chosen), chunk):
+                candidates = found.build(chosen[lo : lo + chunk])
+                costs = costs_of(compiled, candidates)
+                scored += len(costs)
+                if costs.min() < cost - 1e-9:
                     break
-            candidates, costs = candidates[lo : lo + chunk], part
         else:
+            candidates = found.build(chosen)
             costs = costs_of(compiled, candidates)
-            scored += len(candidates)
+            scored += len(costs)
         best = int(np.argmin(costs))
         if not costs[best] < cost - 1e-9:
-            sampled = limit is not None and rng is not None and len(candidates) >= limit
             misses += 1
             if not sampled or misses >= 3:
                 break
