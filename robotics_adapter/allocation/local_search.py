@@ -125,6 +125,18 @@ def _edits(*fields: np.ndarray | int) -> np.ndarray:
     return out
 
 
+def _single(edit: np.ndarray) -> np.ndarray:
+    """Moves of one row edit ``(K, 7)`` as ``(K, 2, 7)`` (no second edit)."""
+    out = np.full((len(edit), 2, 7), -1, dtype=np.int64)
+    out[:, 0] = edit
+    return out
+
+
+def _pair(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Moves of two row edits (on two different rows) as ``(K, 2, 7)``."""
+    return np.stack([first, second], axis=1)
+
+
 def moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> Moves:
     """Every move from the plan ``genes`` ``(n, T)`` (the kinds of the module docstring, in that order).
 
@@ -158,47 +170,42 @@ def moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> M
     may_or_pad = np.concatenate([may, np.zeros((n, 1), dtype=bool)], axis=1)  # column C: a padding place
     takes = may_or_pad[:, np.where(valid, plan, columns)] & other[:, :, None]  # (k, i, p): k may take i's step p
     by_owner = takes.transpose(1, 2, 0)  # (i, p, k)
-    one: list[np.ndarray] = []
-    two: list[np.ndarray] = []
+    kinds: list[np.ndarray] = []  # (K, 2, 7) per kind, in the order of the module docstring
 
     i, p = np.nonzero(valid)
-    one.append(_edits(i, p, p + 1, 0, n, 0, 0))  # drop
+    kinds.append(_single(_edits(i, p, p + 1, 0, n, 0, 0)))  # drop
     i, p, q = np.nonzero(valid[:, :, None] & (position[None, None, :width] < lengths[:, None, None])
                          & (position[:width, None] != position[None, :width])[None])
-    one.append(_edits(i, p, p + 1, q, i, p, p + 1))  # shift
+    kinds.append(_single(_edits(i, p, p + 1, q, i, p, p + 1)))  # shift
     replaces = valid[:, :, None] & may[:, None, :]
     if feasible:  # only another particle of the teammate the step gossips
         target = compiled.target
         replaces &= (np.r_[target, -1][np.where(valid, plan, columns)][:, :, None] == target[None, None, :]) \
             & (target >= 0)
     i, p, y = np.nonzero(replaces)
-    one.append(_edits(i, p, p + 1, p, n, y, y + 1))  # replace
+    kinds.append(_single(_edits(i, p, p + 1, p, n, y, y + 1)))  # replace
     i, p, k, q = np.nonzero(by_owner[:, :, :, None] & place[None, None])
-    two.append(np.stack([_edits(i, p, p + 1, 0, n, 0, 0), _edits(k, 0, 0, q, i, p, p + 1)], axis=1))  # hand over
+    kinds.append(_pair(_edits(i, p, p + 1, 0, n, 0, 0), _edits(k, 0, 0, q, i, p, p + 1)))  # hand over
     lower = (np.arange(n)[:, None] < np.arange(n)[None, :])[:, None, :, None]
     i, p, k, r = np.nonzero(by_owner[:, :, :, None] & takes[:, None] & lower)
-    two.append(np.stack([_edits(i, p, p + 1, p, k, r, r + 1), _edits(k, r, r + 1, r, i, p, p + 1)], axis=1))  # swap
+    kinds.append(_pair(_edits(i, p, p + 1, p, k, r, r + 1), _edits(k, r, r + 1, r, i, p, p + 1)))  # swap
     task_rows = does[:, :m].astype(np.int64)
-    x, y = np.nonzero(np.triu(task_rows.T @ task_rows > 0, 1))  # two tasks some robot does both of
-    reorders = np.stack([x, y], axis=1)
+    pairs = np.argwhere(np.triu(task_rows.T @ task_rows > 0, 1))  # two tasks some robot does both of
+    reorder_from = sum(len(kind) for kind in kinds)
+    kinds.append(np.full((len(pairs), 2, 7), -1, dtype=np.int64))  # reorder (its pairs are set below)
     blocked = np.concatenate([np.zeros((n, n, 1), dtype=np.int64),
                               np.cumsum(~takes.transpose(1, 0, 2), axis=2)], axis=2)  # (i, k, p + 1)
     run = (position[None, :, None] + 2 <= position[None, None, :]) & place[:, None, :]  # (i, p, q)
     clear = blocked[:, :, None, :] == blocked[:, :, :, None]  # (i, k, p, q): k may take all of i's p..q-1
     i, p, q, k, r = np.nonzero(run[:, :, :, None, None] & clear.transpose(0, 2, 3, 1)[..., None]
                                & other[:, None, None, :, None] & place[None, None, None])
-    two.append(np.stack([_edits(i, p, q, 0, n, 0, 0), _edits(k, 0, 0, r, i, p, q)], axis=1))  # hand over a run
+    kinds.append(_pair(_edits(i, p, q, 0, n, 0, 0), _edits(k, 0, 0, r, i, p, q)))  # hand over a run
     i, y, q = np.nonzero(may[:, :, None] & place[:, None, :] & (not feasible))
-    one.append(_edits(i, 0, 0, q, n, y, y + 1))  # add
+    kinds.append(_single(_edits(i, 0, 0, q, n, y, y + 1)))  # add
 
-    none = np.full((1, 7), -1, dtype=np.int64)
-    singles = [np.stack([e, np.repeat(none, len(e), axis=0)], axis=1) for e in one]
-    order = [singles[0], singles[1], singles[2], two[0], two[1], np.zeros((len(reorders), 2, 7), np.int64) - 1,
-             two[2], singles[3]]
-    edits = np.concatenate(order)
+    edits = np.concatenate(kinds)
     reorder = np.full((len(edits), 2), -1, dtype=np.int64)
-    start = sum(len(e) for e in order[:5])
-    reorder[start : start + len(reorders)] = reorders
+    reorder[reorder_from : reorder_from + len(pairs)] = pairs
     return Moves(plan, source, edits, reorder)
 
 
