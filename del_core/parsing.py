@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import functools
 import threading
-from collections.abc import Set
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -29,7 +28,7 @@ from lark.exceptions import LarkError, UnexpectedInput
 
 from del_core import syntax as s
 from del_core.errors import FormulaSyntaxError
-from del_core.syntax_errors import locate, snippet
+from del_core.syntax_errors import TokenWords, locate, snippet
 
 __all__ = ["parse", "parse_atom", "grammar_text", "as_formula"]
 
@@ -79,7 +78,8 @@ _FORMULA_START = frozenset({
     "_DISTRIBUTED", "_COMMON_BELIEF", "_SAFE_BELIEF", "KNOWS_SUB", "BELIEVES_SUB", "_TRUE", "_FALSE", "_NOT", "_LPAR",
     "_LSQB", "_LANGLE", "NAME",
 })
-_BINARY = ("_AND", "_OR", "_IMPLIES", "_IFF")
+_BINARY = frozenset({"_AND", "_OR", "_IMPLIES", "_IFF"})
+_DESCRIBE = TokenWords(_TOKEN_WORDS, groups=((_FORMULA_START, "a formula"), (_BINARY, "an operator (& | -> <->)")))
 
 
 def grammar_text() -> str:
@@ -222,22 +222,8 @@ def _parser() -> Lark:
                 transformer=_BUILDER, maybe_placeholders=False)
 
 
-def _describe_expected(names: Set[str]) -> tuple[str, ...]:
-    names = set(names)
-    words: list[str] = []
-    if _FORMULA_START <= names:
-        names -= _FORMULA_START
-        words.append("a formula")
-    binary = [n for n in _BINARY if n in names]
-    if len(binary) == len(_BINARY):
-        names -= set(_BINARY)
-        words.append("an operator (& | -> <->)")
-    words.extend(sorted(_TOKEN_WORDS.get(n, n.strip("_").lower()) for n in names))
-    return tuple(words)
-
-
 def _translate(error: UnexpectedInput, text: str) -> FormulaSyntaxError:
-    found = locate(error, text, _describe_expected)
+    found = locate(error, text, _DESCRIBE)
     return FormulaSyntaxError(found.reason, line=found.line, column=found.column, found=found.found,
                               expected=found.expected, snippet=found.snippet)
 

@@ -7,16 +7,20 @@ K[a] & q
      ^
 >>> with_expected("unexpected '&'", ("a formula", "'('"))
 "unexpected '&'; expected a formula or '('"
+>>> words = TokenWords({"_AND": "'&'"}, groups=((frozenset({"NAME", "_LPAR"}), "a formula"),))
+>>> words({"NAME", "_LPAR", "_AND", "_RPAR"})
+('a formula', "'&'", 'rpar')
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Set
+from collections.abc import Callable, Mapping, Set
+from dataclasses import dataclass
 from typing import NamedTuple
 
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
-__all__ = ["Located", "locate", "snippet", "end_position", "with_expected"]
+__all__ = ["Located", "TokenWords", "locate", "snippet", "end_position", "with_expected"]
 
 SNIPPET_WIDTH = 72
 
@@ -30,6 +34,26 @@ class Located(NamedTuple):
     found: str
     expected: tuple[str, ...]
     snippet: str
+
+
+@dataclass(frozen=True, slots=True)
+class TokenWords:
+    """A grammar's expected tokens in words: each group of ``groups`` that is expected whole is said as
+    its phrase (in the order given), every other token as its word in ``words`` (else its name, lower
+    case, without underscores), sorted."""
+
+    words: Mapping[str, str]
+    groups: tuple[tuple[frozenset[str], str], ...] = ()
+
+    def __call__(self, names: Set[str]) -> tuple[str, ...]:
+        left = set(names)
+        said: list[str] = []
+        for group, phrase in self.groups:
+            if group <= left:
+                left -= group
+                said.append(phrase)
+        said.extend(sorted(self.words.get(n, n.strip("_").lower()) for n in left))
+        return tuple(said)
 
 
 def snippet(text: str, line: int, column: int) -> str:

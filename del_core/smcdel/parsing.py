@@ -37,7 +37,7 @@ del_core.smcdel.parsing.SmcdelSyntaxError: line 1, column 4: unexpected end of i
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Set
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -48,7 +48,7 @@ from lark.exceptions import LarkError, UnexpectedInput
 
 from del_core.errors import FormulaSyntaxError, ModelFileError
 from del_core.smcdel import syntax as m
-from del_core.syntax_errors import locate, snippet
+from del_core.syntax_errors import TokenWords, locate, snippet
 
 __all__ = [
     "SmcdelFile", "Query", "QueryKind", "SmcdelSyntaxError", "SmcdelFileError", "parse_smcdel", "load_smcdel",
@@ -373,28 +373,15 @@ _TOKEN_WORDS: dict[str, str] = {
 }
 _FORMULA_START = frozenset({"TOP", "BOT", "INT", "NOT", "LPAR", "LSQB", "LANGLE", "CON", "DIS", "XOR", "ONEOF",
                             "K", "KW", "FORALL", "EXISTS", "STR"})
-_BINARY = ("AND", "OR", "IMPL", "IFF")
-_QUERIES = ("TRUEQ", "VALIDQ", "WHEREQ", "UPDATEQ")
-
-
-def _describe_expected(names: Set[str]) -> tuple[str, ...]:
-    names = set(names)
-    words: list[str] = []
-    if _FORMULA_START <= names:
-        names -= _FORMULA_START
-        words.append("a formula")
-    if all(n in names for n in _BINARY):
-        names -= set(_BINARY)
-        words.append("an operator (& | -> iff)")
-    if all(n in names for n in _QUERIES):
-        names -= set(_QUERIES)
-        words.append("a query (TRUE? VALID? WHERE? UPDATE!)")
-    words.extend(sorted(_TOKEN_WORDS.get(n, n.strip("_").lower()) for n in names))
-    return tuple(words)
+_DESCRIBE = TokenWords(_TOKEN_WORDS, groups=(
+    (_FORMULA_START, "a formula"),
+    (frozenset({"AND", "OR", "IMPL", "IFF"}), "an operator (& | -> iff)"),
+    (frozenset({"TRUEQ", "VALIDQ", "WHEREQ", "UPDATEQ"}), "a query (TRUE? VALID? WHERE? UPDATE!)"),
+))
 
 
 def _translate(error: UnexpectedInput, text: str, path: str) -> SmcdelSyntaxError:
-    found = locate(error, text, _describe_expected)
+    found = locate(error, text, _DESCRIBE)
     return SmcdelSyntaxError(found.reason, line=found.line, column=found.column, found=found.found,
                              expected=found.expected, snippet=found.snippet, path=path)
 

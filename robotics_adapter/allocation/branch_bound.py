@@ -276,9 +276,12 @@ class _Search:
             k = int(np.argmin(costs))
             if costs[k] < best - slack:
                 best, found = float(costs[k]), leaves.history[k].copy()
-        child = _unique(child.take(np.flatnonzero(~leaf & (self.quick_bounds(child) < best - slack))))
-        if keep is not None and len(child) > keep:
-            child = child.take(np.sort(np.argsort(self.quick_bounds(child), kind="stable")[:keep]))
+        quick = self.quick_bounds(child)
+        chosen = np.flatnonzero(~leaf & (quick < best - slack))
+        chosen = chosen[_first_of_each_state(child.take(chosen))]
+        if keep is not None and len(chosen) > keep:
+            chosen = np.sort(chosen[np.argsort(quick[chosen], kind="stable")[:keep]])
+        child = child.take(chosen)
         child.bound = self.bounds(child)
         return best, found, child.take(np.flatnonzero(child.bound < best - slack))
 
@@ -296,14 +299,15 @@ class _Search:
         return genes
 
 
-def _unique(s: _Nodes) -> _Nodes:
-    """One node per state (same tasks done, robots told, places, times, work and last event).
+def _first_of_each_state(s: _Nodes) -> np.ndarray:
+    """The indices (ascending) of one node per state (same tasks done, robots told, places, times, work
+    and last event).
 
     Rows are sorted by a 64-bit hash of the state and a row is dropped only when it equals the row
     before it, so a collision of hashes can keep a duplicate but never drops a distinct state.
     """
     if len(s) < 2:
-        return s
+        return np.arange(len(s))
     key = np.concatenate([s.done[:, None], s.told[:, None], s.loc, np.round(s.clock * 1e6).astype(np.int64),
                           s.worked.astype(np.int64), np.round(s.last * 1e6).astype(np.int64)[:, None]], axis=1)
     weights = np.random.default_rng(0).integers(1, 2**62, size=key.shape[1], dtype=np.int64) | 1
@@ -311,7 +315,7 @@ def _unique(s: _Nodes) -> _Nodes:
         order = np.argsort((key * weights).sum(axis=1), kind="stable")
     ordered = key[order]
     repeat = np.r_[False, (ordered[1:] == ordered[:-1]).all(axis=1)]
-    return s.take(np.sort(order[~repeat]))
+    return np.sort(order[~repeat])
 
 
 def solve_branch_bound(

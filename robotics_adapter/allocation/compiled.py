@@ -56,6 +56,7 @@ class Compiled:
     to_base: np.ndarray  # (n, n + C) float: robot i from location l to the base
     alleles: np.ndarray  # (n, A) int: the genes robot i may take, padded with -1
     n_alleles: np.ndarray  # (n,) int
+    allowed: np.ndarray  # (n, C) bool: the same as a mask (robot i may take column c)
     needs: tuple[tuple[tuple[int, int], ...], ...]  # per task: (capability index, count) pairs
     capability_sets: tuple[frozenset[int], ...]  # per robot: its capability indices
     gossip_of: tuple[tuple[int, ...], ...]  # per robot: its gossip columns, in particle order
@@ -139,8 +140,10 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
     ]
     width = 2 + max(len(u) for u in useful)  # always room for one allowed column, -1 when there is none
     alleles = np.full((n, width), -1, dtype=np.int64)
+    allowed = np.zeros((n, n_columns), dtype=bool)
     for i, u in enumerate(useful):
         alleles[i, 1 : 1 + len(u)] = u
+        allowed[i, u] = True
     return Compiled(
         problem=problem,
         n=n,
@@ -157,6 +160,7 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
         to_base=to_base,
         alleles=alleles,
         n_alleles=np.array([1 + len(u) for u in useful], dtype=np.int64),
+        allowed=allowed,
         needs=tuple(tuple((int(k), int(v)) for k, v in enumerate(row) if v > 0) for row in requires),
         capability_sets=tuple(frozenset(int(k) for k in np.flatnonzero(row)) for row in capabilities),
         gossip_of=tuple(tuple(int(c) for c in np.flatnonzero(target == j)) for j in range(n)),

@@ -107,7 +107,7 @@ def solve_cpsat(
     reached = {g: model.new_int_var(0, horizon, f"reach_g{g}") for g in range(m, c.n_columns)}
     makespan = [model.new_int_var(0, horizon, f"makespan_{i}") for i in range(n)]
     leave = [model.new_int_var(0, horizon, f"leave_{i}") for i in range(n)]  # when robot i sets off
-    columns = [[int(x) for x in c.alleles[i, 1 : c.n_alleles[i]]] for i in range(n)]
+    columns = [np.flatnonzero(c.allowed[i]).tolist() for i in range(n)]
     visit = {(i, x): model.new_bool_var(f"visit_{i}_{x}") for i in range(n) for x in columns[i]}
     arrive = {(i, x): model.new_int_var(0, horizon, f"arrive_{i}_{x}") for i in range(n) for x in columns[i]}
     informed = {}  # gossip column -> "some robot takes it" (at most one does)

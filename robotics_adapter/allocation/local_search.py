@@ -108,15 +108,6 @@ def _compact(genes: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(packed[:, : max(1, int((packed >= 0).sum(axis=1).max(initial=0)))])
 
 
-def _allowed(compiled: Compiled) -> np.ndarray:
-    """``(n, C)`` bool: the columns each robot may take."""
-    mask = np.zeros((compiled.n, compiled.n_columns), dtype=bool)
-    alleles = compiled.alleles[:, 1:]
-    robot = np.broadcast_to(np.arange(compiled.n)[:, None], alleles.shape)
-    mask[robot[alleles >= 0], alleles[alleles >= 0]] = True
-    return mask
-
-
 def _edits(*fields: np.ndarray | int) -> np.ndarray:
     """One row edit per move ``(K, 7)`` from its seven fields (arrays of one length, or constants)."""
     out = np.empty((np.size(fields[0]), 7), dtype=np.int64)  # the first field (the row) is always an array
@@ -160,7 +151,7 @@ def moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> M
     lengths = valid.sum(axis=1)
     does = np.zeros((n, columns), dtype=bool)
     does[np.nonzero(valid)[0], plan[valid]] = True
-    may = _allowed(compiled) & ~does  # (n, C)
+    may = compiled.allowed & ~does  # (n, C)
     source = np.full((n + 1, max(width, columns)), -1, dtype=np.int64)
     source[:n, :width] = plan
     source[n, :columns] = np.arange(columns)
