@@ -143,13 +143,9 @@ class Navigator:
         self.waypoints = polyline[1:].copy()
         self._next = 0
         self._best_gap, self._stalled = np.inf, 0
-        step = 0.5 * self.grid.cell_m
-        pieces = []
-        for a, b in zip(polyline[:-1], polyline[1:], strict=True):
-            n = max(int(np.ceil(np.hypot(*(b - a)) / step)), 1)
-            pieces.append(a + np.linspace(0.0, 1.0, n + 1)[:, None] * (b - a))
-        rows, cols = self.grid.to_cells(np.vstack(pieces))
-        self._cells = np.unique(np.stack([rows, cols], axis=1), axis=0)
+        rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
+        flat = np.unique(rows * self.grid.cols + cols)
+        self._cells = np.stack([flat // self.grid.cols, flat % self.grid.cols], axis=1)
         self._hits = self._margin_hits(occupied)
 
     def route(self, position: np.ndarray) -> np.ndarray:
@@ -191,6 +187,23 @@ class Navigator:
             return to_target / max(gap, 1e-9) * min(speed, gap / dt)
         return apf_velocity(position, target, occupied, self.grid, speed, dt,
                             repulsion=self.motion.apf_repulsion, influence_m=self.motion.apf_influence_m)
+
+
+def _samples(polyline: np.ndarray, step_m: float) -> np.ndarray:
+    """Points along ``polyline`` ``(k, 2)``: each segment from its start to its end in equal steps of
+    at most ``step_m`` (both ends included, as ``np.linspace`` would place them).
+
+    >>> _samples(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.5]]), 0.5).tolist()
+    [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 0.5]]
+    """
+    starts, delta = polyline[:-1], np.diff(polyline, axis=0)
+    n = np.maximum(np.ceil(np.hypot(delta[:, 0], delta[:, 1]) / step_m).astype(np.intp), 1)
+    segment = np.repeat(np.arange(len(n)), n + 1)
+    first = np.cumsum(n + 1) - (n + 1)
+    k = np.arange(len(segment)) - first[segment]
+    t = k * (1.0 / n[segment])
+    t[k == n[segment]] = 1.0
+    return starts[segment] + t[:, None] * delta[segment]
 
 
 def retire_goal(grid: GridSpec, goal: np.ndarray | None, status: str, dead: np.ndarray) -> np.ndarray | None:

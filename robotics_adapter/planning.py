@@ -19,7 +19,7 @@ from scipy import ndimage
 
 from robotics_adapter.geometry import GridSpec, disk
 
-__all__ = ["inflate", "inflation_offsets", "astar", "path_length", "smooth_path", "segments_clear"]
+__all__ = ["inflate", "inflation_offsets", "astar", "joined", "path_length", "smooth_path", "segments_clear"]
 
 _SQRT2 = math.sqrt(2.0)
 
@@ -56,6 +56,8 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
     The start cell may be blocked (a robot inside the inflation margin can still leave it), and so
     may the goal. The search runs on flat indices of the grid padded with a blocked border.
     """
+    if not joined(blocked, start, goal):  # settled in C: a failing search would visit the whole component
+        return None
     rows, cols = blocked.shape
     width = cols + 2
     padded = np.ones((rows + 2, width), dtype=bool)
@@ -110,6 +112,21 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
                 h = dx + dy + k * (dx if dx < dy else dy)
                 push(heap, (new + h, h, nxt))
     return None
+
+
+def joined(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> bool:
+    """Whether :func:`astar` finds a path: ``start`` and ``goal`` (both treated as open) in one
+    4-connected component of the open cells (a diagonal step needs both its sides open, so it never
+    joins what straight steps do not).
+
+    >>> wall = np.zeros((3, 3), dtype=bool); wall[:, 1] = True
+    >>> joined(wall, (0, 0), (2, 0)), joined(wall, (0, 0), (0, 2)), joined(wall, (0, 0), (1, 1))
+    (True, False, True)
+    """
+    open_cells = ~blocked
+    open_cells[start] = open_cells[goal] = True
+    labels, _ = ndimage.label(open_cells)
+    return bool(labels[start] == labels[goal])
 
 
 def smooth_path(path: list[tuple[int, int]], blocked: np.ndarray, grid: GridSpec, horizon: int = 60) -> np.ndarray:

@@ -15,6 +15,7 @@ free, the stopping cell is observed occupied.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,30 +39,39 @@ class Scan:
     ranges: np.ndarray
 
 
-def _ray_samples(max_range: float, grid: GridSpec, step_cells: float) -> np.ndarray:
-    step = grid.cell_m * step_cells
-    return np.arange(step, max_range + 1e-9, step)
+@functools.lru_cache(maxsize=16)
+def _ray_table(max_range: float, n_rays: int, cell_m: float, step_cells: float) -> tuple[np.ndarray, np.ndarray]:
+    """The sample distances ``(S,)`` and the offsets ``(n_rays, S, 2)`` of every ray's samples (read-only)."""
+    step = cell_m * step_cells
+    dists = np.arange(step, max_range + 1e-9, step)
+    angles = np.linspace(0.0, 2 * np.pi, n_rays, endpoint=False)
+    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    offsets = dists[None, :, None] * dirs[:, None, :]
+    dists.flags.writeable = offsets.flags.writeable = False
+    return dists, offsets
 
 
 def cast_rays(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, max_range: float, n_rays: int,
               step_cells: float = 0.5) -> Scan:
     """Cast ``n_rays`` evenly spaced rays (angle 0 = +x, counter-clockwise) from each origin ``(R, 2)``."""
     origins = np.asarray(origins, dtype=float).reshape(-1, 2)
-    angles = np.linspace(0.0, 2 * np.pi, n_rays, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
-    dists = _ray_samples(max_range, grid, step_cells)
-    pts = origins[:, None, None, :] + dists[None, None, :, None] * dirs[None, :, None, :]
-    inside = grid.inside(pts)
-    rows, cols = grid.to_cells(pts)
-    blocked = occupied[rows, cols] | ~inside
+    dists, offsets = _ray_table(float(max_range), int(n_rays), float(grid.cell_m), float(step_cells))
+    cells = grid.rows * grid.cols
+    pts = origins[:, None, None, :] + offsets[None]
+    ixy = np.floor(pts / grid.cell_m).astype(np.intp)
+    ix, iy = ixy[..., 0], ixy[..., 1]
+    inside = (ix.astype(np.uintp) < grid.cols) & (iy.astype(np.uintp) < grid.rows)  # negatives wrap round
+    flat = np.where(inside, iy * grid.cols + ix, 0)  # samples outside are blocked, never marked
+    blocked = occupied.reshape(-1)[flat]
+    blocked |= ~inside
     any_hit = blocked.any(axis=2)
     first = np.where(any_hit, blocked.argmax(axis=2), len(dists))
+    flat += (np.arange(len(origins)) * cells)[:, None, None]
     samples = np.arange(len(dists))
-    flat = rows * grid.cols + cols + (np.arange(len(origins)) * grid.rows * grid.cols)[:, None, None]
-    before = samples[None, None, :] < first[:, :, None]
-    at_hit = (samples[None, None, :] == first[:, :, None]) & inside
-    own = np.arange(len(origins)) * grid.rows * grid.cols + np.ravel_multi_index(grid.to_cells(origins), grid.shape)
-    seen = np.zeros(len(origins) * grid.rows * grid.cols, dtype=np.int8)
+    before = samples < first[:, :, None]
+    at_hit = (samples == first[:, :, None]) & inside
+    own = np.arange(len(origins)) * cells + np.ravel_multi_index(grid.to_cells(origins), grid.shape)
+    seen = np.zeros(len(origins) * cells, dtype=np.int8)
     seen[flat[before]] = 1
     seen[own] = 1
     seen[flat[at_hit]] = 2

@@ -9,7 +9,7 @@ allocation (ga): cost 22, feasible
   ugv1  makespan 11: task door (arrive 9, start 9, end 11)
 """
 
-from robotics_adapter.allocation.exact import solve_exact
+from robotics_adapter.allocation.exact import allocate_auto, solve_exact
 from robotics_adapter.allocation.genetic import GAConfig, allocate, as_generator
 from robotics_adapter.allocation.instances import random_problem
 from robotics_adapter.allocation.objective import evaluate
@@ -37,6 +37,7 @@ __all__ = [
     "TravelTime",
     "euclidean_travel_time",
     "allocate",
+    "allocate_auto",
     "GAConfig",
     "as_generator",
     "solve_exact",

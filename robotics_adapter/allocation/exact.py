@@ -41,7 +41,7 @@ from robotics_adapter.allocation.objective import simulate
 from robotics_adapter.allocation.problem import AllocationProblem
 from robotics_adapter.allocation.result import Allocation, build_allocation
 
-__all__ = ["solve_exact"]
+__all__ = ["solve_exact", "allocate_auto"]
 
 _BATCH = 8192
 
@@ -93,17 +93,14 @@ def _orders(steps: list[list[int]], depth: int) -> np.ndarray:
     return genes
 
 
-def _enumeration_size(compiled: Compiled) -> int | None:
-    """How many plans enumeration would score, or None when it is clearly more than ever sensible
-    (the covers and gossip patterns alone exceed ``_PATTERN_LIMIT``)."""
+def _enumeration_size(compiled: Compiled, pattern_limit: int = 200_000) -> int | None:
+    """How many plans enumeration would score, or None when it is clearly more than sensible (the covers
+    and gossip patterns alone, which take about 0.1 ms each to count, exceed ``pattern_limit``)."""
     covers = [len(minimal_covers(compiled, t)) for t in range(compiled.m)]
     options = [len(_gossip_options(compiled, j)) for j in range(compiled.n) if not compiled.connected[j]]
-    if math.prod(covers) * math.prod(options) > _PATTERN_LIMIT:
+    if math.prod(covers) * math.prod(options) > pattern_limit:
         return None
     return sum(math.prod(math.factorial(len(s)) for s in steps) for steps in _step_sets(compiled))
-
-
-_PATTERN_LIMIT = 200_000
 
 
 def solve_exact(problem: AllocationProblem, *, method: str = "auto", max_candidates: int = 2_000_000,
@@ -142,6 +139,25 @@ def solve_exact(problem: AllocationProblem, *, method: str = "auto", max_candida
         shown = "more than " + str(max_candidates) if total is None else str(total)
         raise ConfigError(f"instance too large for the exact solver: {shown} candidate plans > {max_candidates}")
     return _enumerate(problem, compiled)
+
+
+def allocate_auto(problem: AllocationProblem, *, seed: int | np.random.Generator | None = None,
+                  enumerate_below: int = 1024) -> Allocation:
+    """The optimum by enumeration when it scores at most ``enumerate_below`` plans (then it takes a few
+    milliseconds, where the GA spends its fixed effort of about 150 ms), else :func:`allocate` with
+    ``seed``. What the controllers call: a mission's allocations are mostly one or two tasks.
+
+    >>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
+    >>> p = AllocationProblem([Robot("a", ["ground"], position=(0, 0)), Robot("b", ["ground"], position=(9, 0))],
+    ...                       [Task("t", (1, 0), {"ground": 1})])
+    >>> allocate_auto(p, seed=0).method, allocate_auto(p, seed=0, enumerate_below=0).method
+    ('exact', 'ga')
+    """
+    compiled = compile_problem(problem)
+    size = _enumeration_size(compiled, pattern_limit=enumerate_below)
+    if size is not None and size <= enumerate_below:
+        return _enumerate(problem, compiled)
+    return allocate(problem, seed=seed)
 
 
 def _enumerate(problem: AllocationProblem, compiled: Compiled) -> Allocation:

@@ -33,11 +33,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from robotics_adapter.controller import MissionInfo
-from robotics_adapter.coverage import frontier_goal
+from robotics_adapter.coverage import frontier_goal, meeting_point
 from robotics_adapter.mapping import OccupancyGrid, frontier_mask, logit
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE, Navigator
+from robotics_adapter.planning import inflate
 from robotics_adapter.sensing import cast_rays
 
 __all__ = ["PlanLeg", "CommonEpoch"]
@@ -216,10 +218,11 @@ class CommonEpoch:
     def _meet(self) -> None:
         if self.meeting is not None:
             return
-        mean = self.c.mean(axis=0)
-        free = ~self.map.occupied
+        margin = inflate(self.map.occupied, self.navigators[0].radius_cells)
+        cells = meeting_cells(self.map, self.info.grid.to_cells(self.c), margin)
+        mean = meeting_point(self.c)
         d = np.hypot(self._centres[..., 0] - mean[0], self._centres[..., 1] - mean[1])
-        d[~free] = np.inf
+        d[~cells] = np.inf
         row, col = np.unravel_index(int(np.argmin(d)), d.shape)
         self.meeting = self._centres[row, col].copy()
         self.meeting_since_s = self.time_s
@@ -248,3 +251,32 @@ class CommonEpoch:
         """All particles ``(N robots, N_b, 2)`` now."""
         n, nb = len(self.c), len(self.factors)
         return np.array([[self.particle(j, b) for b in range(nb)] for j in range(n)]).reshape(n, nb, 2)
+
+
+def meeting_cells(omap: OccupancyGrid, at: tuple[np.ndarray, np.ndarray], margin: np.ndarray) -> np.ndarray:
+    """Where the robots at cells ``at`` (rows, cols) can meet on ``omap``: the known-free cells clear of
+    the obstacle ``margin`` that a path avoiding known obstacles joins to every one of them (4-connected,
+    as the planner's diagonal steps need both sides open), else the best of those conditions that holds.
+
+    The mean of the positions can lie inside an obstacle whose inside was never seen: free on no map,
+    and unreachable for every robot.
+
+    >>> from robotics_adapter.config import MappingConfig
+    >>> from robotics_adapter.geometry import GridSpec
+    >>> grid = GridSpec(rows=3, cols=3, cell_m=1.0)
+    >>> walls = np.zeros((3, 3)); walls[:, 1] = 10.0  # an obstacle column splits the map
+    >>> omap = OccupancyGrid(grid, walls - 5.0 * (walls == 0), MappingConfig())
+    >>> meeting_cells(omap, (np.array([0, 2]), np.array([0, 0])), np.zeros((3, 3), bool)).astype(int).tolist()
+    [[1, 0, 0], [1, 0, 0], [1, 0, 0]]
+    """
+    labels, _ = ndimage.label(~omap.occupied)
+    mine = labels[at]
+    mine = mine[mine > 0]
+    if len(mine) == 0:
+        return ~omap.occupied
+    values, counts = np.unique(mine, return_counts=True)
+    joined = labels == values[np.argmax(counts)]  # the component of every robot, or of most of them
+    for option in (joined & omap.free & ~margin, joined & omap.free, joined):
+        if option.any():
+            return option
+    return ~omap.occupied

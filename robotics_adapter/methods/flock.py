@@ -16,9 +16,9 @@ pair within 10 m, which the ring and the task visits do not always keep, and the
 that robots "travel within a 10 m communication range of each other", which connectedness already
 gives for relaying.)
 
-Tasks are allocated with the same genetic allocator as the other methods, on the true team (everyone
-is connected, so there are no particles), whenever the set of open tasks changes; the flock visits
-them in the order of the plan's start times.
+Tasks are allocated by the same allocator as the other methods (``allocate_auto``: exact when tiny,
+else the GA), on the true team (everyone is connected, so there are no particles), whenever the set of
+open tasks changes; the flock visits them in the order of the plan's start times.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from collections.abc import Mapping
 import networkx as nx
 import numpy as np
 
-from robotics_adapter.allocation import AllocationProblem, PerformTask, Robot, Task, allocate
+from robotics_adapter.allocation import AllocationProblem, PerformTask, Robot, Task, allocate_auto
 from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
@@ -185,7 +185,7 @@ class FlockController(Controller):
         blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
         problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
                                     allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
-        plan = allocate(problem, seed=int(round(time_s * 1000)))
+        plan = allocate_auto(problem, seed=int(round(time_s * 1000)))
         start: dict[str, float] = {}
         for robot_plan in plan.plans:
             k = self.info.names.index(robot_plan.robot)

@@ -21,7 +21,7 @@ One step for a connected group S:
   ``perceive(i, ~track(j, b))`` and the search moves to particle b + 1; after the last, j is lost.
 * **Faults**: a robot whose speed factor drops to f tracks its most likely particle it can follow,
   ``min{b : f_b <= f}`` (``assign(i, track(i, b))``); at zero speed it is ``failed``.
-* **Allocation**: the group's lowest-index member runs :func:`~robotics_adapter.allocation.allocate` on
+* **Allocation**: the group's lowest-index member runs :func:`~robotics_adapter.allocation.allocate_auto` on
   what it believes: members at their positions, disconnected teammates as their remaining particles, in
   order, travel times from shortest paths on its own map. Every member follows the announced plan
   (gossip: intercept the sought robot's particles in order; task: go there and stay until done).
@@ -48,7 +48,7 @@ from robotics_adapter.allocation import (
     ReturnToBase,
     Robot,
     Task,
-    allocate,
+    allocate_auto,
 )
 from robotics_adapter.controller import (
     Command,
@@ -534,7 +534,7 @@ class EpistemicController(Controller):
             blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
             problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
                                         allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
-            plan = allocate(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
+            plan = allocate_auto(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
             steps = _without_idle_gossip(plan.steps())
             text = _plan_text(plan, first, steps) + (f"; {text}" if text else "")
             # only the members hear the plan: each is now promised to its tasks and released from the others

@@ -193,15 +193,18 @@ def test_two_tasks_every_task_is_shared_before_it_is_done(two_tasks: MissionResu
 
 
 def test_two_tasks_follows_the_paper_step_by_step(two_tasks: MissionResult) -> None:
-    """Fig. 7: uav2 finds A and does it with ugv2; uav2 finds B and plans it for ugv1 and ugv3; after
+    """Fig. 7: uav2 finds A and brings ugv2 to it, where a UAV does it with ugv2 (here uav1, which the
+    re-allocation on meeting them sends instead of uav2); uav2 finds B and plans it for ugv1 and ugv3; after
     updating its beliefs (ugv3 is slow) and re-planning on meeting ugv1, uav2 gossips ugv2, and ugv1
     and ugv2 do B; the whole team meets and goes home."""
     found_a = next(e for e in two_tasks.events if e.action == "perceive" and e.text == "present(tau1)")
     assert found_a.robots == ("uav2",)
     assert two_tasks.ask("uav2", found_a.time_s, "K[uav2] present(tau1) & ~K[ugv2] present(tau1)")
-    done_a = next(e for e in _events(two_tasks, "assign", text="done(tau1) := true")
-                  if {"uav2", "ugv2"} <= set(e.robots))
-    assert two_tasks.ask("ugv2", done_a.time_s, "C[uav2,ugv2] done(tau1)")
+    plan_a = next(e for e in _events(two_tasks, "allocate", "uav2") if e.time_s >= found_a.time_s)
+    assert "uav2: gossip ugv2" in plan_a.text and "ugv2: task tau1" in plan_a.text
+    done_a = next(e for e in _events(two_tasks, "assign", text="done(tau1) := true") if "ugv2" in e.robots)
+    uav = next(r for r in done_a.robots if r.startswith("uav"))
+    assert two_tasks.ask("ugv2", done_a.time_s, f"C[{uav},ugv2] done(tau1)")
     found_b = next(e for e in two_tasks.events if "present(tau2)" in e.text)
     assert "uav2" in found_b.robots and "ugv2" not in found_b.robots
     plan_b = next(e for e in _events(two_tasks, "allocate") if e.time_s >= found_b.time_s)

@@ -2,6 +2,7 @@
 
 * particles depend only on the epoch's snapshot: an epoch rebuilt independently from the same snapshot
   predicts the same particles, exactly (so p_ii,b = p_ji,b for every j);
+* the common meeting place is one every common-belief particle can drive to;
 * a robot's search index for a teammate only increases between two meetings of the pair;
 * ``perceive(i, ~track(j, b))`` never fires while j is within ``track_tolerance_m`` of its particle b;
 * every component of every robot's state stays small;
@@ -22,6 +23,7 @@ from hypothesis import strategies as st
 from robotics_adapter.config import CommsConfig, Scenario, TaskConfig, WorldConfig
 from robotics_adapter.epistemic.common import CommonEpoch
 from robotics_adapter.methods.proposed import EpistemicController
+from robotics_adapter.planning import joined
 from robotics_adapter.simulator import Simulator
 
 _TRACK = re.compile(r"~track\((\w+), (\d+)\)")
@@ -81,6 +83,10 @@ def _run_checked(scenario: Scenario, seed: int) -> tuple[Simulator, EpistemicCon
                 assert b >= last_index.get((mind.index, j), 1)
                 last_index[(mind.index, j)] = b
         epoch = next((m.epoch for m in ctrl.minds if m.epoch is not None), None)
+        if epoch is not None and epoch.meeting is not None:  # every particle can get to the meeting place
+            to = sim.info.grid.to_cell(epoch.meeting)
+            for c in epoch.c:
+                assert joined(epoch.map.occupied, sim.info.grid.to_cell(c), to), (sim.time_s, c, epoch.meeting)
         if epoch is not None and not rebuilt and epoch.time_s - epoch.t0 > 5.0:
             snapshot = ctrl._snapshot
             assert snapshot is not None and snapshot[0] == epoch.t0

@@ -4,6 +4,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
+from robotics_adapter.config import MappingConfig
 from robotics_adapter.coverage import (
     frontier_goal,
     frontier_utility,
@@ -12,6 +13,10 @@ from robotics_adapter.coverage import (
     voronoi_membership,
     weighted_voronoi,
 )
+from robotics_adapter.epistemic.common import meeting_cells
+from robotics_adapter.geometry import GridSpec
+from robotics_adapter.mapping import OccupancyGrid
+from robotics_adapter.planning import inflate, joined
 
 
 @given(st.integers(0, 2**32 - 1), st.integers(1, 6), st.integers(0, 40))
@@ -62,3 +67,20 @@ def test_a_boundary_point_is_in_both_cells_and_penalised_in_neither():
     u1 = frontier_utility(points, member[:, 1], 1, positions[1], delta=100.0)
     assert u1[0] == np.hypot(2.25, 1.25) and u1[1] > 100  # the paper's V_ij: no Delta on the boundary
     assert frontier_goal(points, positions, np.ones(2), 1, delta=100.0) == 0
+
+
+def test_the_meeting_place_is_outside_an_obstacle_whose_inside_was_never_seen():
+    """Two robots either side of a walled block: their mean lies in its unseen inside, which no path
+    reaches; the meeting place is the nearest free cell clear of the margin joined to both."""
+    grid = GridSpec(20, 20, 0.5)
+    log_odds = np.full(grid.shape, -3.0, dtype=np.float32)  # seen free
+    log_odds[6:14, 6:14] = 3.0                              # the block's walls ...
+    log_odds[7:13, 7:13] = 0.0                              # ... and its unseen inside
+    omap = OccupancyGrid(grid, log_odds, MappingConfig())
+    robots = np.array([[1.0, 5.0], [9.0, 5.0]])            # (x, y): the mean (5, 5) is inside the block
+    margin = inflate(omap.occupied, 1.0)
+    cells = meeting_cells(omap, grid.to_cells(robots), margin)
+    assert not cells[7:13, 7:13].any() and not (cells & (margin | ~omap.free)).any()
+    assert cells.sum() == (omap.free & ~margin).sum()       # everything else is joined to both robots
+    for cell in map(tuple, np.argwhere(cells)[::37]):
+        assert all(joined(omap.occupied, grid.to_cell(r), cell) for r in robots)

@@ -10,7 +10,7 @@ from robotics_adapter.config import MappingConfig, MotionConfig
 from robotics_adapter.geometry import GridSpec, segment_clear
 from robotics_adapter.mapping import TeamMaps
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_MOVING, NAV_UNREACHABLE, Navigator
-from robotics_adapter.planning import astar, inflate, path_length, smooth_path
+from robotics_adapter.planning import astar, inflate, joined, path_length, smooth_path
 
 
 def _graph(blocked: np.ndarray) -> nx.Graph:
@@ -101,3 +101,16 @@ def test_navigator_reports_an_enclosed_goal_unreachable():
     nav = Navigator(grid, MotionConfig())
     nav.set_goal(grid.center((10, 10)))
     assert nav.plan(np.array([1.0, 1.0]), maps.view(0)) == NAV_UNREACHABLE
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_joined_is_reachability_with_open_ends_against_networkx(seed):
+    rng = np.random.default_rng(1000 + seed)
+    shape = tuple(rng.integers(4, 20, size=2))
+    blocked = rng.random(shape) < rng.uniform(0.2, 0.6)
+    start, goal = (tuple(int(v) for v in rng.integers(0, shape)) for _ in range(2))
+    opened = blocked.copy()
+    opened[start] = opened[goal] = False
+    before = blocked.copy()
+    assert joined(blocked, start, goal) == nx.has_path(_graph(opened), start, goal)
+    assert np.array_equal(blocked, before)  # (its input is left alone)
