@@ -124,6 +124,10 @@ class Navigator:
         if path is None:  # a gap narrower than the margin, or a goal hugging an obstacle
             blocked = occupied
             path = astar(blocked, start, goal_cell)
+        if path is None:  # the robot slipped between two cells mapped as obstacles that touch at a corner:
+            blocked = occupied.copy()  # it leaves the way it came in, through its own 3 x 3 block
+            blocked[max(start[0] - 1, 0):start[0] + 2, max(start[1] - 1, 0):start[1] + 2] = False
+            path = astar(blocked, start, goal_cell)
         if path is None:
             self.status = NAV_UNREACHABLE
             self._wait = self.retry_calls

@@ -90,6 +90,8 @@ class CommonEpoch:
         self._miss = logit(info.mapping.p_miss)
         self._clamp = info.mapping.clamp_log_odds
         self.travelled = np.zeros(n)
+        # per robot and cell: how far along its route c_j was when its predicted scans first covered the cell
+        self.seen_at = np.full((n, info.grid.rows * info.grid.cols), np.inf)
         self._trail_xy: list[list[np.ndarray]] = [[p.copy()] for p in self.c]
         self._trail_s: list[list[float]] = [[0.0] for _ in range(n)]
         self._trail_s_array: dict[int, np.ndarray] = {}  # arc lengths as arrays, rebuilt after a step
@@ -151,6 +153,8 @@ class CommonEpoch:
         free = np.unique(scan.free % cells)
         flat = self.log_odds.reshape(-1)
         flat[free] = np.maximum(flat[free] + self._miss, -self._clamp)
+        seen = self.seen_at.reshape(-1)  # (scan.free holds each robot's cells once: no repeated index)
+        seen[scan.free] = np.minimum(seen[scan.free], self.travelled[scan.free // cells])
 
     def _goal(self, j: int) -> np.ndarray | None:
         """Where ``c_j`` heads now: its plan, its frontier goal, or the meeting place."""
@@ -246,6 +250,17 @@ class CommonEpoch:
         span = s[k + 1] - s[k]
         w = 0.0 if span <= 0 else (budget - s[k]) / span
         return a + w * (z - a)
+
+    def seen_by(self, robot: int, b: int | None = None) -> np.ndarray:
+        """Boolean grid: the cells the predicted scans have covered along ``robot``'s route up to its
+        particle ``b`` (0-based; default the slowest, which every particle has passed).
+
+        Each particle trails the same route, so what particle b has seen is what ``c`` saw up to b's arc
+        length.
+        """
+        factor = self.factors[-1 if b is None else b]
+        reach = min(float(self.travelled[robot]), float(factor * self.speeds[robot] * (self.time_s - self.t0)))
+        return (self.seen_at[robot] <= reach + 1e-9).reshape(self.info.grid.shape)
 
     def particles(self) -> np.ndarray:
         """All particles ``(N robots, N_b, 2)`` now."""

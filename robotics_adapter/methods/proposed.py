@@ -26,6 +26,9 @@ One step for a connected group S:
   order, travel times from shortest paths on its own map. Every member follows the announced plan
   (gossip: intercept the sought robot's particles in order; task: go there and stay until done).
 * **Otherwise** a disconnected robot tracks its empathy particle, which follows the common belief.
+* **Meeting**: once the common map has no frontier, a robot drives straight to the meeting place (a
+  slowed one goes home), waits for the teammates it expects there, and when none is left to come its
+  group covers what nobody is believed to have seen and goes home; a robot alone goes home.
 
 Decisions read the epistemic state by formulas (``K[i] ~track(j, b)``, ``B[i] track(j, b)``); the
 search index is the least b that i does not know to be wrong.
@@ -65,6 +68,7 @@ from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
 from robotics_adapter.epistemic.grounding import EpistemicState
 from robotics_adapter.epistemic.travel import GridTravelTimes
+from robotics_adapter.mapping import frontier_mask
 from robotics_adapter.navigation import retire_goal
 from robotics_adapter.planning import inflate
 from robotics_adapter.tasks import can_staff
@@ -641,7 +645,9 @@ class EpistemicController(Controller):
             return "returning"
         epoch = m.epoch
         if epoch is not None and epoch.meeting is not None and not m.fallback:
-            return "meeting"
+            # a degraded robot does not trail its particle to the meeting place: it goes home, the one
+            # place everybody ends at, where its slowness costs the mission least
+            return "returning" if 0 < m.factor < 1 else "meeting"
         return "exploring"
 
     def _crew_coming(self, m: Mind, task: str, group: Group) -> bool:
@@ -673,6 +679,14 @@ class EpistemicController(Controller):
         self._event(time_s, minds, "assign", _assignment_text(facts))
 
     def _command(self, time_s: float, m: Mind, group: Group) -> Command:
+        command = self._next_command(time_s, m, group)
+        if m.goal is not None and (command.goal is None or not np.allclose(command.goal, m.goal)):
+            # the navigator now serves another goal, so its "arrived" or "unreachable" will not be about
+            # this frontier goal: forget it rather than mark its surroundings visited (dead) later
+            m.goal = None
+        return command
+
+    def _next_command(self, time_s: float, m: Mind, group: Group) -> Command:
         view = group[m.index]
         home = (float(view.home[0]), float(view.home[1]))
         if m.status == "failed":
@@ -705,26 +719,34 @@ class EpistemicController(Controller):
                 m.meeting_since = time_s + 2.0 * distance / speed
             if distance <= max(2.0, self.info.comms_range_m / 2):
                 m.meeting_since = min(m.meeting_since, time_s)
-            if time_s - m.meeting_since > wait or (time_s >= m.meeting_since and not self._expected(m, group)):
+            if time_s - m.meeting_since > wait or not self._expected(m, group):  # (nobody to wait for)
                 m.fallback = True
-        if m.fallback:  # nobody more is coming: cover what the group still sees, then go home
-            # (a slowed robot on its own goes straight home, where the team meets, rather than cover alone)
-            goal = self._explore(time_s, m, group) if len(group) > 1 or m.factor >= 1 else None
+        if m.fallback:  # nobody more is coming: the group covers what nobody is believed to have seen,
+            # then goes home; a robot alone goes straight home, where the whole team meets in the end and
+            # shares its map (alone, it would cover what the others it never met have seen)
+            goal = self._explore(time_s, m, group, self._unseen_frontier(m, view, group)) \
+                if len(group) > 1 else None
             if goal is None:
                 self._set_status(time_s, m, [self.minds[k] for k in sorted(group)], "returning")
                 return Command(goal=home)
             return _goal(goal)
+        if epoch.meeting is not None:  # straight there on its own map: its particle may be stuck on the way
+            return _goal(epoch.meeting)
         return _goal(own)
 
     def _expected(self, m: Mind, group: Group) -> list[str]:
         """The teammates outside the group that this robot believes will come to the meeting place:
-        not lost, and not believed to be returning home or failed."""
+        neither believed to be returning home or failed nor believed slowed (on a particle b > 1: a
+        slowed robot goes home instead, see ``_wanted_status``). A lost teammate is expected: it was away
+        from its particles (on a task or a gossip), and it comes to the meeting place the common belief
+        names like everybody else."""
         out = []
         for j in range(m.n):
             name = self.info.names[j]
-            if j in group or m.search_index(j) is None:
+            if j in group or self._believed_gone(m, j):
                 continue
-            if self._believed_gone(m, j):
+            b = m.search_index(j)
+            if b is not None and b > 1:
                 continue
             out.append(name)
         return out
@@ -738,12 +760,31 @@ class EpistemicController(Controller):
     def _frontier_cells(self, m: Mind, view: RobotView) -> np.ndarray:
         return view.map.frontiers() & ~m.dead
 
-    def _explore(self, time_s: float, m: Mind, group: Group) -> np.ndarray | None:
-        """A frontier goal on the (group-merged) map among the group's explorers (weighted Voronoi)."""
+    def _unseen_frontier(self, m: Mind, view: RobotView, group: Group) -> np.ndarray:
+        """The frontier of what the group has seen plus what ``m`` believes the teammates outside it have:
+        the predicted scans along the route of each teammate believed to be exploring or meeting, up to the
+        particle ``m`` believes it is on, its search index (robots on a task or a gossip, lost, gone home or
+        failed are not where their particles are)."""
+        epoch = m.epoch
+        assert epoch is not None
+        seen = np.zeros(self.info.grid.shape, dtype=bool)
+        for j in range(m.n):
+            name = self.info.names[j]
+            b = m.search_index(j)
+            if j in group or b is None or not m.state.holds(
+                    f"B[{m.name}] (status({name}, exploring) | status({name}, meeting))"):
+                continue
+            seen |= epoch.seen_by(j, b - 1)
+        own = view.map
+        return frontier_mask(own.free | (seen & epoch.map.free), own.unknown & ~seen) & ~m.dead
+
+    def _explore(self, time_s: float, m: Mind, group: Group, frontier: np.ndarray | None = None) -> np.ndarray | None:
+        """A frontier goal on the (group-merged) map among the group's explorers (weighted Voronoi);
+        ``frontier`` replaces the map's own."""
         view = group[m.index]
         grid = self.info.grid
         goal = retire_goal(grid, m.goal, view.nav_status, m.dead)
-        frontier = self._frontier_cells(m, view)
+        frontier = self._frontier_cells(m, view) if frontier is None else frontier
         if goal is not None and frontier[grid.to_cell(goal)] and \
                 time_s - m.goal_time < self.info.epistemic.reassign_s:
             return goal

@@ -22,7 +22,7 @@ from robotics_adapter.missions import run_mission
 from robotics_adapter.sweep.plan import MissionKey, SweepSpec, fingerprint, sweep_scenario
 from robotics_adapter.sweep.store import Store, open_store
 
-__all__ = ["run_sweep", "run_keyed"]
+__all__ = ["run_sweep", "run_keyed", "longest_first"]
 
 
 def run_keyed(base: Scenario, seed: int, key: MissionKey) -> dict[str, Any]:
@@ -60,11 +60,23 @@ def _dask(base: Scenario, seed: int, keys: list[MissionKey], address: str) -> It
             yield future.result()
 
 
+def longest_first(keys: Iterable[MissionKey]) -> list[MissionKey]:
+    """The missions in the order that keeps every worker busy to the end (longest expected first: the
+    flock's, which move at their slowest member's pace, then by team size and fault count), so that the
+    last ones to start are short.
+
+    >>> [(k.team_size, k.method) for k in longest_first([MissionKey(2, 0, 0, "ideal"), MissionKey(8, 0, 0, "ideal"),
+    ...                                                   MissionKey(2, 0, 0, "flock")])]
+    [(2, 'flock'), (8, 'ideal'), (2, 'ideal')]
+    """
+    return sorted(keys, key=lambda k: (k.method != "flock", -k.team_size, -k.faults, k))
+
+
 def run_sweep(spec: SweepSpec, out: Path, *, jobs: int | None = None, dask: str | None = None,
               progress: bool = True, on_record: Callable[[dict[str, Any]], None] | None = None) -> Store:
     """Run every mission of ``spec`` missing from ``out``; returns the store with all records."""
     store = open_store(out, seed=spec.seed, base_hash=fingerprint(spec.base))
-    pending = [key for key in spec.keys() if key not in store.done]
+    pending = longest_first([key for key in spec.keys() if key not in store.done])
     jobs = jobs if jobs is not None else (os.cpu_count() or 1)
     if jobs < 1:
         raise ConfigError(f"--jobs: must be >= 1, got {jobs}")

@@ -114,3 +114,26 @@ def test_joined_is_reachability_with_open_ends_against_networkx(seed):
     before = blocked.copy()
     assert joined(blocked, start, goal) == nx.has_path(_graph(opened), start, goal)
     assert np.array_equal(blocked, before)  # (its input is left alone)
+
+
+def _mapped(grid: GridSpec, cells: list[tuple[int, int]]) -> TeamMaps:
+    maps = TeamMaps(grid, 1, MappingConfig())
+    maps.update(free=np.array([], dtype=int), hit=np.array([r * grid.cols + c for r, c in cells]))
+    return maps
+
+
+def test_navigator_leaves_a_cell_sealed_only_by_its_four_neighbours():
+    """A robot can end up in a cell whose four neighbours are mapped as obstacles that touch at corners
+    (it came in diagonally): it gets out through its own 3 x 3 block, and only through it."""
+    grid = GridSpec(20, 20, 0.5)
+    start = (10, 10)
+    sealed = _mapped(grid, [(9, 10), (11, 10), (10, 9), (10, 11)])
+    nav = Navigator(grid, MotionConfig())
+    nav.set_goal(grid.center((2, 2)))
+    end = _follow(nav, sealed.view(0), grid.center(start))
+    assert nav.status == NAV_ARRIVED and np.hypot(*(end - grid.center((2, 2)))) <= MotionConfig().arrival_m
+    ring = [(r, c) for r in range(8, 13) for c in range(8, 13) if max(abs(r - 10), abs(c - 10)) == 2]
+    walled = _mapped(grid, ring)  # a wall around its block, not inside it: no way out
+    nav = Navigator(grid, MotionConfig())
+    nav.set_goal(grid.center((2, 2)))
+    assert nav.plan(grid.center(start), walled.view(0)) == NAV_UNREACHABLE

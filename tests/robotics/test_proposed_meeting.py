@@ -1,0 +1,29 @@
+"""Whom a robot waits for at the common meeting place, read off its epistemic state."""
+
+from __future__ import annotations
+
+from robotics_adapter.config import Scenario
+from robotics_adapter.methods.proposed import EpistemicController
+from robotics_adapter.simulator import Simulator
+
+
+def test_the_meeting_expects_the_lost_and_those_on_particle_one_not_the_slowed_or_the_gone() -> None:
+    """uav2 was announced going home; uav3 is believed on its first particle; ugv1 was found on none of
+    its particles (it is away on work the common belief does not know of, and comes to the meeting like
+    everybody); ugv2 was not at its first particle, so it is believed slowed, and a slowed robot goes
+    home instead of to the meeting."""
+    sim = Simulator(Scenario(team=("uav", "uav", "uav", "ugv", "ugv")), seed=0)
+    ctrl = EpistemicController()
+    ctrl.reset(sim.info)
+    me = ctrl.minds[0]
+    statuses = {name: "exploring" for name in sim.info.names} | {"uav2": "returning"}
+    me.state.reset(statuses, {name: 1 for name in sim.info.names})
+    me.state.lose_contact(own_track=1)
+    for b in (1, 2, 3):
+        me.state.perceive(f"~track(ugv1, {b})")
+    me.state.perceive("~track(ugv2, 1)")
+    group = {0: sim.views()[0]}
+    assert [me.search_index(j) for j in range(5)] == [1, 1, 1, None, 2]
+    assert ctrl._expected(me, group) == ["uav3", "ugv1"]
+    me.state.perceive("~track(uav3, 1)")  # uav3 was not at its first particle either: nobody else is coming
+    assert ctrl._expected(me, group) == ["ugv1"]
