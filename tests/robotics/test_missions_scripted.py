@@ -7,12 +7,14 @@ the mission's event list (never at hard-coded times), so the tests follow the st
 from __future__ import annotations
 
 import json
+import tomllib
 from pathlib import Path
 
 import pytest
 
 from del_core.errors import ConfigError
 from robotics_adapter import MissionResult, load_scenario, run_mission
+from robotics_adapter.config import scenario_from_dict
 from robotics_adapter.controller import Event
 
 MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
@@ -180,6 +182,18 @@ def test_lab_tasks_are_discovered_in_order_and_all_done(lab: MissionResult) -> N
     assert first_seen == ["tau1", "tau2", "tau3"]
     end = lab.mission_time_s
     assert lab.ask("uav1", end, "C[uav1,ugv1,ugv2] (done(tau1) & done(tau2) & done(tau3))")
+
+
+@pytest.mark.parametrize("joint", [(3.0, 4.8), (2.6, 0.6)])
+def test_lab_with_the_joint_task_elsewhere_every_task_is_found_and_done(joint: tuple[float, float]) -> None:
+    """Two places of the joint task where the team once went home with a task never found: a robot
+    sent from its frontier goal to the meeting place kept the goal, and arriving at the meeting marked
+    the 2 m around the goal visited."""
+    data = tomllib.loads((MISSIONS / "lab.toml").read_text())
+    placed = data["tasks"]["placed"]
+    data["tasks"]["placed"] = [dict(placed[0], position=list(joint)), *placed[1:]]
+    result = run_mission(scenario_from_dict(data), "proposed")
+    assert result.completed and all(t.completed_at_s is not None for t in result.tasks)
 
 
 def test_two_tasks_every_task_is_shared_before_it_is_done(two_tasks: MissionResult) -> None:
