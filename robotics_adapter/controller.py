@@ -66,6 +66,7 @@ class RobotView:
     component: tuple[int, ...]
     nav_status: str
     name: str = ""
+    nav_goal: np.ndarray | None = None  # the goal ``nav_status`` is about (metres), None when holding
 
 
 @dataclass(frozen=True, slots=True)

@@ -210,10 +210,24 @@ def _samples(polyline: np.ndarray, step_m: float) -> np.ndarray:
     return starts[segment] + t[:, None] * delta[segment]
 
 
-def retire_goal(grid: GridSpec, goal: np.ndarray | None, status: str, dead: np.ndarray) -> np.ndarray | None:
+def retire_goal(grid: GridSpec, goal: np.ndarray | None, status: str, dead: np.ndarray, *,
+                nav_goal: np.ndarray | None) -> np.ndarray | None:
     """An exploring goal after a step: ``None`` once the robot reached it (the cells within 2 m of it
-    are then marked in ``dead``, in place) or found it unreachable (within 1 m); else ``goal``."""
-    if goal is not None and status in (NAV_ARRIVED, NAV_UNREACHABLE):
-        dead |= grid.cells_within(goal, 2.0 if status == NAV_ARRIVED else 1.0)
-        return None
-    return goal
+    are then marked in ``dead``, in place) or found it unreachable (within 1 m); else ``goal``.
+
+    ``status`` is the navigator's, about ``nav_goal``: when the robot was sent elsewhere (a task, the
+    base, a meeting place), its "arrived" says nothing of ``goal``, which is then kept.
+
+    >>> grid = GridSpec(10, 10, 1.0)
+    >>> dead = np.zeros((10, 10), dtype=bool)
+    >>> goal = np.array([2.5, 2.5])
+    >>> retire_goal(grid, goal, NAV_ARRIVED, dead, nav_goal=np.array([8.5, 8.5])) is goal, bool(dead.any())
+    (True, False)
+    >>> retire_goal(grid, goal, NAV_ARRIVED, dead, nav_goal=goal), bool(dead[2, 2])
+    (None, True)
+    """
+    if goal is None or status not in (NAV_ARRIVED, NAV_UNREACHABLE) or nav_goal is None or \
+            grid.to_cell(goal) != grid.to_cell(nav_goal):
+        return goal
+    dead |= grid.cells_within(goal, 2.0 if status == NAV_ARRIVED else 1.0)
+    return None

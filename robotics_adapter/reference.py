@@ -132,7 +132,7 @@ class ReferenceController(Controller):
     def _frontier(self, time_s: float, view: RobotView, views: Group) -> np.ndarray | None:
         r = view.id
         grid = self.info.grid
-        goal = retire_goal(grid, self.goal[r], view.nav_status, self.dead[r])
+        goal = retire_goal(grid, self.goal[r], view.nav_status, self.dead[r], nav_goal=view.nav_goal)
         frontier = view.map.frontiers() & ~self.dead[r]
         if goal is not None:
             if frontier[grid.to_cell(goal)] and time_s - self.goal_time[r] < self.reassign_s:

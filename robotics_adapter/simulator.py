@@ -339,6 +339,7 @@ class Simulator:
                 component=component_of.get(r, (r,)),
                 nav_status=self.navigators[r].status,
                 name=self.names[r],
+                nav_goal=self.navigators[r].goal,  # (the navigator rebinds its goal, never writes into it)
             )
             for r in range(len(sc.team))
         ]

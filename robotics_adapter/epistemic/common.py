@@ -153,7 +153,7 @@ class CommonEpoch:
         free = np.unique(scan.free % cells)
         flat = self.log_odds.reshape(-1)
         flat[free] = np.maximum(flat[free] + self._miss, -self._clamp)
-        seen = self.seen_at.reshape(-1)  # (scan.free holds each robot's cells once: no repeated index)
+        seen = self.seen_at.reshape(-1)  # (a cell repeated for one robot carries one value: no .at needed)
         seen[scan.free] = np.minimum(seen[scan.free], self.travelled[scan.free // cells])
 
     def _goal(self, j: int) -> np.ndarray | None:

@@ -200,7 +200,7 @@ class FlockController(Controller):
     def _frontier_goal(self, time_s: float, view: RobotView) -> np.ndarray | None:
         """The leader's frontier goal on the shared map (kept until reached, dead or stale)."""
         grid = self.info.grid
-        self.goal = retire_goal(grid, self.goal, view.nav_status, self.dead)
+        self.goal = retire_goal(grid, self.goal, view.nav_status, self.dead, nav_goal=view.nav_goal)
         frontier = view.map.frontiers() & ~self.dead
         if self.goal is not None and frontier[grid.to_cell(self.goal)] and \
                 time_s - self.goal_time < self.reassign_s:

@@ -679,14 +679,6 @@ class EpistemicController(Controller):
         self._event(time_s, minds, "assign", _assignment_text(facts))
 
     def _command(self, time_s: float, m: Mind, group: Group) -> Command:
-        command = self._next_command(time_s, m, group)
-        if m.goal is not None and (command.goal is None or not np.allclose(command.goal, m.goal)):
-            # the navigator now serves another goal, so its "arrived" or "unreachable" will not be about
-            # this frontier goal: forget it rather than mark its surroundings visited (dead) later
-            m.goal = None
-        return command
-
-    def _next_command(self, time_s: float, m: Mind, group: Group) -> Command:
         view = group[m.index]
         home = (float(view.home[0]), float(view.home[1]))
         if m.status == "failed":
@@ -710,7 +702,6 @@ class EpistemicController(Controller):
             goal = self._explore(time_s, m, group)
             return _goal(goal) if goal is not None else Command(goal=home)
         epoch = m.epoch
-        own = epoch.particle(m.index, (m.track or 1) - 1)
         if epoch.meeting is not None and not m.fallback:
             distance = float(np.hypot(*(view.position - epoch.meeting)))
             speed = max(view.speed_mps * view.speed_factor, 1e-6)
@@ -732,7 +723,7 @@ class EpistemicController(Controller):
             return _goal(goal)
         if epoch.meeting is not None:  # straight there on its own map: its particle may be stuck on the way
             return _goal(epoch.meeting)
-        return _goal(own)
+        return _goal(epoch.particle(m.index, (m.track or 1) - 1))
 
     def _expected(self, m: Mind, group: Group) -> list[str]:
         """The teammates outside the group that this robot believes will come to the meeting place:
@@ -769,10 +760,10 @@ class EpistemicController(Controller):
         assert epoch is not None
         seen = np.zeros(self.info.grid.shape, dtype=bool)
         for j in range(m.n):
-            name = self.info.names[j]
-            b = m.search_index(j)
-            if j in group or b is None or not m.state.holds(
-                    f"B[{m.name}] (status({name}, exploring) | status({name}, meeting))"):
+            if j in group:
+                continue
+            name, b = self.info.names[j], m.search_index(j)
+            if b is None or not m.state.holds(f"B[{m.name}] (status({name}, exploring) | status({name}, meeting))"):
                 continue
             seen |= epoch.seen_by(j, b - 1)
         own = view.map
@@ -783,7 +774,7 @@ class EpistemicController(Controller):
         ``frontier`` replaces the map's own."""
         view = group[m.index]
         grid = self.info.grid
-        goal = retire_goal(grid, m.goal, view.nav_status, m.dead)
+        goal = retire_goal(grid, m.goal, view.nav_status, m.dead, nav_goal=view.nav_goal)
         frontier = self._frontier_cells(m, view) if frontier is None else frontier
         if goal is not None and frontier[grid.to_cell(goal)] and \
                 time_s - m.goal_time < self.info.epistemic.reassign_s:
