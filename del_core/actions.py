@@ -11,7 +11,7 @@ does not list. Action files are read and written by :mod:`del_core.files`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -23,7 +23,8 @@ from del_core.syntax import ActionBox, Atom, Formula, Not, conjunction
 
 __all__ = [
     "ActionModel", "public_announcement", "announce_whether", "private_announcement", "semi_private_announcement",
-    "public_assignment", "private_assignment", "perceive", "announce", "trivial_action", "compose",
+    "public_assignment", "private_assignment", "private_upgrade", "lose_sight", "perceive", "announce",
+    "trivial_action", "compose",
 ]
 
 
@@ -89,6 +90,73 @@ def private_assignment(assignment: Mapping[Atom, Formula] | Mapping[str, str], g
     return ActionModel(["e", "skip"], {}, {a: _identity(2) for a in group}, ["e"],
                        postconditions={"e": assignment}, others=_blind(2) if soft else _everyone_thinks_skip(2, 1),
                        plausibility={"others": [1, 0]} if soft else None, name=name)
+
+
+def private_upgrade(phi: Formula | str, group: Iterable[str], name: str = "upgrade_private", *,
+                    soft: bool = True) -> ActionModel:
+    """The group hears ``phi`` from a source it trusts but cannot check: a radical upgrade (Baltag and
+    Smets' ``[⇑phi]``) of the members' plausibility, seen only by them. They come to believe ``phi`` (if
+    some world they consider possible has it) and know nothing more; the others believe nothing happened
+    (``soft``: they cannot tell the events apart and find ``skip`` most plausible; else KD45, as for
+    :func:`private_announcement`).
+
+    Events ``up`` (pre phi) and ``down`` (pre ~phi), both designated, which members cannot tell apart
+    and rank ``up`` first; and ``skip``.
+
+    >>> from del_core import ModelBuilder
+    >>> m = (ModelBuilder(["a", "b"]).world("w1", "p").world("w0").partition("a", [["w1", "w0"]])
+    ...      .partition("b", [["w1", "w0"]]).designate("w0").build())
+    >>> m.update(private_upgrade("p", ["a"])).holds("B[a] p & ~K[a] p & ~p & ~B[b] p")
+    True
+    """
+    f = as_formula(phi)
+    members = BlockRelation(np.array([0, 0, 1]))
+    return ActionModel(["up", "down", "skip"], {"up": f, "down": Not(f)}, {a: members for a in group},
+                       ["up", "down"], others=_blind(3) if soft else _everyone_thinks_skip(3, 2),
+                       plausibility={"others": [1, 1, 0], **{a: [0, 1, 0] for a in group}} if soft
+                       else {a: [0, 1, 0] for a in group}, name=name)
+
+
+def lose_sight(watchers: Iterable[str], outcomes: Sequence[Mapping[Atom, Formula]], *, keepers: Iterable[str] = (),
+               preconditions: Sequence[Formula | str] | None = None, name: str = "lose_sight") -> ActionModel:
+    """The ``watchers`` stop seeing some atoms: nothing changes, but afterwards they consider each of the
+    ``outcomes`` (an assignment of those atoms, most plausible first) possible, and cannot tell which
+    holds. The ``keepers`` (e.g. the robot the atoms are about) still see them and see the watchers go;
+    every other agent did not notice: it cannot tell the action from nothing happening, which it finds
+    most plausible. Knowledge stays S5, so it stays true.
+
+    Events: ``keep`` (designated: no change; the watchers rank it last, below the outcomes, since it
+    repeats one of them), ``o1`` ... ``oN`` (outcome ``k`` assigned, under ``preconditions[k]``, e.g.
+    "only later particles"), and ``skip`` (nothing happened, for the agents who did not notice).
+
+    >>> from del_core import ModelBuilder
+    >>> m = ModelBuilder(["a", "b", "c"]).world("w", "p").designate("w")
+    >>> m = m.partition("a", [["w"]]).partition("b", [["w"]]).partition("c", [["w"]]).build()
+    >>> lost = m.update(lose_sight(["a"], [{Atom("p"): TOP}, {Atom("p"): BOTTOM}], keepers=["b"]))
+    >>> lost.holds("p & ~K[a] p & B[a] p & K[b] p & K[b] ~K[a] p & K[c] p & ~K[c] ~K[a] p & B[c] K[a] p")
+    True
+    """
+    outcomes = list(outcomes)
+    if not outcomes:
+        raise ActionError(f"action {name!r} needs at least one outcome")
+    if preconditions is not None and len(preconditions) != len(outcomes):
+        raise ActionError(f"action {name!r}: one precondition per outcome, got {len(preconditions)} for "
+                          f"{len(outcomes)}")
+    watching, keeping = tuple(dict.fromkeys(watchers)), tuple(dict.fromkeys(keepers))
+    both = set(watching) & set(keeping)
+    if both:
+        raise ActionError(f"action {name!r}: {', '.join(sorted(both))} cannot both watch and keep sight")
+    m = len(outcomes)
+    events = ["keep", *(f"o{k + 1}" for k in range(m)), "skip"]
+    pre: dict[str, Formula | str] = {f"o{k + 1}": c for k, c in enumerate(preconditions or [])}
+    post = {f"o{k + 1}": dict(o) for k, o in enumerate(outcomes)}
+    watch = BlockRelation(np.r_[np.zeros(m + 1, dtype=np.int64), 1])
+    relations: dict[str, Relation] = {a: watch for a in watching}
+    relations.update({a: _identity(m + 2) for a in keeping})
+    unaware = BlockRelation(np.r_[0, np.arange(1, m + 1), 0])  # keep ~ skip; the outcomes apart
+    ranks = {a: [m, *range(m), 0] for a in watching}
+    return ActionModel(events, pre, relations, ["keep"], post, {**ranks, "others": [1, *([0] * m), 0]},
+                       others=unaware, name=name)
 
 
 def perceive(agent: str, phi: Formula | str, name: str = "perceive", *, soft: bool = False) -> ActionModel:

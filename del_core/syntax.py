@@ -42,6 +42,7 @@ __all__ = [
     "SafeBelief",
     "Upgrade",
     "KnowsWhether",
+    "knowledge_as_belief",
     "Everybody",
     "Common",
     "Distributed",
@@ -620,6 +621,34 @@ def substitute(formula: Formula, mapping: Mapping[Atom, Formula]) -> Formula:
     def rebuild(node: Formula, kids: tuple[Formula, ...]) -> Formula:
         if isinstance(node, Atom):
             return mapping.get(node, node)
+        if all(k is c for k, c in zip(kids, node.children(), strict=True)):
+            return node
+        return node.with_children(kids)
+
+    return fold(formula, rebuild)
+
+
+def knowledge_as_belief(formula: Formula) -> Formula:
+    """The formula with knowledge read as belief: ``K`` as ``B``, ``M`` as ``Bd``, ``Kw[a] f`` as
+    ``B[a] f | B[a] ~f``, ``E[G] f`` as every member's ``B``, ``C`` as ``CB``. On a plausibility model
+    this reads ``K`` in KD45 (the most plausible worlds), as a private action whose outsiders believe
+    nothing happened leaves it; ``D`` keeps the knowledge relations.
+
+    >>> str(knowledge_as_belief(Knows("a", Believes("b", Atom("p"))) & Common(("a", "b"), Atom("q"))))
+    'B[a] B[b] p & CB[a,b] q'
+    """
+
+    def rebuild(node: Formula, kids: tuple[Formula, ...]) -> Formula:
+        if isinstance(node, Knows):
+            return Believes(node.agent, kids[0])
+        if isinstance(node, Possible):
+            return BelievesPossible(node.agent, kids[0])
+        if isinstance(node, KnowsWhether):
+            return Or(Believes(node.agent, kids[0]), Believes(node.agent, Not(kids[0])))
+        if isinstance(node, Everybody):
+            return conjunction([Believes(a, kids[0]) for a in node.group])
+        if isinstance(node, Common):
+            return CommonBelief(node.group, kids[0])
         if all(k is c for k, c in zip(kids, node.children(), strict=True)):
             return node
         return node.with_children(kids)

@@ -19,7 +19,7 @@ from tqdm import tqdm
 
 from del_core.errors import ConfigError
 from del_core.parsing import parse
-from del_core.syntax import Formula
+from del_core.syntax import Formula, modal_depth
 from robotics_adapter.config import Scenario, load_scenario, robot_names
 from robotics_adapter.methods import METHODS, make_controller, method_scenario
 from robotics_adapter.simulator import Simulator
@@ -45,6 +45,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--ask", action="append", default=[], metavar="ROBOT@TIME: FORMULA",
                      help="ask a formula of ROBOT's epistemic state at TIME s (repeatable), "
                           "e.g. 'uav1@42: B[uav1] track(ugv2, 2)'")
+    run.add_argument("--truth", action="append", default=[], metavar="TIME: FORMULA",
+                     help="ask whether a formula without modalities is true in the world at TIME s "
+                          "(repeatable), e.g. '37: done(tau1)'")
+    run.add_argument("--knowledge", choices=("sound", "paper"),
+                     help="how robots' K reads: sound (default: true knowledge, what was heard is belief) "
+                          "or paper (the paper's KD45 reading)")
     run.add_argument("-v", "--verbose", action="count", default=0, help="log the mission's events")
     run.add_argument("--seed", type=int, help="random seed (default: the scenario's)")
     run.add_argument("--team", help="comma-separated robot types, e.g. uav,ugv,ugv")
@@ -75,6 +81,8 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         scenario = dataclasses.replace(scenario, faults=dataclasses.replace(scenario.faults, count=args.faults))
     if args.global_comms:
         scenario = dataclasses.replace(scenario, comms=dataclasses.replace(scenario.comms, global_=True))
+    if args.knowledge is not None:
+        scenario = scenario.with_knowledge(args.knowledge)
     return scenario
 
 
@@ -108,10 +116,32 @@ def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formu
     return robot, time_s, parse(formula_text)
 
 
+def parse_truth_question(text: str) -> tuple[float, Formula]:
+    """``"37: done(tau1)"`` -> ``(37.0, formula)``: a formula without modalities; errors are one line.
+
+    >>> parse_truth_question("4.5: present(tau1) & ~done(tau1)")[0]
+    4.5
+    """
+    time_text, sep, formula_text = text.partition(":")
+    if not sep:
+        raise ConfigError(f"--truth: expected TIME: FORMULA, got {text!r}")
+    try:
+        time_s = float(time_text)
+    except ValueError:
+        raise ConfigError(f"--truth: the time must be a number of seconds, got {time_text.strip()!r}") from None
+    if not math.isfinite(time_s) or time_s < 0:
+        raise ConfigError(f"--truth: the time must be a finite number >= 0, got {time_text.strip()!r}")
+    formula = parse(formula_text)
+    if modal_depth(formula) > 0:
+        raise ConfigError(f"--truth: the world's truth is asked of formulas without modalities, got {formula}")
+    return time_s, formula
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     scenario = _scenario(args)
     questions = [parse_question(q, robot_names(scenario.team)) for q in args.ask]
+    truths = [parse_truth_question(q) for q in args.truth]
     if args.gif is not None:
         from robotics_adapter.render import check_animation_path  # matplotlib only when drawing
 
@@ -131,6 +161,7 @@ def run_command(args: argparse.Namespace) -> int:
         result = sim.run(make_controller(args.method), progress=lambda t: bar.update(round(t) - bar.n))
     result = dataclasses.replace(result, method=args.method)
     answers = [result.ask(robot, time_s, formula) for robot, time_s, formula in questions]
+    facts = [result.truth(time_s, formula) for time_s, formula in truths]
     done = sum(t.completed_at_s is not None for t in result.tasks)
     out = sys.stderr if args.json is not None and str(args.json) == "-" else sys.stdout
     print(f"scenario {scenario.name}, method {args.method}, seed {result.seed}, team {','.join(result.team)}: "
@@ -153,4 +184,6 @@ def run_command(args: argparse.Namespace) -> int:
             print(f"  t={event.time_s:7.1f}  {event.action:12s} {','.join(event.robots):18s} {event.text}", file=out)
     for (robot, time_s, formula), answer in zip(questions, answers, strict=True):
         print(f"{robot}@{time_s:g}: {formula}: {'true' if answer else 'false'}", file=out)
+    for (time_s, formula), fact in zip(truths, facts, strict=True):
+        print(f"world@{time_s:g}: {formula}: {'true' if fact else 'false'}", file=out)
     return 0 if result.completed else 1

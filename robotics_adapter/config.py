@@ -285,18 +285,22 @@ class EpistemicConfig:
 
     ``speed_factors`` are the particles' speeds as fractions of the robot's top speed, most likely
     first (the paper: 1.0, 0.6, 0.2); ``particles`` must equal their number. A robot perceives that a
-    teammate is not at a particle once within ``comms.range_m - perception_margin_m`` of it; a robot is
-    *tracking* particle b while within ``track_tolerance_m`` of it.
+    teammate is not at a particle once within ``comms.range_m - perception_margin_m`` of it, and a robot
+    is *on* particle b (``track(j, b)``) while it explores by it within ``perception_margin_m`` of it.
+    ``knowledge`` is how ``K`` reads in the robots' states: ``sound`` (true knowledge; what a robot heard
+    of absent teammates is belief) or ``paper`` (the paper's KD45 reading, where ``K`` may be false).
     """
 
     particles: int = 3
     speed_factors: tuple[float, ...] = (1.0, 0.6, 0.2)
     perception_margin_m: float = 2.0
-    track_tolerance_m: float = 1.5
     meeting_wait_s: float = 30.0
     reassign_s: float = 2.0
+    knowledge: str = "sound"
 
     def validate(self) -> None:
+        if self.knowledge not in ("sound", "paper"):
+            raise ConfigError(f"key 'epistemic.knowledge': 'sound' or 'paper', got {self.knowledge!r}")
         if not 1 <= self.particles <= 6:
             raise ConfigError(f"key 'epistemic.particles': must be between 1 and 6, got {self.particles}")
         if len(self.speed_factors) != self.particles:
@@ -308,7 +312,6 @@ class EpistemicConfig:
             raise ConfigError("key 'epistemic.speed_factors': must start at 1.0 and decrease (most likely first)")
         if self.perception_margin_m < 0:
             raise ConfigError("key 'epistemic.perception_margin_m': must be >= 0")
-        _positive("epistemic.track_tolerance_m", self.track_tolerance_m)
         _positive("epistemic.meeting_wait_s", self.meeting_wait_s)
         _positive("epistemic.reassign_s", self.reassign_s)
 
@@ -394,6 +397,12 @@ class Scenario:
     def with_seed(self, seed: int) -> Scenario:
         """A copy with another seed."""
         return dataclasses.replace(self, seed=int(seed))
+
+    def with_knowledge(self, knowledge: str) -> Scenario:
+        """A copy whose robots read knowledge as ``"sound"`` or ``"paper"`` (``epistemic.knowledge``)."""
+        epistemic = dataclasses.replace(self.epistemic, knowledge=knowledge)
+        epistemic.validate()
+        return dataclasses.replace(self, epistemic=epistemic)
 
 
 def load_scenario(path: str | Path) -> Scenario:

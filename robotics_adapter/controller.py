@@ -13,13 +13,16 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from robotics_adapter.config import EpistemicConfig, RobotType
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.mapping import OccupancyGrid
+
+if TYPE_CHECKING:
+    from robotics_adapter.epistemic.truth import TruthRecord
 
 __all__ = ["KnownTask", "Sighting", "RobotView", "Command", "MissionInfo", "Controller", "Event", "MissionLog",
            "BeliefTimeline", "Group", "Overlay"]
@@ -143,6 +146,7 @@ class MissionLog:
 
     events: list[Event] = field(default_factory=list)
     beliefs: BeliefTimeline | None = None
+    truth: TruthRecord | None = None  # each robot's own status and track over time
 
 
 class Controller(ABC):

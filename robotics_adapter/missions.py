@@ -24,9 +24,12 @@ __all__ = ["run_mission"]
 
 def run_mission(scenario: Scenario, method: str | Controller = "proposed", seed: int | None = None,
                 frame_every_s: float | None = None,
-                progress: Callable[[float], None] | None = None) -> MissionResult:
+                progress: Callable[[float], None] | None = None, knowledge: str | None = None) -> MissionResult:
     """Run a whole mission of ``scenario`` with a method name (``"proposed"``, ``"ideal"``, ``"flock"``,
-    ``"reference"``; ``ideal`` switches global communication on) or a controller."""
+    ``"reference"``; ``ideal`` switches global communication on) or a controller. ``knowledge``
+    (``"sound"`` or ``"paper"``) overrides the scenario's ``epistemic.knowledge`` reading."""
+    if knowledge is not None:
+        scenario = scenario.with_knowledge(knowledge)
     if isinstance(method, str):
         controller, scenario = make_controller(method), method_scenario(method, scenario)
     else:

@@ -23,6 +23,7 @@ from typing import Any
 from del_core.errors import ConfigError
 from del_core.parsing import as_formula
 from robotics_adapter.controller import BeliefTimeline, Event
+from robotics_adapter.epistemic.truth import TruthRecord, truth_at
 
 __all__ = ["TaskRecord", "RobotRecord", "FaultRecord", "FaultPlan", "MissionResult"]
 
@@ -38,6 +39,7 @@ class TaskRecord:
     discovered_at_s: float | None
     discovered_by: int | None
     completed_at_s: float | None
+    name: str = ""  # tau1, tau2, ... in the order the team discovered the tasks ("" if never)
 
 
 @dataclass(frozen=True, slots=True)
@@ -91,6 +93,7 @@ class MissionResult:
     fault_plan: tuple[FaultPlan, ...] = ()
     events: tuple[Event, ...] = ()
     beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
+    truth_record: TruthRecord | None = field(default=None, compare=False, repr=False)
 
     def ask(self, robot: str, time_s: float, formula: Any) -> bool:
         """Whether ``formula`` holds in ``robot``'s epistemic state after every event with time <= ``time_s``.
@@ -108,6 +111,21 @@ class MissionResult:
         if self.beliefs is None:
             raise ConfigError(f"method {self.method or self.controller!r} keeps no epistemic states to ask")
         return self.beliefs.holds(robot, float(time_s), parsed)
+
+    def truth(self, time_s: float, formula: Any) -> bool:
+        """Whether a formula without modalities is true in the world at ``time_s``: the robots' statuses
+        and tracks as their controller had them, ``present``/``done`` from the tasks' discovery and
+        completion times (the meanings are in :mod:`robotics_adapter.epistemic.atoms`).
+
+        Errors as for :meth:`ask`, and a formula with a modality is a :class:`~del_core.errors.ConfigError`.
+        """
+        parsed = as_formula(formula)
+        if not 0.0 <= float(time_s) <= self.mission_time_s + 1e-9:
+            raise ConfigError(f"time {time_s:g} s lies outside the mission (0 to {self.mission_time_s:g} s)")
+        if self.truth_record is None:
+            raise ConfigError(f"method {self.method or self.controller!r} keeps no record of statuses and tracks")
+        tasks = {t.name: (t.discovered_at_s, t.completed_at_s) for t in self.tasks if t.name}
+        return truth_at(self.truth_record, tasks, float(time_s), parsed)
 
     def to_dict(self, reproducible: bool = False) -> dict[str, Any]:
         """Plain data for JSON (times in s rounded to ms, distances to mm, coverage to 4 digits)."""
@@ -128,6 +146,7 @@ class MissionResult:
             "tasks": [
                 {
                     "id": t.id,
+                    "name": t.name,
                     "position": [_ms(t.position[0]), _ms(t.position[1])],
                     "requires": dict(sorted(t.requires.items())),
                     "duration_s": _ms(t.duration_s),

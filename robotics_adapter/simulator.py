@@ -426,7 +426,7 @@ class Simulator:
         at_base = self.at_base()
         tasks = tuple(
             TaskRecord(t.id, t.position, dict(t.requires), t.duration_s, self.discovered_at[k],
-                       self.discovered_by[k], self.tracker.completed_at[k])
+                       self.discovered_by[k], self.tracker.completed_at[k], self.task_names[k] or "")
             for k, t in enumerate(self.world.tasks)
         )
         robots = tuple(
@@ -446,6 +446,7 @@ class Simulator:
             fault_plan=tuple(FaultPlan(self.names[f.robot], f.time_s, f.speed_factor) for f in self.faults),
             events=tuple(log.events) if log is not None else (),
             beliefs=log.beliefs if log is not None else None,
+            truth_record=log.truth if log is not None else None,
         )
 
 

@@ -47,7 +47,6 @@ most 8: private actions for different groups add views, which contraction merges
 
 from __future__ import annotations
 
-import re
 from collections import OrderedDict
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from math import prod
@@ -59,12 +58,14 @@ from scipy.sparse import csgraph
 from del_core.actions import ActionModel, private_announcement, private_assignment
 from del_core.actions import perceive as perceive_action
 from del_core.bisimulation import bisimulation_classes, bisimulation_contraction
-from del_core.errors import EpiplanError, ModelError, UnknownAgentError
+from del_core.errors import ModelError, UnknownAgentError
 from del_core.models import KripkeModel, SubsetNames
 from del_core.parsing import as_formula
 from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation, dense_closure, dense_union
-from del_core.syntax import BOTTOM, TOP, And, Atom, Common, Formula, Not, agents_of, atoms_of, conjunction
+from del_core.syntax import BOTTOM, TOP, And, Atom, Common, Formula, Not, conjunction
 from del_core.update import product_update
+from robotics_adapter.epistemic.atoms import STATUSES
+from robotics_adapter.epistemic.vocabulary import Fact, GroundingError, UnknownAtomError, Vocabulary, is_task
 
 __all__ = [
     "STATUSES",
@@ -75,24 +76,7 @@ __all__ = [
     "product_model",
 ]
 
-STATUSES: tuple[str, ...] = ("exploring", "gossiping", "tasking", "meeting", "returning", "failed")
 MAX_PRODUCT_WORLDS = 2_000_000
-
-_TASK = re.compile(r"tau[1-9][0-9]*\Z")
-
-Fact = str | Formula
-
-
-class UnknownAtomError(EpiplanError, KeyError):
-    """An atom (or component key) outside the grounding vocabulary; the message says what is known."""
-
-    def __str__(self) -> str:  # KeyError would otherwise quote the message
-        return str(self.args[0]) if self.args else ""
-
-
-class GroundingError(EpiplanError, ValueError):
-    """A fact that is not a literal, contradictory facts, an observation inconsistent with the state,
-    a group without the owner, or a product too large to build."""
 
 
 # -- products of models over disjoint atoms ----------------------------------------------------------
@@ -318,7 +302,7 @@ def contract(model: KripkeModel) -> KripkeModel:
 # -- the factored state ------------------------------------------------------------------------------
 
 
-class EpistemicState:
+class EpistemicState(Vocabulary):
     """One robot's (the ``owner``'s) factored epistemic state; see the module docstring.
 
     Starts as after ``reset`` with every robot exploring on its particle 1 and no task heard of.
@@ -327,19 +311,11 @@ class EpistemicState:
     """
 
     def __init__(self, owner: str, robots: Sequence[str], n_particles: int = 3, *, contract: bool = True) -> None:
-        names = tuple(robots)
-        if not names or len(set(names)) != len(names):
-            raise GroundingError(f"robots must be distinct and non-empty, got {list(names)}")
-        for name in names:
-            if not isinstance(name, str) or not name.isidentifier() or _TASK.match(name):
-                raise GroundingError(f"a robot name must be an identifier and not a task name, got {name!r}")
+        super().__init__(robots, n_particles)
+        names = self.robots
         if owner not in names:
             raise UnknownAgentError(f"owner {owner!r} is not one of the robots {', '.join(names)}")
-        if isinstance(n_particles, bool) or not isinstance(n_particles, int) or n_particles < 1:
-            raise GroundingError(f"n_particles must be a positive integer, got {n_particles!r}")
         self.owner = owner
-        self.robots: tuple[str, ...] = names
-        self.n_particles = n_particles
         self.contract = contract
         self._components: dict[str, KripkeModel] = {}
         self._initial: dict[str, KripkeModel] = {}
@@ -351,84 +327,11 @@ class EpistemicState:
         self._blocks_one = {a: one for a in names}
         self.reset({r: "exploring" for r in names})
 
-    # -- vocabulary ------------------------------------------------------------------------------
-    def _vocabulary(self) -> str:
-        return (f"known atoms: track(j, b) for j in {{{', '.join(self.robots)}}} and 1 <= b <= {self.n_particles}; "
-                f"status(j, s) for s in {{{', '.join(STATUSES)}}}; present(tauK), done(tauK) for K >= 1")
-
-    def _key_of(self, atom: Atom) -> str:
-        """The component an atom belongs to (a robot or a task name), or :class:`UnknownAtomError`."""
-        args = atom.args
-        if atom.name == "track" and len(args) == 2 and args[0] in self.robots and isinstance(args[1], int) \
-                and 1 <= args[1] <= self.n_particles:
-            return str(args[0])
-        if atom.name == "status" and len(args) == 2 and args[0] in self.robots and args[1] in STATUSES:
-            return str(args[0])
-        if atom.name in ("present", "done") and len(args) == 1 and isinstance(args[0], str) and _TASK.match(args[0]):
-            return args[0]
-        raise UnknownAtomError(f"unknown atom {atom}: {self._vocabulary()}")
-
-    def _track(self, robot: str, b: int) -> Atom:
-        return Atom("track", (robot, b))
-
-    def _status(self, robot: str, status: str) -> Atom:
-        return Atom("status", (robot, status))
-
-    def _literal(self, fact: Fact) -> tuple[str, Atom, bool]:
-        """``(component, atom, positive)`` of a literal ``atom`` or ``~atom``."""
-        formula = as_formula(fact)
-        positive = True
-        if isinstance(formula, Not):
-            formula, positive = formula.operand, False
-        if not isinstance(formula, Atom):
-            raise GroundingError(f"a fact must be a literal (an atom or its negation), got {as_formula(fact)}")
-        return self._key_of(formula), formula, positive
-
-    def _by_component(self, facts: Iterable[Fact]) -> dict[str, list[tuple[Atom, bool]]]:
-        items = [facts] if isinstance(facts, str | Formula) else list(facts)
-        if not items:
-            raise GroundingError("no facts given")
-        grouped: dict[str, list[tuple[Atom, bool]]] = {}
-        for fact in items:
-            key, atom, positive = self._literal(fact)
-            grouped.setdefault(key, []).append((atom, positive))
-        return grouped
-
     def _group(self, group: Iterable[str]) -> tuple[str, ...]:
-        members = tuple(dict.fromkeys([group] if isinstance(group, str) else group))
-        unknown = [a for a in members if a not in self.robots]
-        if unknown:
-            raise UnknownAgentError(f"unknown robot(s) {', '.join(map(repr, unknown))} in a group; "
-                                    f"the robots are {', '.join(self.robots)}")
+        members = self._members(group)
         if self.owner not in members:
             raise GroundingError(f"the group {list(members)} must contain the state's owner {self.owner!r}")
         return members
-
-    def _completion(self, key: str, literals: list[tuple[Atom, bool]]) -> dict[Atom, Formula]:
-        """The assignment for literals of one component: status and track are one-hot (a positive
-        literal sets its siblings false); negative track literals without a positive one mean "tracks
-        nothing"; any other literal sets just its atom."""
-        explicit: dict[Atom, bool] = {}
-        for atom, positive in literals:
-            if explicit.get(atom, positive) != positive:
-                raise GroundingError(f"contradictory facts about {atom}")
-            explicit[atom] = positive
-        values: dict[Atom, bool] = {}
-        if key in self.robots:
-            statuses = [a for a, v in explicit.items() if a.name == "status" and v]
-            tracks = [a for a, v in explicit.items() if a.name == "track" and v]
-            if len(statuses) > 1 or len(tracks) > 1:
-                raise GroundingError(f"contradictory facts about {key}: {', '.join(map(str, statuses + tracks))} "
-                                     "(status and track are one-hot)")
-            if statuses:
-                values.update({self._status(key, s): self._status(key, s) == statuses[0] for s in STATUSES})
-            if tracks or any(a.name == "track" for a in explicit):
-                values.update({self._track(key, b): self._track(key, b) in tracks
-                               for b in range(1, self.n_particles + 1)})
-        for atom, value in explicit.items():
-            if values.setdefault(atom, value) != value:
-                raise GroundingError(f"contradictory facts about {key}: {atom} is both true and false")
-        return {atom: TOP if value else BOTTOM for atom, value in values.items()}
 
     # -- components ------------------------------------------------------------------------------
     def _prior(self, task: str) -> KripkeModel:
@@ -459,7 +362,7 @@ class EpistemicState:
         """The component of a robot (its track and status) or of a task (its prior if never heard of)."""
         if key in self.robots:
             return self._components[key]
-        if isinstance(key, str) and _TASK.match(key):
+        if isinstance(key, str) and is_task(key):
             return self._components.get(key) or self._prior(key)
         raise UnknownAtomError(f"unknown component {key!r}: the components are the robots "
                                f"{', '.join(self.robots)} and the tasks tauK (K >= 1)")
@@ -621,7 +524,7 @@ class EpistemicState:
 
     def assign(self, group: Iterable[str], facts: Iterable[Fact]) -> None:
         """A private ontic change seen by ``group`` (the owner in it): a fault ``track(ugv2, 2)``, a new
-        status, ``done(tau1)``. Status and track are one-hot; ``~track(j, b)`` alone: tracks nothing."""
+        status, ``done(tau1)``. Status and track are one-hot; every ``~track(j, b)``: on no particle."""
         members = self._group(group)
         grouped = self._by_component(facts)
         completions = {key: self._completion(key, literals) for key, literals in grouped.items()}
@@ -671,16 +574,6 @@ class EpistemicState:
                 _ANSWERS.popitem(last=False)
         self._answers[formula] = (keys, models, answer)
         return answer
-
-    def _formula_keys(self, f: Formula) -> tuple[str, ...]:
-        """The components ``f`` mentions: robots in team order, then tasks by number."""
-        unknown = sorted(agents_of(f) - set(self.robots))
-        if unknown:
-            raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "
-                                    f"the robots are {', '.join(self.robots)}")
-        keys = {self._key_of(a) for a in atoms_of(f)}
-        robots = [r for r in self.robots if r in keys]
-        return (*robots, *sorted(keys - set(robots), key=lambda t: int(t[3:])))
 
     def joint_model(self, tasks: Iterable[str] = ()) -> KripkeModel:
         """The test oracle: the product of the components right after the last reset (and the priors of

@@ -36,7 +36,6 @@ search index is the least b that i does not know to be wrong.
 
 from __future__ import annotations
 
-import bisect
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -66,14 +65,15 @@ from robotics_adapter.controller import (
 )
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
-from robotics_adapter.epistemic.grounding import EpistemicState
+from robotics_adapter.epistemic.readings import MissionKnowledge
 from robotics_adapter.epistemic.travel import GridTravelTimes
+from robotics_adapter.epistemic.truth import TruthRecord
 from robotics_adapter.mapping import frontier_mask
 from robotics_adapter.navigation import retire_goal
 from robotics_adapter.planning import inflate
 from robotics_adapter.tasks import can_staff
 
-__all__ = ["EpistemicController", "Mind", "BeliefHistory", "PlanStep"]
+__all__ = ["EpistemicController", "Mind", "PlanStep"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -84,42 +84,20 @@ class PlanStep:
     target: str = ""
 
 
-class BeliefHistory:
-    """Every robot's epistemic state after each of its events (answers ``MissionResult.ask``)."""
-
-    def __init__(self, names: tuple[str, ...]) -> None:
-        self._times: dict[str, list[float]] = {n: [] for n in names}
-        self._states: dict[str, list[EpistemicState]] = {n: [] for n in names}
-
-    def record(self, robot: str, time_s: float, state: EpistemicState) -> None:
-        times = self._times[robot]
-        if times and times[-1] == time_s:
-            self._states[robot][-1] = state.copy()
-            return
-        times.append(time_s)
-        self._states[robot].append(state.copy())
-
-    def state_at(self, robot: str, time_s: float) -> EpistemicState:
-        """``robot``'s state after every event with time <= ``time_s``."""
-        k = bisect.bisect_right(self._times[robot], time_s + 1e-9) - 1
-        return self._states[robot][max(k, 0)]
-
-    def holds(self, robot: str, time_s: float, formula: Any) -> bool:
-        return self.state_at(robot, time_s).holds(formula)
-
-
 class Mind:
     """Robot ``index``'s own beliefs and intentions (see the module docstring)."""
 
-    def __init__(self, index: int, info: MissionInfo) -> None:
+    def __init__(self, index: int, info: MissionInfo, knowledge: MissionKnowledge) -> None:
         self.index = index
         self.info = info
         self.name = info.names[index]
         self.n = len(info.names)
         self.nb = info.epistemic.particles
-        self.state = EpistemicState(self.name, info.names, self.nb)
+        self.knowledge = knowledge
         self.status = "exploring"
-        self.track: int | None = 1
+        self.track: int | None = 1     # the particle this robot steers by when it explores apart
+        self.on_track: int | None = 1  # the truth of track(self, b): steering by b and within the margin of it
+        self.steering = True           # whether it explores by its own particle (or, all connected, explores)
         self.factor = 1.0
         self.plan: list[PlanStep] = []
         self.epoch: CommonEpoch | None = None
@@ -141,12 +119,17 @@ class Mind:
         self.dead = np.zeros(info.grid.shape, dtype=bool)
 
     # -- asking the epistemic state ---------------------------------------------------------------
+    def believes(self, formula: Any) -> bool:
+        """Whether ``formula`` holds in this robot's state now (decisions ask beliefs, ``B``, which
+        both readings share)."""
+        return self.knowledge.holds(self.name, formula)
+
     def search_index(self, j: int) -> int | None:
-        """The most plausible particle (1-based) of teammate j that this robot does not know to be
-        wrong: the least b with ``~K[i] ~track(j, b)``; None when it knows j is on none (lost)."""
+        """The most plausible particle (1-based) of teammate j that this robot does not believe to be
+        wrong: the least b with ``~B[i] ~track(j, b)``; None when it believes j is on none (lost)."""
         me, other = self.name, self.info.names[j]
         for b in range(1, self.nb + 1):
-            if not self.state.holds(f"K[{me}] ~track({other}, {b})"):
+            if not self.believes(f"B[{me}] ~track({other}, {b})"):
                 return b
         return None
 
@@ -174,8 +157,9 @@ class EpistemicController(Controller):
 
     def reset(self, info: MissionInfo) -> None:
         self.info = info
-        self.minds = [Mind(i, info) for i in range(len(info.team))]
-        self.history = BeliefHistory(info.names)
+        self.knowledge = MissionKnowledge(info.epistemic.knowledge, info.names, info.epistemic.particles)
+        self.minds = [Mind(i, info, self.knowledge) for i in range(len(info.team))]
+        self.truth = TruthRecord(info.names)
         self.events: list[Event] = []
         self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] | None = None
         self._epochs: dict[float, CommonEpoch] = {}
@@ -185,9 +169,11 @@ class EpistemicController(Controller):
         self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
         self._perceive_radius = max(info.comms_range_m - info.epistemic.perception_margin_m, 0.0) \
             if np.isfinite(info.comms_range_m) else np.inf
+        for m in self.minds:
+            self.truth.note(0.0, m.name, m.status, m.on_track)
 
     def log(self) -> MissionLog:
-        return MissionLog(events=self.events, beliefs=self.history)
+        return MissionLog(events=self.events, beliefs=self.knowledge.history, truth=self.truth)
 
     def overlay(self) -> Overlay:
         epoch = next((m.epoch for m in self.minds if m.epoch is not None), None)
@@ -211,8 +197,7 @@ class EpistemicController(Controller):
     # -- bookkeeping ------------------------------------------------------------------------------
     def _event(self, time_s: float, minds: list[Mind], action: str, text: str = "") -> None:
         self.events.append(Event(time_s, tuple(m.name for m in minds), action, text))
-        for m in minds:
-            self.history.record(m.name, time_s, m.state)
+        self.knowledge.record(time_s)
 
     # -- the step ---------------------------------------------------------------------------------
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
@@ -230,7 +215,13 @@ class EpistemicController(Controller):
             self._local(time_s, minds, group)
         for mind in minds:
             mind.group = members
-        return {m.index: self._command(time_s, m, group) for m in minds}
+        commands = {}
+        for m in minds:
+            m.steering = False
+            commands[m.index] = self._command(time_s, m, group)
+        for m in minds:
+            self.truth.note(time_s, m.name, m.status, m.on_track)
+        return commands
 
     def _faults(self, time_s: float, mind: Mind, view: RobotView) -> None:
         if view.speed_factor == mind.factor:
@@ -238,17 +229,30 @@ class EpistemicController(Controller):
         mind.factor = view.speed_factor
         factors = self.info.epistemic.speed_factors
         feasible = [b + 1 for b, f in enumerate(factors) if f <= mind.factor + 1e-9]
-        track = feasible[0] if feasible and mind.factor > 0 else None
-        facts = []
-        if track != mind.track:
-            mind.track = track
-            facts = [f"track({mind.name}, {track})"] if track is not None else \
-                [f"~track({mind.name}, {b})" for b in range(1, mind.nb + 1)]
+        mind.track = feasible[0] if feasible and mind.factor > 0 else None
         if mind.factor <= 0:
             mind.plan = []
-        if facts:
-            mind.state.assign([mind.name], facts)
-            self._event(time_s, [mind], "assign", _assignment_text(facts))
+
+    def _refresh_tracks(self, time_s: float, minds: list[Mind], group: Group) -> None:
+        """The truth of ``track``: a robot is on particle b while it steers by b and is within the
+        perception margin of it (connected to everyone, the particles are the robots themselves). The
+        group sees a member's change."""
+        epoch = minds[0].epoch
+        margin = self.info.epistemic.perception_margin_m
+        for m in minds:
+            on = m.track
+            if on is not None and epoch is not None:
+                gap = float(np.hypot(*(group[m.index].position - epoch.particle(m.index, on - 1))))
+                on = on if m.steering and gap <= margin else None
+            if on != m.on_track:
+                self._set_on_track(time_s, m, on, minds)
+
+    def _set_on_track(self, time_s: float, m: Mind, on: int | None, witnesses: list[Mind]) -> None:
+        m.on_track = on
+        facts = [f"track({m.name}, {on})"] if on is not None else [f"~track({m.name}, {b})" for b in range(1, m.nb + 1)]
+        self.knowledge.assign([x.name for x in witnesses], facts)
+        self._event(time_s, witnesses, "assign", _assignment_text(facts))
+        self.truth.note(time_s, m.name, m.status, m.on_track)
 
     # -- globally connected -----------------------------------------------------------------------
     def _global(self, time_s: float, minds: list[Mind], group: Group) -> None:
@@ -260,6 +264,7 @@ class EpistemicController(Controller):
             m.epoch = None
             m.meeting_since = None
             m.fallback = False
+        self._refresh_tracks(time_s, minds, group)
         planned = {s.target for m in minds for s in m.plan if s.kind == "task"}
         orphans = frozenset(t.name for t in minds[0].open_tasks() if t.name not in planned)  # e.g. given up
         orphaned = bool(orphans) and orphans != self._orphans  # (once per set: some may be unstaffable)
@@ -283,11 +288,10 @@ class EpistemicController(Controller):
         statuses = {m.name: m.status for m in minds}
         tracks = {m.name: (1 if m.status != "failed" else None) for m in minds}
         for m in minds:
-            m.track = tracks[m.name]
+            m.track = m.on_track = tracks[m.name]
         present = sorted(minds[0].tasks)
         done = sorted(minds[0].done)
-        for m in minds:
-            m.state.reset(statuses, tracks, present=present, done=done)
+        self.knowledge.reset(statuses, tracks, present, done)
         omega = [f"status({n}, {s})" for n, s in statuses.items()]
         omega += [f"present({t})" for t in present] + [f"done({t})" for t in done]
         self._event(time_s, minds, "reset", " & ".join(omega))
@@ -302,13 +306,13 @@ class EpistemicController(Controller):
         epoch.advance_to(time_s)
         members = tuple(m.index for m in minds)
         views = [group[m.index] for m in minds]
-        for m in minds:
-            self._part(time_s, m, members)
+        self._part(time_s, minds, members)
+        self._refresh_tracks(time_s, minds, group)
         met = len(minds) > 1 and any(m.group != members for m in minds)
         news = met and self._news(minds)
         if met:
             self._meet(time_s, minds, group)
-        new = self._hear_tasks(minds, views, perceive=not met)
+        new = self._hear_tasks(minds, views)
         done = self._hear_done(minds, views)
         lost_someone = False
         for m in minds:
@@ -332,8 +336,8 @@ class EpistemicController(Controller):
         m.meeting_since = None
         m.heard = {}
         m.met_track = {}
-        m.state.lose_contact(own_track=m.track)
-        self._event(time_s, [m], "lose_contact")
+        self.knowledge.lose_contact()
+        self._event(time_s, [m], "lose_contact", f"~K[{m.name}] track(j, b) for every teammate j")
 
     def _news(self, minds: list[Mind]) -> bool:
         """Whether a meeting brings the group something to re-plan for: a task or a finished task that
@@ -344,26 +348,29 @@ class EpistemicController(Controller):
         return any(set(m.tasks) != tasks or m.done != done for m in minds) or any(
             s.kind == "gossip" and s.target in names for m in minds for s in m.plan)
 
-    def _part(self, time_s: float, m: Mind, members: tuple[int, ...]) -> None:
-        """Teammates of the last local group that are out of reach now: contact lost with them, from the
-        particle each announced (it may have changed since)."""
-        gone = [j for j in m.group if j not in members and j != m.index and len(m.group) < m.n]
-        if not gone:
-            return
-        first = {self.info.names[j]: m.met_track.get(j) for j in gone}
-        known = {name: b for name, b in first.items() if b is not None}
-        if not known:
-            return
-        m.state.lose_contact(own_track=m.track, robots=sorted(known), first=known)
-        self._event(time_s, [m], "lose_contact", " & ".join(f"~K[{m.name}] track({n}, {b})"
-                                                             for n, b in sorted(known.items())))
+    def _part(self, time_s: float, minds: list[Mind], members: tuple[int, ...]) -> None:
+        """Teammates of the last local group that are out of reach now: the members who were with them
+        lose sight of them, from the particle each steered by at the meeting (it may have changed since)."""
+        watchers: dict[tuple[tuple[int, ...], tuple[tuple[str, int], ...]], list[Mind]] = {}
+        for m in minds:
+            gone = [j for j in m.group if j not in members and j != m.index and len(m.group) < m.n]
+            first = {self.info.names[j]: m.met_track.get(j) for j in gone}
+            known = tuple(sorted((name, b) for name, b in first.items() if b is not None))
+            if known:
+                watchers.setdefault((m.group, known), []).append(m)
+        for (_, known), who in watchers.items():
+            gone_first = dict(known)
+            self.knowledge.part([w.name for w in who], gone_first)
+            names = ",".join(w.name for w in who)
+            self._event(time_s, who, "lose_contact", " & ".join(f"~K[{names}] track({n}, {b})"
+                                                                 for n, b in known))
 
     def _meet(self, time_s: float, minds: list[Mind], group: Group) -> None:
         names = [m.name for m in minds]
         facts: list[str] = []
         for m in minds:
             facts.append(f"status({m.name}, {m.status})")
-            facts += [f"track({m.name}, {m.track})"] if m.track is not None else \
+            facts += [f"track({m.name}, {m.on_track})"] if m.on_track is not None else \
                 [f"~track({m.name}, {b})" for b in range(1, m.nb + 1)]
         tasks: dict[str, KnownTask] = {}
         done: set[str] = set()
@@ -375,8 +382,8 @@ class EpistemicController(Controller):
                 if j not in group and (j not in heard or t > heard[j][0]):
                     heard[j] = (t, s)
         facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
-        facts += [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
-        facts += self._misses(minds, group)
+        rumours = [f"status({self.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
+        rumours += self._misses(minds, group)
         promises = _merge_promises(minds)
         away: dict[int, tuple[float, np.ndarray]] = {}  # where absent teammates are working, relayed
         for m in minds:
@@ -386,7 +393,6 @@ class EpistemicController(Controller):
         for m in minds:
             m.away.update(away)
             m.promises = {tau: dict(who) for tau, who in promises.items()}
-            m.state.announce(names, facts)
             m.tasks.update(tasks)
             m.done |= done
             m.heard.update(heard)
@@ -394,7 +400,8 @@ class EpistemicController(Controller):
                 if other is not m:
                     m.heard[other.index] = (time_s, other.status)
                     m.met_track[other.index] = other.track
-        self._event(time_s, minds, "announce", " & ".join(facts))
+        self.knowledge.meet(names, facts, rumours)
+        self._event(time_s, minds, "announce", " & ".join(facts + rumours))
 
     def _misses(self, minds: list[Mind], group: Group) -> list[str]:
         """What the members know of where absent teammates are not, shared: every particle before the
@@ -432,7 +439,10 @@ class EpistemicController(Controller):
             p = epoch.particle(j, b - 1)
             if float(np.hypot(*(view.position - p))) <= self._perceive_radius:
                 fact = f"~track({self.info.names[j]}, {b})"
-                m.state.perceive(fact)
+                sought = self.minds[j]
+                if sought.on_track == b:  # out of range of m, so more than the margin from its particle
+                    self._set_on_track(time_s, sought, None, [sought])
+                self.knowledge.perceive(m.name, fact)
                 self._event(time_s, [m], "perceive", fact)
                 if m.search_index(j) is None:
                     lost = True
@@ -453,9 +463,10 @@ class EpistemicController(Controller):
         return xy
 
     # -- tasks ------------------------------------------------------------------------------------
-    def _hear_tasks(self, minds: list[Mind], views: list[RobotView], perceive: bool = True) -> bool:
-        """Tasks in the members' views that a member has not heard of. A robot alone perceives them
-        (``perceive(i, present(tau))``); a connected group shares them at once (``announce``)."""
+    def _hear_tasks(self, minds: list[Mind], views: list[RobotView]) -> bool:
+        """Tasks in the members' views that no member has heard of. A robot alone perceives them
+        (``perceive(i, present(tau))``); a connected group shares them at once (``announce``); the whole
+        team announces them with everything else (``reset``)."""
         fresh: dict[str, KnownTask] = {}
         for m, view in zip(minds, views, strict=True):
             for task in view.tasks.values():
@@ -467,13 +478,8 @@ class EpistemicController(Controller):
         facts = [f"present({name})" for name in sorted(fresh)]
         for m in minds:
             m.tasks.update(fresh)
-            if perceive and not global_:
-                if len(minds) == 1:
-                    for fact in facts:
-                        m.state.perceive(fact)
-                else:
-                    m.state.announce([x.name for x in minds], facts)
-        if perceive and not global_:
+        if not global_:
+            self.knowledge.discover([x.name for x in minds], sorted(fresh))
             action = "perceive" if len(minds) == 1 else "announce"
             self._event(views[0].time_s, minds, action, " & ".join(facts))
         return True
@@ -488,8 +494,7 @@ class EpistemicController(Controller):
             return False
         if len(minds) < len(self.minds):
             facts = [f"done({t})" for t in sorted(done_now)]
-            for m in minds:
-                m.state.assign([x.name for x in minds], facts)
+            self.knowledge.assign([x.name for x in minds], facts)
             self._event(views[0].time_s, minds, "assign", _assignment_text(facts))
         for m in minds:
             m.done |= done_now
@@ -672,8 +677,8 @@ class EpistemicController(Controller):
         m.status = status
         facts = [f"status({m.name}, {status})"]
         names = [x.name for x in minds]
+        self.knowledge.assign(names, facts)
         for x in minds:
-            x.state.assign(names, facts)
             if x is not m:
                 x.heard[m.index] = (time_s, status)
         self._event(time_s, minds, "assign", _assignment_text(facts))
@@ -699,6 +704,7 @@ class EpistemicController(Controller):
         if m.status == "returning":
             return Command(goal=home)
         if len(group) == len(self.minds) or m.epoch is None:
+            m.steering = True  # connected to everyone, an explorer is where its particles start
             goal = self._explore(time_s, m, group)
             return _goal(goal) if goal is not None else Command(goal=home)
         epoch = m.epoch
@@ -723,6 +729,7 @@ class EpistemicController(Controller):
             return _goal(goal)
         if epoch.meeting is not None:  # straight there on its own map: its particle may be stuck on the way
             return _goal(epoch.meeting)
+        m.steering = True
         return _goal(epoch.particle(m.index, (m.track or 1) - 1))
 
     def _expected(self, m: Mind, group: Group) -> list[str]:
@@ -746,7 +753,7 @@ class EpistemicController(Controller):
         """Whether ``m`` believes teammate j has gone home or failed (so it neither waits for it nor
         plans with it)."""
         name = self.info.names[j]
-        return m.state.holds(f"B[{m.name}] (status({name}, returning) | status({name}, failed))")
+        return m.believes(f"B[{m.name}] (status({name}, returning) | status({name}, failed))")
 
     def _frontier_cells(self, m: Mind, view: RobotView) -> np.ndarray:
         return view.map.frontiers() & ~m.dead
@@ -763,7 +770,7 @@ class EpistemicController(Controller):
             if j in group:
                 continue
             name, b = self.info.names[j], m.search_index(j)
-            if b is None or not m.state.holds(f"B[{m.name}] (status({name}, exploring) | status({name}, meeting))"):
+            if b is None or not m.believes(f"B[{m.name}] (status({name}, exploring) | status({name}, meeting))"):
                 continue
             seen |= epoch.seen_by(j, b - 1)
         own = view.map
