@@ -130,6 +130,7 @@ def lose_sight(watchers: Iterable[str], outcomes: Sequence[Mapping[Atom, Formula
     "only later particles"), and ``skip`` (nothing happened, for the agents who did not notice).
 
     >>> from del_core import ModelBuilder
+    >>> from del_core.syntax import BOTTOM, TOP
     >>> m = ModelBuilder(["a", "b", "c"]).world("w", "p").designate("w")
     >>> m = m.partition("a", [["w"]]).partition("b", [["w"]]).partition("c", [["w"]]).build()
     >>> lost = m.update(lose_sight(["a"], [{Atom("p"): TOP}, {Atom("p"): BOTTOM}], keepers=["b"]))

@@ -49,28 +49,42 @@ from del_core.relations import BlockRelation
 from del_core.syntax import BOTTOM, TOP, Atom, Formula, Not, conjunction
 from del_core.update import product_update
 from robotics_adapter.epistemic.atoms import STATUSES, done, present, status, track
-from robotics_adapter.epistemic.grounding import contract, product_model
+from robotics_adapter.epistemic.grounding import product_model
 from robotics_adapter.epistemic.vocabulary import Fact, GroundingError, UnknownAtomError, Vocabulary, is_task
 
-__all__ = ["TeamModel", "TeamSnapshot", "prior", "CONTRACT_ABOVE", "FLATTEN_ABOVE"]
+__all__ = ["TeamModel", "TeamSnapshot", "Answers", "prior", "FLATTEN_ABOVE"]
 
-CONTRACT_ABOVE = 8
-"""A component is contracted (plausibility bisimulation: every formula keeps its truth) once an update
-leaves more worlds than this."""
-FLATTEN_ABOVE = 64
-"""A component still larger after contraction is replaced by its first-order form
-(:func:`del_core.pointed.first_order_form`)."""
+FLATTEN_ABOVE = 24
+"""A component that an update leaves with more worlds than this is replaced by its first-order form
+(:func:`del_core.pointed.first_order_form`). Below, components are exact: every formula, at any depth,
+answers as on the model the events define. (A bisimulation contraction first would keep them exact
+longer, but costs more than the whole rest of an 8-robot mission's epistemic work.)"""
+
+class Answers:
+    """What a mission's snapshots share: each robot's view of each component, products of views, and
+    answers, all keyed by the (immutable) component models they were computed from."""
+
+    LIMIT = 20_000
+
+    def __init__(self) -> None:
+        self.views: dict[tuple[int, str], tuple[KripkeModel, KripkeModel]] = {}
+        self.products: dict[tuple[object, ...], tuple[tuple[KripkeModel, ...], KripkeModel]] = {}
+        self.answers: dict[tuple[str | None, Formula], tuple[tuple[KripkeModel, ...], bool]] = {}
+        self.priors: dict[str, KripkeModel] = {}
+
+    def trim(self) -> None:
+        for table in (self.views, self.products, self.answers):
+            if len(table) > self.LIMIT:
+                table.clear()
+
 
 class TeamSnapshot:
     """The team model at one moment (immutable components): asks a robot's view."""
 
-    def __init__(self, vocabulary: Vocabulary, components: Mapping[str, KripkeModel],
-                 priors: Mapping[str, KripkeModel]) -> None:
+    def __init__(self, vocabulary: Vocabulary, components: Mapping[str, KripkeModel], shared: Answers) -> None:
         self._vocabulary = vocabulary
         self._components = dict(components)
-        self._priors = priors
-        self._views: dict[tuple[int, str], tuple[KripkeModel, KripkeModel]] = {}
-        self._products: dict[tuple[object, ...], tuple[tuple[KripkeModel, ...], KripkeModel]] = {}
+        self._shared = shared
 
     def component(self, key: str) -> KripkeModel:
         """The pointed model of a robot's or a task's component (a task never mentioned: its prior)."""
@@ -78,35 +92,43 @@ class TeamSnapshot:
         if found is not None:
             return found
         if is_task(key):
-            return self._priors.get(key) or prior(self._vocabulary.robots, key)
+            found = self._shared.priors.get(key)
+            if found is None:
+                found = self._shared.priors[key] = prior(self._vocabulary.robots, key)
+            return found
         raise UnknownAtomError(f"unknown component {key!r}")
 
     def view(self, robot: str, key: str) -> KripkeModel:
         """Component ``key`` as ``robot`` sees it: its cell of the actual world designated."""
         model = self.component(key)
-        cached = self._views.get((id(model), robot))
+        cached = self._shared.views.get((id(model), robot))
         if cached is not None and cached[0] is model:
             return cached[1]
         view = agent_view(model, robot)
-        if len(self._views) > 4096:
-            self._views.clear()
-        self._views[(id(model), robot)] = (model, view)
+        self._shared.views[(id(model), robot)] = (model, view)
         return view
 
     def holds(self, robot: str, formula: str | Formula) -> bool:
         """Whether ``formula`` holds throughout ``robot``'s cell (on the components it mentions)."""
-        f = as_formula(formula)
-        keys = self._vocabulary._formula_keys(f)
         if robot not in self._vocabulary.robots:
             raise UnknownAtomError(f"unknown robot {robot!r}")
-        views = tuple(self.view(robot, k) for k in keys)
-        return self._product(views, robot).holds(f)
+        return self._answer(robot, as_formula(formula))
 
     def truth(self, formula: str | Formula) -> bool:
         """Whether ``formula`` holds at the actual world."""
-        f = as_formula(formula)
-        models = tuple(self.component(k) for k in self._vocabulary._formula_keys(f))
-        return self._product(models, None).holds(f)
+        return self._answer(None, as_formula(formula))
+
+    def _answer(self, robot: str | None, f: Formula) -> bool:
+        keys = self._vocabulary._formula_keys(f)
+        models = tuple(self.component(k) for k in keys)
+        hit = self._shared.answers.get((robot, f))
+        if hit is not None and len(hit[0]) == len(models) and all(a is b for a, b in zip(hit[0], models, strict=True)):
+            return hit[1]
+        views = models if robot is None else tuple(self.view(robot, k) for k in keys)
+        answer = self._product(views, robot).holds(f)
+        self._shared.answers[(robot, f)] = (models, answer)
+        self._shared.trim()
+        return answer
 
     def _product(self, models: tuple[KripkeModel, ...], robot: str | None) -> KripkeModel:
         if not models:
@@ -115,13 +137,11 @@ class TeamSnapshot:
         if len(models) == 1:
             return models[0]
         key = (robot, *map(id, models))
-        cached = self._products.get(key)
+        cached = self._shared.products.get(key)
         if cached is not None and all(a is b for a, b in zip(cached[0], models, strict=True)):
             return cached[1]
         result = product_model(models)
-        if len(self._products) > 64:
-            self._products.clear()
-        self._products[key] = (models, result)
+        self._shared.products[key] = (models, result)
         return result
 
     def sizes(self) -> dict[str, int]:
@@ -135,10 +155,10 @@ class TeamModel(Vocabulary):
     Starts with every robot exploring on its particle 1, everyone connected, no task discovered.
     """
 
-    def __init__(self, robots: Sequence[str], n_particles: int = 3, *, flatten_above: int = FLATTEN_ABOVE) -> None:
+    def __init__(self, robots: Sequence[str], n_particles: int = 3, *, flatten_above: int | None = None) -> None:
         super().__init__(robots, n_particles)
-        self.flatten_above = flatten_above
-        self._priors: dict[str, KripkeModel] = {}
+        self.flatten_above = FLATTEN_ABOVE if flatten_above is None else flatten_above
+        self._shared = Answers()
         self._components: dict[str, KripkeModel] = {}
         self._snapshot: TeamSnapshot | None = None
         self._split = False
@@ -148,7 +168,7 @@ class TeamModel(Vocabulary):
     def snapshot(self) -> TeamSnapshot:
         """The model as it is now (cheap: components are immutable and shared)."""
         if self._snapshot is None:
-            self._snapshot = TeamSnapshot(self, self._components, self._priors)
+            self._snapshot = TeamSnapshot(self, self._components, self._shared)
         return self._snapshot
 
     def holds(self, robot: str, formula: str | Formula) -> bool:
@@ -299,18 +319,10 @@ class TeamModel(Vocabulary):
 
     def _apply(self, key: str, action: ActionModel) -> None:
         updated = product_update(self.component(key), action)
-        if updated.size > CONTRACT_ABOVE:
-            updated = contract(updated)
         if updated.size > self.flatten_above:
             updated = first_order_form(updated)
         self._components[key] = updated
         self._snapshot = None
-
-    def _key_of(self, atom: Atom) -> str:
-        key = super()._key_of(atom)
-        if is_task(key) and key not in self._priors:
-            self._priors[key] = prior(self.robots, key)
-        return key
 
     def sizes(self) -> dict[str, int]:
         """Worlds per component (robots, then the tasks mentioned)."""

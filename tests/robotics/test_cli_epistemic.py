@@ -47,7 +47,6 @@ def test_bad_questions_exit_2_with_one_line(question, message, capsys):
     ("[epistemic]\nparticles = 3\nspeed_factors = [1.0, 0.6]\n", "epistemic.speed_factors"),
     ("[epistemic]\nparticles = 9\nspeed_factors = [1.0]\n", "epistemic.particles"),
     ("[epistemic]\nspeed_factors = [1.0, 0.2, 0.6]\n", "decrease"),
-    ("[epistemic]\ntrack_tolerance_m = -1\n", "epistemic.track_tolerance_m"),
     ("[faults]\nplaced = [{robot = \"ugv7\", time_s = 1.0, factor = 0.5}]\n", "unknown robot 'ugv7'"),
 ])
 def test_bad_epistemic_tables_exit_2(tmp_path, table, message, capsys):

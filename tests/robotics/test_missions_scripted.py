@@ -2,6 +2,10 @@
 
 Each statement is asked through ``MissionResult.ask`` at the time of the event it is about, found in
 the mission's event list (never at hard-coded times), so the tests follow the story step by step.
+Every story runs in both readings of ``K``: ``sound`` (knowledge is true; what a robot heard of an
+absent teammate, or assumes nothing happened to it, is belief) and ``paper`` (``K`` read as the paper's
+KD45 belief); where the two differ, the test says which formula each reading makes true. The robots
+act the same in both (``test_both_readings_give_the_same_mission``).
 """
 
 from __future__ import annotations
@@ -20,19 +24,42 @@ from robotics_adapter.controller import Event
 MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
 
 
-@pytest.fixture(scope="module")
-def one_task() -> MissionResult:
-    return run_mission(load_scenario(MISSIONS / "one_task.toml"), "proposed")
+READINGS = ("sound", "paper")
+
+
+@pytest.fixture(scope="module", params=READINGS)
+def reading(request: pytest.FixtureRequest) -> str:
+    return str(request.param)
+
+
+_RUNS: dict[tuple[str, str], MissionResult] = {}
+
+
+def _story(name: str, reading: str) -> MissionResult:
+    if (name, reading) not in _RUNS:
+        _RUNS[name, reading] = run_mission(load_scenario(MISSIONS / f"{name}.toml"), "proposed", knowledge=reading)
+    return _RUNS[name, reading]
 
 
 @pytest.fixture(scope="module")
-def lab() -> MissionResult:
-    return run_mission(load_scenario(MISSIONS / "lab.toml"), "proposed")
+def one_task(reading: str) -> MissionResult:
+    return _story("one_task", reading)
 
 
 @pytest.fixture(scope="module")
-def two_tasks() -> MissionResult:
-    return run_mission(load_scenario(MISSIONS / "two_tasks.toml"), "proposed")
+def lab(reading: str) -> MissionResult:
+    return _story("lab", reading)
+
+
+@pytest.fixture(scope="module")
+def two_tasks(reading: str) -> MissionResult:
+    return _story("two_tasks", reading)
+
+
+@pytest.mark.parametrize("name", ["one_task", "lab", "two_tasks"])
+def test_both_readings_give_the_same_mission(name: str) -> None:
+    sound, paper = _story(name, "sound"), _story(name, "paper")
+    assert sound.to_json(reproducible=True) == paper.to_json(reproducible=True)
 
 
 def _events(result: MissionResult, action: str, robot: str | None = None, text: str | None = None) -> list[Event]:
@@ -47,24 +74,29 @@ def _finished_at_base(result: MissionResult) -> None:
 
 
 @pytest.mark.parametrize("name", ["one_task", "lab", "two_tasks"])
-def test_scripted_missions_finish_with_every_task_done_and_everyone_home(name: str, request) -> None:
-    _finished_at_base(request.getfixturevalue(name))
+def test_scripted_missions_finish_with_every_task_done_and_everyone_home(name: str, reading: str) -> None:
+    _finished_at_base(_story(name, reading))
 
 
-def _first(result: MissionResult, action: str, robots: set[str], text: str, after: float = -1.0) -> Event:
-    found = [e for e in result.events if e.action == action and set(e.robots) == robots and text in e.text
-             and e.time_s >= after]
+def _first(result: MissionResult, action: str, robots: set[str], text: str, after: float = -1.0,
+           within: bool = False) -> Event:
+    """The first such event; ``within``: its robots include ``robots`` (else they are exactly those)."""
+    found = [e for e in result.events if e.action == action and text in e.text and e.time_s >= after
+             and (robots <= set(e.robots) if within else set(e.robots) == robots)]
     assert found, f"no {action} by {sorted(robots)} with {text!r} after {after}"
     return found[0]
 
 
-def test_one_task_follows_the_paper_step_by_step(one_task: MissionResult) -> None:
+def test_one_task_follows_the_paper_step_by_step(one_task: MissionResult, reading: str) -> None:
     """Fig. 6 and the design note's table: fault, discovery, a plan with ugv2's first particle, a miss,
     ugv2 found at its second particle, a re-plan that sends ugv2 home and fetches ugv1, the task done."""
     ask = one_task.ask
-    fault = _first(one_task, "assign", {"ugv2"}, "track(ugv2, 2) := true")
+    sound = reading == "sound"
+    fault = _first(one_task, "assign", {"ugv2"}, "track(ugv2, 2) := true", within=True)  # ugv1, with it, sees it
     assert ask("ugv2", fault.time_s, "K[ugv2] track(ugv2, 2) & K[ugv2] B[uav1] track(ugv2, 1)")
-    assert ask("uav1", fault.time_s, "B[uav1] track(ugv2, 1) & ~K[uav1] track(ugv2, 1)")  # uav1 was not told
+    assert ask("uav1", fault.time_s, "B[uav1] track(ugv2, 1)")  # uav1 was not told ...
+    # ... and, soundly, does not know it either; the paper's reading takes its belief for knowledge
+    assert ask("uav1", fault.time_s, "~K[uav1] track(ugv2, 1)") is sound
 
     found = _first(one_task, "perceive", {"uav1"}, "present(tau1)")
     assert found.time_s > fault.time_s
@@ -74,8 +106,12 @@ def test_one_task_follows_the_paper_step_by_step(one_task: MissionResult) -> Non
 
     miss = _first(one_task, "perceive", {"uav1"}, "~track(ugv2, 1)", plan.time_s)
     assert ask("uav1", miss.time_s, "K[uav1] ~track(ugv2, 1) & B[uav1] track(ugv2, 2) & ~B[uav1] track(ugv2, 1)")
-    assert ask("uav1", miss.time_s, "K[uav1] B[ugv1] track(ugv2, 1)")  # the others still believe the old place
-    assert ask("ugv2", miss.time_s, "K[ugv2] B[uav1] track(ugv2, 1)")  # ugv2 does not know it was missed
+    assert ask("uav1", miss.time_s, "B[uav1] B[ugv1] track(ugv2, 1)")  # the others still believe the old place
+    # ugv2 does not know it was missed: it believes uav1 still looks at particle 1, which is no longer so, so
+    # it does not know it (the paper's reading says it does)
+    assert ask("ugv2", miss.time_s, "B[ugv2] B[uav1] track(ugv2, 1)")
+    assert ask("ugv2", miss.time_s, "K[ugv2] B[uav1] track(ugv2, 1)") is not sound
+    assert not ask("uav1", miss.time_s, "B[uav1] track(ugv2, 1)")
     _first(one_task, "allocate", {"uav1"}, "gossip ugv2 (particle 2)", miss.time_s)
 
     meet = _first(one_task, "announce", {"uav1", "ugv2"}, "track(ugv2, 2)", miss.time_s)
@@ -88,7 +124,9 @@ def test_one_task_follows_the_paper_step_by_step(one_task: MissionResult) -> Non
     assert ask("uav1", home.time_s, "B[uav1] track(ugv1, 1) & K[uav1] ~K[ugv1] present(tau1)")
 
     fetch = _first(one_task, "announce", {"uav1", "ugv1"}, "present(tau1)", home.time_s)
-    assert ask("ugv1", fetch.time_s, "C[uav1,ugv1] present(tau1) & K[ugv1] status(ugv2, returning)")
+    # uav1 tells ugv1 that ugv2 went home: heard, not seen, so a belief (the paper: knowledge)
+    assert ask("ugv1", fetch.time_s, "C[uav1,ugv1] present(tau1) & B[ugv1] status(ugv2, returning)")
+    assert ask("ugv1", fetch.time_s, "K[ugv1] status(ugv2, returning)") is not sound
     _first(one_task, "assign", {"uav1", "ugv1"}, "status(ugv1, tasking) := true", fetch.time_s)
 
     done = _first(one_task, "assign", {"uav1", "ugv1"}, "done(tau1) := true", fetch.time_s)
@@ -161,7 +199,7 @@ def test_lab_the_slow_ugv_is_found_at_its_third_particle_after_two_misses(lab: M
     ugv2 at the third, and the two complete the simultaneous (aerial and ground) task."""
     fault = next(f for f in lab.fault_plan if f.robot == "ugv2")
     assert fault.factor == pytest.approx(0.2)
-    track = _first(lab, "assign", {"ugv2"}, "track(ugv2, 3) := true")
+    track = _first(lab, "assign", {"ugv2"}, "track(ugv2, 3) := true", within=True)  # once on it
     assert lab.ask("ugv2", track.time_s, "K[ugv2] track(ugv2, 3)")
     meet = next(e for e in _events(lab, "announce") if set(e.robots) == {"uav1", "ugv2"}
                 and "track(ugv2, 3)" in e.text)
@@ -208,9 +246,11 @@ def test_two_tasks_every_task_is_shared_before_it_is_done(two_tasks: MissionResu
 
 def test_two_tasks_follows_the_paper_step_by_step(two_tasks: MissionResult) -> None:
     """Fig. 7: uav2 finds A and brings ugv2 to it, where a UAV does it with ugv2 (here uav1, which the
-    re-allocation on meeting them sends instead of uav2); uav2 finds B and plans it for ugv1 and ugv3; after
-    updating its beliefs (ugv3 is slow) and re-planning on meeting ugv1, uav2 gossips ugv2, and ugv1
-    and ugv2 do B; the whole team meets and goes home."""
+    re-allocation on meeting them sends instead of uav2); uav2 finds B and plans it for ugv1 and ugv3,
+    fetches both (ugv3 before its fault at 28 s), and the two do B; the whole team meets and goes home.
+    (The paper's re-plan to ugv2, after two misses tell uav2 that ugv3 is slow, does not happen here:
+    uav2 meets ugv3 before the fault. Before relays were fixed, a rumoured miss at a teammate's first
+    particle made it look lost everywhere, which sent uav2 that way.)"""
     found_a = next(e for e in two_tasks.events if e.action == "perceive" and e.text == "present(tau1)")
     assert found_a.robots == ("uav2",)
     assert two_tasks.ask("uav2", found_a.time_s, "K[uav2] present(tau1) & ~K[ugv2] present(tau1)")
@@ -223,13 +263,11 @@ def test_two_tasks_follows_the_paper_step_by_step(two_tasks: MissionResult) -> N
     assert "uav2" in found_b.robots and "ugv2" not in found_b.robots
     plan_b = next(e for e in _events(two_tasks, "allocate") if e.time_s >= found_b.time_s)
     assert "ugv1: task tau2" in plan_b.text and "ugv3: task tau2" in plan_b.text
-    assert two_tasks.ask("uav2", plan_b.time_s, "K[uav2] present(tau2) & ~K[ugv3] present(tau2)")
-    replan = next(e for e in _events(two_tasks, "allocate") if e.time_s > plan_b.time_s
-                  and {"uav2", "ugv1"} <= set(e.robots) and "ugv2: task tau2" in e.text)
-    assert "ugv3: task tau2" not in replan.text and "uav2: gossip ugv2" in replan.text
-    assert two_tasks.ask("uav2", replan.time_s, "K[uav2] ~(track(ugv3, 1) | track(ugv3, 2))")  # slow
+    assert two_tasks.ask("uav2", plan_b.time_s, "K[uav2] present(tau2) & B[uav2] ~K[ugv3] present(tau2)")
+    told = [e for e in _events(two_tasks, "announce", "uav2") if e.time_s > plan_b.time_s and "present(tau2)" in e.text]
+    assert {"ugv1", "ugv3"} <= {r for e in told for r in e.robots}
     done_b = next(e for e in two_tasks.events if "done(tau2) := true" in e.text)
-    assert {"ugv1", "ugv2"} <= set(done_b.robots)
+    assert {"ugv1", "ugv3"} <= set(done_b.robots)
     meeting = next(e for e in _events(two_tasks, "reset") if e.time_s > done_b.time_s)
     everyone = ",".join(r.name for r in two_tasks.robots)
     assert two_tasks.ask("ugv3", meeting.time_s, f"C[{everyone}] (done(tau1) & done(tau2))")

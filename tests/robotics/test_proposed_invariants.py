@@ -4,9 +4,10 @@
   predicts the same particles, exactly (so p_ii,b = p_ji,b for every j);
 * the common meeting place is one every common-belief particle can drive to;
 * a robot's search index for a teammate only increases between two meetings of the pair;
-* ``perceive(i, ~track(j, b))`` never fires while j is within ``track_tolerance_m`` of its particle b;
-* every component of every robot's state stays small;
-* the factored state answers like the joint product model (the oracle) for two-robot teams;
+* ``perceive(i, ~track(j, b))`` never fires while j is within ``perception_margin_m`` of its particle b;
+* every component of the team model stays small;
+* each robot knows its own status and track, and the tasks it heard of, as the controller has them;
+* what every robot knows is true, of the world and of the others' states (:mod:`~robotics_adapter.epistemic.audit`);
 * the simulator hands the controller only the views of one connected group.
 """
 
@@ -21,7 +22,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robotics_adapter.config import CommsConfig, Scenario, TaskConfig, WorldConfig
+from robotics_adapter.epistemic.audit import audit
 from robotics_adapter.epistemic.common import CommonEpoch
+from robotics_adapter.epistemic.team import FLATTEN_ABOVE
+from robotics_adapter.missions import run_mission
 from robotics_adapter.methods.proposed import EpistemicController
 from robotics_adapter.planning import joined
 from robotics_adapter.simulator import Simulator
@@ -44,7 +48,7 @@ def _run_checked(scenario: Scenario, seed: int) -> tuple[Simulator, EpistemicCon
     ctrl.reset(sim.info)
     sim.hooks = [ctrl.communicate]
     names = sim.names
-    tol = scenario.epistemic.track_tolerance_m
+    tol = scenario.epistemic.perception_margin_m
     nb = scenario.epistemic.particles
     last_index: dict[tuple[int, int], int] = {}
     seen_events = 0
@@ -62,16 +66,17 @@ def _run_checked(scenario: Scenario, seed: int) -> tuple[Simulator, EpistemicCon
                 gap = float(np.hypot(*(sim.positions[j] - epoch.particle(j, b - 1))))
                 assert gap > tol, f"{event}: {names[j]} was {gap:.2f} m from its particle {b}"
         seen_events = len(ctrl.events)
+        assert max(ctrl.knowledge.sizes().values()) <= FLATTEN_ABOVE
         for mind in ctrl.minds:
-            assert max(mind.state.sizes().values()) <= 4 * (nb + 1) + 4
             # the mind's working fields never disagree with what its epistemic state says
-            me = mind.name
-            assert mind.state.holds(f"K[{me}] status({me}, {mind.status})"), (sim.time_s, me, mind.status)
-            if mind.track is not None:
-                assert mind.state.holds(f"K[{me}] track({me}, {mind.track})"), (sim.time_s, me, mind.track)
+            me, know = mind.name, ctrl.knowledge.holds
+            assert know(me, f"K[{me}] status({me}, {mind.status})"), (sim.time_s, me, mind.status)
+            on = [f"track({me}, {mind.on_track})"] if mind.on_track is not None else \
+                [f"~track({me}, {b})" for b in range(1, nb + 1)]
+            assert all(know(me, f"K[{me}] {x}") for x in on), (sim.time_s, me, mind.on_track)
             for tau in mind.tasks:
-                assert mind.state.holds(f"K[{me}] present({tau})")
-                assert mind.state.holds(f"K[{me}] done({tau})") == (tau in mind.done), (sim.time_s, me, tau)
+                assert know(me, f"K[{me}] present({tau})")
+                assert know(me, f"K[{me}] done({tau})") == (tau in mind.done), (sim.time_s, me, tau)
             for j in range(len(names)):
                 if j == mind.index:
                     continue
@@ -107,44 +112,15 @@ def test_invariants_hold_on_every_step_of_random_missions(seed: int, team: tuple
     _run_checked(_scenario(team, faults), seed)
 
 
-def _formulas(names: tuple[str, ...], nb: int) -> list[str]:
-    out = []
-    for a in names:
-        for j in names:
-            for b in range(1, nb + 1):
-                out += [f"B[{a}] track({j}, {b})", f"K[{a}] ~track({j}, {b})", f"K[{a}] B[{j}] track({a}, {b})"]
-            out += [f"K[{a}] status({j}, exploring)", f"B[{a}] status({j}, tasking)"]
-    group = ",".join(names)
-    out += [f"C[{group}] status({names[0]}, exploring)", f"C[{group}] track({names[-1]}, 1)"]
-    return out
-
-
-@pytest.mark.parametrize(("team", "seed"), [(("uav", "ugv"), 3), (("uav", "ugv", "ugv"), 5),
-                                           (("uav", "ugv", "ugv"), 11)])
-def test_factored_states_equal_the_joint_oracle_during_missions(team: tuple[str, ...], seed: int) -> None:
-    """Every time a robot's state changes (while its log since the last reset is short enough for the
-    joint product to stay small), the factored state and the joint model answer every formula alike."""
-    scenario = dataclasses.replace(_scenario(team, 1), time_limit_s=40.0)
-    sim = Simulator(scenario, seed=seed)
-    ctrl = EpistemicController()
-    ctrl.reset(sim.info)
-    sim.hooks = [ctrl.communicate]
-    formulas = _formulas(sim.names, scenario.epistemic.particles)
-    views = sim.views()
-    checked = 0
-    seen: dict[str, int] = {}
-    while True:
-        commands = sim.decisions(ctrl, views)
-        for mind in ctrl.minds:
-            log = mind.state.log
-            if log and len(log) <= 6 and seen.get(mind.name) != len(log):
-                seen[mind.name] = len(log)
-                joint = mind.state.joint_model()
-                for formula in formulas:
-                    assert mind.state.holds(formula) == joint.holds(formula), (sim.time_s, mind.name, formula)
-                checked += 1
-        outcome = sim.step(commands)
-        views = outcome.views
-        if outcome.terminated or outcome.truncated:
-            break
-    assert checked >= 3
+@settings(max_examples=3, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 10_000), team=st.sampled_from([("uav", "ugv", "ugv"), ("uav", "uav", "ugv", "ugv")]),
+       faults=st.integers(0, 2), picks=st.lists(st.floats(0.0, 1.0), min_size=3, max_size=3))
+def test_what_robots_know_is_true_of_the_world_and_of_each_other(seed: int, team: tuple[str, ...], faults: int,
+                                                                 picks: list[float]) -> None:
+    """Factivity on random missions at random times: ``K[i] X`` only if X is so (the world's record), and
+    ``K[i] K[k] X`` / ``B[k]`` / ``~K[k]`` / ``~B[k]`` only if k's own state agrees; no two robots know
+    contradicting literals."""
+    scenario = dataclasses.replace(_scenario(team, faults), time_limit_s=80.0)
+    result = run_mission(scenario, "proposed", seed=seed)
+    report = audit(result, [p * result.mission_time_s for p in picks])
+    assert report.checks > 0 and report.failures == []

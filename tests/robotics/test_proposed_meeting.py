@@ -16,14 +16,18 @@ def test_the_meeting_expects_the_lost_and_those_on_particle_one_not_the_slowed_o
     ctrl = EpistemicController()
     ctrl.reset(sim.info)
     me = ctrl.minds[0]
+    team = ctrl.knowledge
     statuses = {name: "exploring" for name in sim.info.names} | {"uav2": "returning"}
-    me.state.reset(statuses, {name: 1 for name in sim.info.names})
-    me.state.lose_contact(own_track=1)
+    team.reset(statuses, {name: 1 for name in sim.info.names}, (), ())
+    team.lose_contact()
+    team.assign(["ugv1"], [f"~track(ugv1, {b})" for b in (1, 2, 3)])  # away from its particles
+    team.assign(["ugv2"], ["track(ugv2, 2)"])  # slowed
     for b in (1, 2, 3):
-        me.state.perceive(f"~track(ugv1, {b})")
-    me.state.perceive("~track(ugv2, 1)")
+        team.perceive("uav1", f"~track(ugv1, {b})")
+    team.perceive("uav1", "~track(ugv2, 1)")
     group = {0: sim.views()[0]}
     assert [me.search_index(j) for j in range(5)] == [1, 1, 1, None, 2]
     assert ctrl._expected(me, group) == ["uav3", "ugv1"]
-    me.state.perceive("~track(uav3, 1)")  # uav3 was not at its first particle either: nobody else is coming
+    team.assign(["uav3"], ["~track(uav3, 1)", "~track(uav3, 2)", "~track(uav3, 3)"])
+    team.perceive("uav1", "~track(uav3, 1)")  # uav3 was not at its first particle either: nobody else is coming
     assert ctrl._expected(me, group) == ["ugv1"]
