@@ -17,7 +17,6 @@ import dataclasses
 import re
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -25,8 +24,8 @@ from robotics_adapter.config import CommsConfig, Scenario, TaskConfig, WorldConf
 from robotics_adapter.epistemic.audit import audit
 from robotics_adapter.epistemic.common import CommonEpoch
 from robotics_adapter.epistemic.team import FLATTEN_ABOVE
-from robotics_adapter.missions import run_mission
 from robotics_adapter.methods.proposed import EpistemicController
+from robotics_adapter.missions import run_mission
 from robotics_adapter.planning import joined
 from robotics_adapter.simulator import Simulator
 
