@@ -42,6 +42,7 @@ from del_core.actions import (
     private_assignment,
     private_upgrade,
 )
+from del_core.factored import product_model
 from del_core.models import KripkeModel
 from del_core.parsing import as_formula
 from del_core.pointed import agent_view, first_order_form
@@ -49,7 +50,6 @@ from del_core.relations import BlockRelation
 from del_core.syntax import BOTTOM, TOP, Atom, Formula, Not, conjunction
 from del_core.update import product_update
 from robotics_adapter.epistemic.atoms import STATUSES, done, present, status, track
-from robotics_adapter.epistemic.grounding import product_model
 from robotics_adapter.epistemic.vocabulary import Fact, GroundingError, UnknownAtomError, Vocabulary, is_task
 
 __all__ = ["TeamModel", "TeamSnapshot", "Answers", "prior", "FLATTEN_ABOVE"]

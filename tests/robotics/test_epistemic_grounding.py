@@ -192,7 +192,7 @@ def test_product_limit():
         state.perceive(f"~track({j}, 1)")
     everyone = " & ".join(f"B[r0] track({j}, 2)" for j in robots[1:])
     assert state.holds(" & ".join(f"B[r0] track({j}, 2)" for j in robots[1:4]))
-    with pytest.raises(GroundingError, match="2,000,000"):
+    with pytest.raises(EpiplanError, match="2,000,000"):
         state.holds(everyone + " & K[r0] track(r0, 1)")
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from robotics_adapter.config import Scenario
 from robotics_adapter.methods.proposed import EpistemicController
+from robotics_adapter.methods.proposed.steering import expected
 from robotics_adapter.simulator import Simulator
 
 
@@ -27,7 +28,7 @@ def test_the_meeting_expects_the_lost_and_those_on_particle_one_not_the_slowed_o
     team.perceive("uav1", "~track(ugv2, 1)")
     group = {0: sim.views()[0]}
     assert [me.search_index(j) for j in range(5)] == [1, 1, 1, None, 2]
-    assert ctrl._expected(me, group) == ["uav3", "ugv1"]
+    assert expected(ctrl, me, group) == ["uav3", "ugv1"]
     team.assign(["uav3"], ["~track(uav3, 1)", "~track(uav3, 2)", "~track(uav3, 3)"])
     team.perceive("uav1", "~track(uav3, 1)")  # uav3 was not at its first particle either: nobody else is coming
-    assert ctrl._expected(me, group) == ["ugv1"]
+    assert expected(ctrl, me, group) == ["ugv1"]

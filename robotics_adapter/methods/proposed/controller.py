@@ -1,0 +1,102 @@
+"""``--method proposed``: the controller, which hands each step to the modules of its concerns."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from robotics_adapter.controller import Command, Controller, Event, Group, MissionInfo, MissionLog, Overlay
+from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
+from robotics_adapter.epistemic.readings import MissionKnowledge
+from robotics_adapter.epistemic.truth import TruthRecord
+from robotics_adapter.methods.proposed.contact import step_apart, step_connected
+from robotics_adapter.methods.proposed.mind import Mind
+from robotics_adapter.methods.proposed.steering import command
+from robotics_adapter.methods.proposed.tracks import note_faults
+
+__all__ = ["EpistemicController"]
+
+
+class EpistemicController(Controller):
+    """``--method proposed``: belief and empathy particles, perceive/announce, gossip, the GA in the loop.
+
+    Parameters
+    ----------
+    delta
+        The Voronoi penalty ``Delta`` (metres) for frontier points outside a robot's cell.
+    wait_limit_s
+        How long a robot waits at a task for its partners before it gives the step up.
+    """
+
+    name = "proposed"
+
+    def __init__(self, delta: float = 25.0, wait_limit_s: float = 60.0) -> None:
+        self.delta = delta
+        self.wait_limit_s = wait_limit_s
+
+    def reset(self, info: MissionInfo) -> None:
+        self.info = info
+        self.knowledge = MissionKnowledge(info.epistemic.knowledge, info.names, info.epistemic.particles)
+        self.minds = [Mind(i, info, self.knowledge) for i in range(len(info.team))]
+        self.truth = TruthRecord(info.names)
+        self.events: list[Event] = []
+        self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] | None = None
+        self._epochs: dict[float, CommonEpoch] = {}
+        self._orphans: frozenset[str] = frozenset()  # open tasks no plan held, last re-planned for
+        self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
+        self.top_speeds = np.array([info.robot_types[t].speed_mps for t in info.team], dtype=float)
+        self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
+        self._perceive_radius = max(info.comms_range_m - info.epistemic.perception_margin_m, 0.0) \
+            if np.isfinite(info.comms_range_m) else np.inf
+        for m in self.minds:
+            self.truth.note(0.0, m.name, m.status, m.on_track)
+
+    def log(self) -> MissionLog:
+        return MissionLog(events=self.events, beliefs=self.knowledge.history, truth=self.truth)
+
+    def overlay(self) -> Overlay:
+        epoch = next((m.epoch for m in self.minds if m.epoch is not None), None)
+        lines = []
+        for m in self.minds:
+            if m.epoch is None:
+                lines.append(f"{m.name} {m.status:<9} all connected")
+                continue
+            parts = []
+            for j in range(m.n):
+                if j == m.index:
+                    continue
+                b = m.search_index(j)
+                parts.append(f"{self.info.names[j]} at p{b}" if b is not None else f"{self.info.names[j]} lost")
+            own = f"on p{m.track}" if m.track is not None else "stopped"
+            lines.append(f"{m.name} {m.status:<9} {own}; believes " + ", ".join(parts))
+        return Overlay(particles=epoch.particles() if epoch is not None else None,
+                       meeting=None if epoch is None or epoch.meeting is None else epoch.meeting.copy(),
+                       statuses=tuple(m.status for m in self.minds), beliefs=tuple(lines))
+
+    def _event(self, time_s: float, minds: list[Mind], action: str, text: str = "") -> None:
+        self.events.append(Event(time_s, tuple(m.name for m in minds), action, text))
+        self.knowledge.record(time_s)
+
+    def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
+        members = tuple(sorted(group))
+        minds = [self.minds[m] for m in members]
+        for mind in minds:
+            note_faults(self, time_s, mind, group[mind.index])
+        if len(minds) > 1:  # the group shares which frontier goals proved unreachable or were visited
+            dead = np.logical_or.reduce([m.dead for m in minds])
+            for mind in minds:
+                mind.dead = dead.copy()
+        if len(members) == len(self.minds):
+            step_connected(self, time_s, minds, group)
+        else:
+            step_apart(self, time_s, minds, group)
+        for mind in minds:
+            mind.group = members
+        commands = {}
+        for m in minds:
+            m.steering = False
+            commands[m.index] = command(self, time_s, m, group)
+        for m in minds:
+            self.truth.note(time_s, m.name, m.status, m.on_track)
+        return commands

@@ -1,0 +1,77 @@
+"""A robot's mind in the proposed method: its plan, search, tasks and promises, and what it believes
+(read from its view of the mission's team model)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from robotics_adapter.controller import KnownTask, MissionInfo
+from robotics_adapter.epistemic.common import CommonEpoch
+from robotics_adapter.epistemic.readings import MissionKnowledge
+
+__all__ = ["PlanStep", "Mind"]
+
+
+@dataclass(frozen=True, slots=True)
+class PlanStep:
+    """One step of a robot's plan: ``gossip`` a robot, do a ``task`` (by its name), or ``return`` home."""
+
+    kind: str
+    target: str = ""
+
+
+class Mind:
+    """Robot ``index``'s own beliefs and intentions (see the module docstring)."""
+
+    def __init__(self, index: int, info: MissionInfo, knowledge: MissionKnowledge) -> None:
+        self.index = index
+        self.info = info
+        self.name = info.names[index]
+        self.n = len(info.names)
+        self.nb = info.epistemic.particles
+        self.knowledge = knowledge
+        self.status = "exploring"
+        self.track: int | None = 1     # the particle this robot steers by when it explores apart
+        self.on_track: int | None = 1  # the truth of track(self, b): steering by b and within the margin of it
+        self.steering = True           # whether it explores by its own particle (or, all connected, explores)
+        self.factor = 1.0
+        self.plan: list[PlanStep] = []
+        self.epoch: CommonEpoch | None = None
+        self.group: tuple[int, ...] = ()
+        self.tasks: dict[str, KnownTask] = {}   # tasks this robot has heard of, by name
+        self.done: set[str] = set()
+        self.heard: dict[int, tuple[float, str]] = {}  # teammate -> (time, status) learned at a meeting
+        self.met_track: dict[int, int | None] = {}     # teammate -> the particle it announced at the meeting
+        # teammate -> (until when, where): it left a meeting with a task to do there, so until then it is
+        # looked for at the task, not at its particle (the plan overrides the particle)
+        self.away: dict[int, tuple[float, np.ndarray]] = {}
+        # task -> robot -> (when it was told, whether it was told to do the task): its latest word
+        self.promises: dict[str, dict[str, tuple[float, bool]]] = {}
+        self.arrived_at: tuple[str, float] | None = None  # (task, when this robot reached it)
+        self.meeting_since: float | None = None
+        self.fallback = False  # gave up waiting at the meeting place
+        self.goal: np.ndarray | None = None
+        self.goal_time = -np.inf
+        self.dead = np.zeros(info.grid.shape, dtype=bool)
+
+    # -- asking the epistemic state ---------------------------------------------------------------
+    def believes(self, formula: Any) -> bool:
+        """Whether ``formula`` holds in this robot's state now (decisions ask beliefs, ``B``, which
+        both readings share)."""
+        return self.knowledge.holds(self.name, formula)
+
+    def search_index(self, j: int) -> int | None:
+        """The most plausible particle (1-based) of teammate j that this robot does not believe to be
+        wrong: the least b with ``~B[i] ~track(j, b)``; None when it believes j is on none (lost)."""
+        me, other = self.name, self.info.names[j]
+        for b in range(1, self.nb + 1):
+            if not self.believes(f"B[{me}] ~track({other}, {b})"):
+                return b
+        return None
+
+    def open_tasks(self) -> list[KnownTask]:
+        return [t for name, t in sorted(self.tasks.items(), key=lambda kv: int(kv[0][3:]))
+                if name not in self.done]
