@@ -94,6 +94,17 @@ def _check_output(option: str, path: Path) -> None:
         raise ConfigError(f"{option}: directory {path.parent} does not exist")
 
 
+def _seconds(option: str, text: str) -> float:
+    """A time in seconds given to ``option``: a finite number >= 0, else a one-line error."""
+    try:
+        time_s = float(text)
+    except ValueError:
+        raise ConfigError(f"{option}: the time must be a number of seconds, got {text.strip()!r}") from None
+    if not math.isfinite(time_s) or time_s < 0:
+        raise ConfigError(f"{option}: the time must be a finite number >= 0, got {text.strip()!r}")
+    return time_s
+
+
 def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formula]:
     """``"uav1@42: B[uav1] track(ugv2, 2)"`` -> ``("uav1", 42.0, formula)``; errors are one line.
 
@@ -107,13 +118,7 @@ def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formu
     robot = robot.strip()
     if robot not in names:
         raise ConfigError(f"--ask: unknown robot {robot!r} (the team is {', '.join(names)})")
-    try:
-        time_s = float(time_text)
-    except ValueError:
-        raise ConfigError(f"--ask: the time must be a number of seconds, got {time_text.strip()!r}") from None
-    if not math.isfinite(time_s) or time_s < 0:
-        raise ConfigError(f"--ask: the time must be a finite number >= 0, got {time_text.strip()!r}")
-    return robot, time_s, parse(formula_text)
+    return robot, _seconds("--ask", time_text), parse(formula_text)
 
 
 def parse_truth_question(text: str) -> tuple[float, Formula]:
@@ -125,12 +130,7 @@ def parse_truth_question(text: str) -> tuple[float, Formula]:
     time_text, sep, formula_text = text.partition(":")
     if not sep:
         raise ConfigError(f"--truth: expected TIME: FORMULA, got {text!r}")
-    try:
-        time_s = float(time_text)
-    except ValueError:
-        raise ConfigError(f"--truth: the time must be a number of seconds, got {time_text.strip()!r}") from None
-    if not math.isfinite(time_s) or time_s < 0:
-        raise ConfigError(f"--truth: the time must be a finite number >= 0, got {time_text.strip()!r}")
+    time_s = _seconds("--truth", time_text)
     formula = parse(formula_text)
     if modal_depth(formula) > 0:
         raise ConfigError(f"--truth: the world's truth is asked of formulas without modalities, got {formula}")

@@ -76,3 +76,25 @@ def test_a_robot_stopped_by_a_fault_does_not_keep_the_mission_from_ending(tmp_pa
     data = json.loads((tmp_path / "r.json").read_text())
     ugv1 = next(r for r in data["robots"] if r["name"] == "ugv1")
     assert not ugv1["at_base"] and data["completed"]
+
+
+def test_the_world_is_asked_beside_the_robots_and_the_reading_changes_only_k(capsys):
+    question = "ugv2@10.6: K[ugv2] B[uav1] track(ugv2, 1)"
+    code = main(["sim", "run", ONE_TASK, "--no-progress", "--ask", question, "--truth", "37: done(tau1)",
+                 "--truth", "5: done(tau1)"])
+    sound = capsys.readouterr().out.splitlines()
+    assert code == 0
+    assert sound[-3:] == [f"{question}: false", "world@37: done(tau1): true", "world@5: done(tau1): false"]
+    assert main(["sim", "run", ONE_TASK, "--no-progress", "--knowledge", "paper", "--ask", question]) == 0
+    assert capsys.readouterr().out.splitlines()[-1] == f"{question}: true"
+
+
+@pytest.mark.parametrize(("truth", "message"), [
+    ("5: K[uav1] done(tau1)", "without modalities"),
+    ("done(tau1)", "expected TIME: FORMULA"),
+    ("later: done(tau1)", "the time must be a number"),
+])
+def test_bad_truth_questions_exit_2_with_one_line(truth, message, capsys):
+    assert main(["sim", "run", ONE_TASK, "--no-progress", "--truth", truth]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0]
