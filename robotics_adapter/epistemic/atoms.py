@@ -16,11 +16,26 @@
 
 from __future__ import annotations
 
-from del_core.syntax import Atom
+from enum import StrEnum
 
-__all__ = ["STATUSES", "track", "status", "present", "done"]
+from del_core.syntax import Atom, Formula, Not
 
-STATUSES: tuple[str, ...] = ("exploring", "gossiping", "tasking", "meeting", "returning", "failed")
+__all__ = ["Status", "STATUSES", "track", "status", "present", "done", "on_particle"]
+
+
+class Status(StrEnum):
+    """What a robot is doing: exploring (by its particle when apart), gossiping (looking for a teammate
+    to tell it a plan), tasking, meeting (at the common meeting place), returning home, failed."""
+
+    EXPLORING = "exploring"
+    GOSSIPING = "gossiping"
+    TASKING = "tasking"
+    MEETING = "meeting"
+    RETURNING = "returning"
+    FAILED = "failed"
+
+
+STATUSES: tuple[str, ...] = tuple(s.value for s in Status)
 
 
 def track(robot: str, particle: int) -> Atom:
@@ -30,7 +45,18 @@ def track(robot: str, particle: int) -> Atom:
 
 def status(robot: str, value: str) -> Atom:
     """``status(robot, value)``, value one of :data:`STATUSES`."""
-    return Atom("status", (robot, value))
+    return Atom("status", (robot, str(value)))
+
+
+def on_particle(robot: str, particle: int | None, particles: int) -> list[Formula]:
+    """The literals saying that ``robot`` is on ``particle`` (``None``: on none of its ``particles``).
+
+    >>> [str(f) for f in on_particle("ugv1", None, 2)]
+    ['~track(ugv1, 1)', '~track(ugv1, 2)']
+    """
+    if particle is not None:
+        return [track(robot, particle)]
+    return [Not(track(robot, b)) for b in range(1, particles + 1)]
 
 
 def present(task: str) -> Atom:

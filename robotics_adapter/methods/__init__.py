@@ -20,11 +20,11 @@ from del_core.errors import ConfigError
 from robotics_adapter.config import Scenario
 from robotics_adapter.controller import Controller
 from robotics_adapter.methods.flock import FlockController
-from robotics_adapter.methods.proposed import EpistemicController, Mind, PlanStep
+from robotics_adapter.methods.proposed import EpistemicController, Mind
 from robotics_adapter.reference import ReferenceController
 
 __all__ = ["METHODS", "Method", "make_controller", "method_scenario", "EpistemicController", "FlockController",
-           "Mind", "PlanStep"]
+           "Mind"]
 
 
 @dataclass(frozen=True, slots=True)

@@ -35,6 +35,6 @@ search index is the least b that i does not know to be wrong.
 """
 
 from robotics_adapter.methods.proposed.controller import EpistemicController
-from robotics_adapter.methods.proposed.mind import Mind, PlanStep
+from robotics_adapter.methods.proposed.mind import Mind
 
-__all__ = ["EpistemicController", "Mind", "PlanStep"]
+__all__ = ["EpistemicController", "Mind"]

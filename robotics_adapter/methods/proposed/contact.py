@@ -7,7 +7,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from del_core.syntax import Formula, Not
+from robotics_adapter.allocation import Gossip, PerformTask
 from robotics_adapter.controller import Group, KnownTask
+from robotics_adapter.epistemic.atoms import Status, on_particle, status, track
+from robotics_adapter.epistemic.atoms import done as done_
+from robotics_adapter.epistemic.atoms import present as present_
 from robotics_adapter.epistemic.common import CommonEpoch
 from robotics_adapter.methods.proposed.mind import Mind
 from robotics_adapter.methods.proposed.plans import (
@@ -35,7 +40,7 @@ def step_connected(ctrl: EpistemicController, time_s: float, minds: list[Mind], 
         m.meeting_since = None
         m.fallback = False
     refresh_tracks(ctrl, time_s, minds, group)
-    planned = {s.target for m in minds for s in m.plan if s.kind == "task"}
+    planned = {s.task for m in minds for s in m.plan if isinstance(s, PerformTask)}
     orphans = frozenset(t.name for t in minds[0].open_tasks() if t.name not in planned)  # e.g. given up
     orphaned = bool(orphans) and orphans != ctrl._orphans  # (once per set: some may be unstaffable)
     ctrl._orphans = orphans
@@ -57,15 +62,15 @@ def step_connected(ctrl: EpistemicController, time_s: float, minds: list[Mind], 
 
 def announce_everything(ctrl: EpistemicController, time_s: float, minds: list[Mind]) -> None:
     statuses = {m.name: m.status for m in minds}
-    tracks = {m.name: (1 if m.status != "failed" else None) for m in minds}
+    tracks = {m.name: (1 if m.status != Status.FAILED else None) for m in minds}
     for m in minds:
         m.track = m.on_track = tracks[m.name]
     present = sorted(minds[0].tasks)
     done = sorted(minds[0].done)
     ctrl.knowledge.reset(statuses, tracks, present, done)
-    omega = [f"status({n}, {s})" for n, s in statuses.items()]
-    omega += [f"present({t})" for t in present] + [f"done({t})" for t in done]
-    ctrl._event(time_s, minds, "reset", " & ".join(omega))
+    omega: list[Formula] = [status(n, s) for n, s in statuses.items()]
+    omega += [present_(t) for t in present] + [done_(t) for t in done]
+    ctrl._event(time_s, minds, "reset", " & ".join(map(str, omega)))
 
 
 def step_apart(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Group) -> None:
@@ -92,7 +97,7 @@ def step_apart(ctrl: EpistemicController, time_s: float, minds: list[Mind], grou
         allocate(ctrl, time_s, minds, group)
     elif done:
         for m in minds:
-            m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
+            m.plan = [s for s in m.plan if not (isinstance(s, PerformTask) and s.task in m.done)]
     update_statuses(ctrl, time_s, minds, group)
 
 
@@ -119,7 +124,7 @@ def has_news(ctrl: EpistemicController, minds: list[Mind]) -> bool:
     done = set().union(*(m.done for m in minds))
     names = {m.name for m in minds}
     return any(set(m.tasks) != tasks or m.done != done for m in minds) or any(
-        s.kind == "gossip" and s.target in names for m in minds for s in m.plan)
+        isinstance(s, Gossip) and s.robot in names for m in minds for s in m.plan)
 
 
 def part(ctrl: EpistemicController, time_s: float, minds: list[Mind], members: tuple[int, ...]) -> None:
@@ -142,11 +147,10 @@ def part(ctrl: EpistemicController, time_s: float, minds: list[Mind], members: t
 
 def meet(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Group) -> None:
     names = [m.name for m in minds]
-    facts: list[str] = []
+    facts: list[Formula] = []
     for m in minds:
-        facts.append(f"status({m.name}, {m.status})")
-        facts += [f"track({m.name}, {m.on_track})"] if m.on_track is not None else \
-            [f"~track({m.name}, {b})" for b in range(1, m.nb + 1)]
+        facts.append(status(m.name, m.status))
+        facts += on_particle(m.name, m.on_track, m.nb)
     tasks: dict[str, KnownTask] = {}
     done: set[str] = set()
     heard: dict[int, tuple[float, str]] = {}
@@ -156,8 +160,8 @@ def meet(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Gro
         for j, (t, s) in m.heard.items():
             if j not in group and (j not in heard or t > heard[j][0]):
                 heard[j] = (t, s)
-    facts += [f"present({t})" for t in sorted(tasks)] + [f"done({t})" for t in sorted(done)]
-    rumours = [f"status({ctrl.info.names[j]}, {s})" for j, (_, s) in sorted(heard.items())]
+    facts += [present_(t) for t in sorted(tasks)] + [done_(t) for t in sorted(done)]
+    rumours: list[Formula] = [status(ctrl.info.names[j], s) for j, (_, s) in sorted(heard.items())]
     rumours += shared_misses(ctrl, minds, group)
     promises = merge_promises(minds)
     away: dict[int, tuple[float, np.ndarray]] = {}  # where absent teammates are working, relayed
@@ -176,18 +180,18 @@ def meet(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Gro
                 m.heard[other.index] = (time_s, other.status)
                 m.met_track[other.index] = other.track
     ctrl.knowledge.meet(names, facts, rumours)
-    ctrl._event(time_s, minds, "announce", " & ".join(facts + rumours))
+    ctrl._event(time_s, minds, "announce", " & ".join(map(str, facts + rumours)))
 
 
-def shared_misses(ctrl: EpistemicController, minds: list[Mind], group: Group) -> list[str]:
+def shared_misses(ctrl: EpistemicController, minds: list[Mind], group: Group) -> list[Formula]:
     """What the members know of where absent teammates are not, shared: every particle before the
     furthest search index of any member (``~track(j, b)``; all of them for a teammate one lost)."""
-    facts = []
+    facts: list[Formula] = []
     for j in range(ctrl.minds[0].n):
         if j in group:
             continue
         indices = [m.search_index(j) for m in minds]
         furthest = max(ctrl.minds[0].nb + 1 if b is None else b for b in indices)
         if any(b != furthest for b in indices):
-            facts += [f"~track({ctrl.info.names[j]}, {b})" for b in range(1, furthest)]
+            facts += [Not(track(ctrl.info.names[j], b)) for b in range(1, furthest)]
     return facts

@@ -3,24 +3,18 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from del_core.syntax import Believes, Not
+from robotics_adapter.allocation import Step
 from robotics_adapter.controller import KnownTask, MissionInfo
+from robotics_adapter.epistemic.atoms import Status, track
 from robotics_adapter.epistemic.common import CommonEpoch
 from robotics_adapter.epistemic.readings import MissionKnowledge
 
-__all__ = ["PlanStep", "Mind"]
-
-
-@dataclass(frozen=True, slots=True)
-class PlanStep:
-    """One step of a robot's plan: ``gossip`` a robot, do a ``task`` (by its name), or ``return`` home."""
-
-    kind: str
-    target: str = ""
+__all__ = ["Mind"]
 
 
 class Mind:
@@ -33,12 +27,12 @@ class Mind:
         self.n = len(info.names)
         self.nb = info.epistemic.particles
         self.knowledge = knowledge
-        self.status = "exploring"
+        self.status: Status = Status.EXPLORING
         self.track: int | None = 1     # the particle this robot steers by when it explores apart
         self.on_track: int | None = 1  # the truth of track(self, b): steering by b and within the margin of it
         self.steering = True           # whether it explores by its own particle (or, all connected, explores)
         self.factor = 1.0
-        self.plan: list[PlanStep] = []
+        self.plan: list[Step] = []  # the allocator's steps: gossip a robot, do a task, go home
         self.epoch: CommonEpoch | None = None
         self.group: tuple[int, ...] = ()
         self.tasks: dict[str, KnownTask] = {}   # tasks this robot has heard of, by name
@@ -68,7 +62,7 @@ class Mind:
         wrong: the least b with ``~B[i] ~track(j, b)``; None when it believes j is on none (lost)."""
         me, other = self.name, self.info.names[j]
         for b in range(1, self.nb + 1):
-            if not self.believes(f"B[{me}] ~track({other}, {b})"):
+            if not self.believes(Believes(me, Not(track(other, b)))):
                 return b
         return None
 

@@ -3,32 +3,23 @@ merged at meetings, and the texts of the event list."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robotics_adapter.allocation import Allocation, Gossip, PerformTask, ReturnToBase
+from del_core.syntax import Formula, Not
+from robotics_adapter.allocation import Allocation, Gossip, PerformTask
 from robotics_adapter.controller import Command
-from robotics_adapter.methods.proposed.mind import PlanStep
 
 if TYPE_CHECKING:
     from robotics_adapter.methods.proposed.mind import Mind
 
-__all__ = ["goal_command", "plan_step", "merge_promises", "without_idle_gossip", "plan_text", "assignment_text"]
+__all__ = ["goal_command", "merge_promises", "without_idle_gossip", "plan_text", "assignment_text"]
 
 
 def goal_command(xy: np.ndarray) -> Command:
     return Command(goal=(float(xy[0]), float(xy[1])))
-
-
-def plan_step(step: Any) -> PlanStep:
-    if isinstance(step, PerformTask):
-        return PlanStep("task", step.task)
-    if isinstance(step, Gossip):
-        return PlanStep("gossip", step.robot)
-    assert isinstance(step, ReturnToBase)
-    return PlanStep("return")
 
 
 def merge_promises(minds: list[Mind]) -> dict[str, dict[str, tuple[float, bool]]]:
@@ -68,6 +59,6 @@ def plan_text(plan: Allocation, first: Mapping[str, int], steps: Mapping[str, tu
     return "; ".join(parts)
 
 
-def assignment_text(facts: list[str]) -> str:
+def assignment_text(facts: Sequence[Formula]) -> str:
     """Literals as the event text of an assignment: ``status(uav1, gossiping) := true, ...``."""
-    return ", ".join(f"{f[1:]} := false" if f.startswith("~") else f"{f} := true" for f in facts)
+    return ", ".join(f"{f.operand} := false" if isinstance(f, Not) else f"{f} := true" for f in facts)

@@ -7,7 +7,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from del_core.syntax import Not
+from robotics_adapter.allocation import Gossip
 from robotics_adapter.controller import Group
+from robotics_adapter.epistemic.atoms import Status, track
 from robotics_adapter.methods.proposed.mind import Mind
 from robotics_adapter.methods.proposed.tracks import set_on_track
 
@@ -21,7 +24,7 @@ def search(ctrl: EpistemicController, time_s: float, m: Mind, group: Group) -> b
     """Look for teammates at their particles; return whether one turned out lost."""
     epoch = m.epoch
     view = group[m.index]
-    if epoch is None or m.status == "failed":
+    if epoch is None or m.status == Status.FAILED:
         return False
     lost = False
     for j in range(m.n):
@@ -35,19 +38,19 @@ def search(ctrl: EpistemicController, time_s: float, m: Mind, group: Group) -> b
         if away is not None:  # on its task: look there, and only there
             if float(np.hypot(*(view.position - away))) <= ctrl._perceive_radius:
                 m.away.pop(j)  # not at its task: back to its particles
-                lost |= any(s.kind == "gossip" and s.target == ctrl.info.names[j] for s in m.plan)
+                lost |= any(isinstance(s, Gossip) and s.robot == ctrl.info.names[j] for s in m.plan)
             continue
         p = epoch.particle(j, b - 1)
         if float(np.hypot(*(view.position - p))) <= ctrl._perceive_radius:
-            fact = f"~track({ctrl.info.names[j]}, {b})"
+            fact = Not(track(ctrl.info.names[j], b))
             sought = ctrl.minds[j]
             if sought.on_track == b:  # out of range of m, so more than the margin from its particle
                 set_on_track(ctrl, time_s, sought, None, [sought])
             ctrl.knowledge.perceive(m.name, fact)
-            ctrl._event(time_s, [m], "perceive", fact)
+            ctrl._event(time_s, [m], "perceive", str(fact))
             if m.search_index(j) is None:
                 lost = True
-            elif any(s.kind == "gossip" and s.target == ctrl.info.names[j] for s in m.plan):
+            elif any(isinstance(s, Gossip) and s.robot == ctrl.info.names[j] for s in m.plan):
                 lost = True  # re-plan with the next particle
     return lost
 

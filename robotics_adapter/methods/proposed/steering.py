@@ -7,8 +7,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from del_core.syntax import Believes, Formula
+from robotics_adapter.allocation import Gossip, PerformTask
 from robotics_adapter.controller import Command, Group, RobotView
 from robotics_adapter.coverage import frontier_goal
+from robotics_adapter.epistemic.atoms import Status
+from robotics_adapter.epistemic.atoms import status as status_
 from robotics_adapter.mapping import frontier_mask
 from robotics_adapter.methods.proposed.mind import Mind
 from robotics_adapter.methods.proposed.plans import (
@@ -25,55 +29,55 @@ __all__ = ["wanted_status", "crew_coming", "update_statuses", "set_status", "com
            "frontier_cells", "unseen_frontier", "explore"]
 
 
-def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Group) -> str:
+def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Group) -> Status:
     view = group[m.index]
     if m.factor <= 0:
-        return "failed"
+        return Status.FAILED
     while m.plan:
         step = m.plan[0]
-        if step.kind == "gossip":
-            j = ctrl.info.names.index(step.target)
+        if isinstance(step, Gossip):
+            j = ctrl.info.names.index(step.robot)
             if j in group or m.search_index(j) is None:
                 m.plan.pop(0)
                 continue
-            return "gossiping"
-        if step.kind == "task":
-            if step.target in m.done:
+            return Status.GOSSIPING
+        if isinstance(step, PerformTask):
+            if step.task in m.done:
                 m.plan.pop(0)
                 continue
-            task = m.tasks[step.target]
+            task = m.tasks[step.task]
             here = np.hypot(*(view.position - np.asarray(task.position))) <= ctrl.info.task_radius_m
-            if here and (m.arrived_at is None or m.arrived_at[0] != step.target):
-                m.arrived_at = (step.target, time_s)
-            since = m.arrived_at[1] if m.arrived_at is not None and m.arrived_at[0] == step.target else time_s
-            if time_s - since > ctrl.wait_limit_s and not crew_coming(ctrl, m, step.target, group):
+            if here and (m.arrived_at is None or m.arrived_at[0] != step.task):
+                m.arrived_at = (step.task, time_s)
+            since = m.arrived_at[1] if m.arrived_at is not None and m.arrived_at[0] == step.task else time_s
+            if time_s - since > ctrl.wait_limit_s and not crew_coming(ctrl, m, step.task, group):
                 m.plan.pop(0)
                 m.arrived_at = None
                 continue
-            return "tasking"
-        return "returning"
+            return Status.TASKING
+        return Status.RETURNING
     if len(group) == len(ctrl.minds):  # everyone here
         unfinished = frontier_cells(ctrl, m, view).any() or bool(m.open_tasks())
         if not unfinished:
-            return "returning"
+            return Status.RETURNING
         home = all(np.hypot(*(v.position - v.home)) <= ctrl.info.base_radius_m for v in group.values())
-        if m.status == "returning" and not home:
-            return "returning"  # on the way home (the team meets there); once all are home, go on
-        return "exploring"
-    if m.status == "returning":
-        return "returning"
+        if m.status == Status.RETURNING and not home:
+            return Status.RETURNING  # on the way home (the team meets there); once all are home, go on
+        return Status.EXPLORING
+    if m.status == Status.RETURNING:
+        return Status.RETURNING
     epoch = m.epoch
     if epoch is not None and epoch.meeting is not None and not m.fallback:
         # a degraded robot does not trail its particle to the meeting place: it goes home, the one
         # place everybody ends at, where its slowness costs the mission least
-        return "returning" if 0 < m.factor < 1 else "meeting"
-    return "exploring"
+        return Status.RETURNING if 0 < m.factor < 1 else Status.MEETING
+    return Status.EXPLORING
 
 
 def crew_coming(ctrl: EpistemicController, m: Mind, task: str, group: Group) -> bool:
     """Whether a member of the group is still on its way to ``task`` (then there is no giving up)."""
     spot = np.asarray(m.tasks[task].position)
-    return any(x is not m and x.plan and x.plan[0].kind == "task" and x.plan[0].target == task
+    return any(x is not m and x.plan and isinstance(x.plan[0], PerformTask) and x.plan[0].task == task
                and float(np.hypot(*(group[x.index].position - spot))) > ctrl.info.task_radius_m
                for x in (ctrl.minds[k] for k in group))
 
@@ -90,10 +94,10 @@ def update_statuses(ctrl: EpistemicController, time_s: float, minds: list[Mind],
             m.status = status
 
 
-def set_status(ctrl: EpistemicController, time_s: float, m: Mind, minds: list[Mind], status: str) -> None:
+def set_status(ctrl: EpistemicController, time_s: float, m: Mind, minds: list[Mind], status: Status) -> None:
     """A new status, seen by the robot's connected group (they are in contact)."""
     m.status = status
-    facts = [f"status({m.name}, {status})"]
+    facts: list[Formula] = [status_(m.name, status)]
     names = [x.name for x in minds]
     ctrl.knowledge.assign(names, facts)
     for x in minds:
@@ -105,22 +109,22 @@ def set_status(ctrl: EpistemicController, time_s: float, m: Mind, minds: list[Mi
 def command(ctrl: EpistemicController, time_s: float, m: Mind, group: Group) -> Command:
     view = group[m.index]
     home = (float(view.home[0]), float(view.home[1]))
-    if m.status == "failed":
+    if m.status == Status.FAILED:
         return Command()
     if m.plan:
         step = m.plan[0]
-        if step.kind == "gossip" and m.epoch is not None:
-            j = ctrl.info.names.index(step.target)
+        if isinstance(step, Gossip) and m.epoch is not None:
+            j = ctrl.info.names.index(step.robot)
             away = task_site(ctrl, time_s, m, j)
             if away is not None:
                 return goal_command(away)
             b = m.search_index(j)
             if b is not None:
                 return goal_command(m.epoch.particle(j, b - 1))
-        elif step.kind == "task":
-            return Command(goal=m.tasks[step.target].position)
+        elif isinstance(step, PerformTask):
+            return Command(goal=m.tasks[step.task].position)
         return Command(goal=home)
-    if m.status == "returning":
+    if m.status == Status.RETURNING:
         return Command(goal=home)
     if len(group) == len(ctrl.minds) or m.epoch is None:
         m.steering = True  # connected to everyone, an explorer is where its particles start
@@ -143,7 +147,7 @@ def command(ctrl: EpistemicController, time_s: float, m: Mind, group: Group) -> 
         goal = explore(ctrl, time_s, m, group, unseen_frontier(ctrl, m, view, group)) \
             if len(group) > 1 else None
         if goal is None:
-            set_status(ctrl, time_s, m, [ctrl.minds[k] for k in sorted(group)], "returning")
+            set_status(ctrl, time_s, m, [ctrl.minds[k] for k in sorted(group)], Status.RETURNING)
             return Command(goal=home)
         return goal_command(goal)
     if epoch.meeting is not None:  # straight there on its own map: its particle may be stuck on the way
@@ -174,7 +178,7 @@ def believed_gone(ctrl: EpistemicController, m: Mind, j: int) -> bool:
     """Whether ``m`` believes teammate j has gone home or failed (so it neither waits for it nor
     plans with it)."""
     name = ctrl.info.names[j]
-    return m.believes(f"B[{m.name}] (status({name}, returning) | status({name}, failed))")
+    return m.believes(Believes(m.name, status_(name, Status.RETURNING) | status_(name, Status.FAILED)))
 
 
 def frontier_cells(ctrl: EpistemicController, m: Mind, view: RobotView) -> np.ndarray:
@@ -193,7 +197,8 @@ def unseen_frontier(ctrl: EpistemicController, m: Mind, view: RobotView, group: 
         if j in group:
             continue
         name, b = ctrl.info.names[j], m.search_index(j)
-        if b is None or not m.believes(f"B[{m.name}] (status({name}, exploring) | status({name}, meeting))"):
+        apart = status_(name, Status.EXPLORING) | status_(name, Status.MEETING)
+        if b is None or not m.believes(Believes(m.name, apart)):
             continue
         seen |= epoch.seen_by(j, b - 1)
     own = view.map

@@ -10,18 +10,19 @@ import numpy as np
 from robotics_adapter.allocation import (
     AllocationProblem,
     PerformTask,
+    ReturnToBase,
     Robot,
     Task,
     allocate_auto,
 )
 from robotics_adapter.controller import Group, KnownTask, RobotView
+from robotics_adapter.epistemic.atoms import Status, done, present
 from robotics_adapter.epistemic.common import PlanLeg
 from robotics_adapter.epistemic.travel import GridTravelTimes
-from robotics_adapter.methods.proposed.mind import Mind, PlanStep
+from robotics_adapter.methods.proposed.mind import Mind
 from robotics_adapter.methods.proposed.plans import (
     assignment_text,
     merge_promises,
-    plan_step,
     plan_text,
     without_idle_gossip,
 )
@@ -47,13 +48,13 @@ def hear_tasks(ctrl: EpistemicController, minds: list[Mind], views: list[RobotVi
     if not fresh:
         return False
     global_ = len(minds) == len(ctrl.minds)
-    facts = [f"present({name})" for name in sorted(fresh)]
+    facts = [present(name) for name in sorted(fresh)]
     for m in minds:
         m.tasks.update(fresh)
     if not global_:
         ctrl.knowledge.discover([x.name for x in minds], sorted(fresh))
         action = "perceive" if len(minds) == 1 else "announce"
-        ctrl._event(views[0].time_s, minds, action, " & ".join(facts))
+        ctrl._event(views[0].time_s, minds, action, " & ".join(map(str, facts)))
     return True
 
 
@@ -66,12 +67,12 @@ def hear_done(ctrl: EpistemicController, minds: list[Mind], views: list[RobotVie
     if not done_now:
         return False
     if len(minds) < len(ctrl.minds):
-        facts = [f"done({t})" for t in sorted(done_now)]
+        facts = [done(t) for t in sorted(done_now)]
         ctrl.knowledge.assign([x.name for x in minds], facts)
         ctrl._event(views[0].time_s, minds, "assign", assignment_text(facts))
     for m in minds:
         m.done |= done_now
-        m.plan = [s for s in m.plan if not (s.kind == "task" and s.target in m.done)]
+        m.plan = [s for s in m.plan if not (isinstance(s, PerformTask) and s.task in m.done)]
         for tau in done_now:
             m.promises.pop(tau, None)
     return True
@@ -109,7 +110,7 @@ def allocate(ctrl: EpistemicController, time_s: float, minds: list[Mind], group:
     if not robots or not any(r.connected for r in robots):
         return
     held = held_tasks(ctrl, minds, group)
-    kept = {m.name: [s for s in m.plan if s.kind == "task" and s.target in held] for m in minds}
+    kept = {m.name: [s for s in m.plan if isinstance(s, PerformTask) and s.task in held] for m in minds}
     open_tasks = [t for t in leader.open_tasks() if t.name not in held]
     steps: dict[str, tuple[Any, ...]] = {}
     text = "keep: " + ", ".join(sorted(held)) if held else ""
@@ -130,10 +131,10 @@ def allocate(ctrl: EpistemicController, time_s: float, minds: list[Mind], group:
                 m.promises.setdefault(tau, {}).update(word)
     local = len(minds) < len(ctrl.minds)
     for m in minds:
-        m.plan = kept[m.name] + [plan_step(s) for s in steps.get(m.name, ())]
+        m.plan = kept[m.name] + list(steps.get(m.name, ()))
         m.arrived_at = None
         if not m.plan and 0 < m.factor < 1 and local:
-            m.plan = [PlanStep("return")]  # a degraded robot with no work leaves the search to the others
+            m.plan = [ReturnToBase()]  # a degraded robot with no work leaves the search to the others
     if local:
         note_away(ctrl, time_s, minds, group)
     ctrl._event(time_s, minds, "allocate", text)
@@ -143,10 +144,10 @@ def note_away(ctrl: EpistemicController, time_s: float, minds: list[Mind], group
     """Each member remembers where the others go for their first task, and until when: the time to
     get there at their speed (twice the straight line), the task's duration and a margin."""
     for x in minds:
-        task = next((m for m in x.plan if m.kind == "task" and m.target in x.tasks), None)
+        task = next((m for m in x.plan if isinstance(m, PerformTask) and m.task in x.tasks), None)
         if task is None:
             continue
-        known = x.tasks[task.target]
+        known = x.tasks[task.task]
         view = group[x.index]
         xy = np.asarray(known.position, dtype=float)
         speed = max(view.speed_mps * view.speed_factor, 1e-6)
@@ -179,11 +180,11 @@ def held_tasks(ctrl: EpistemicController, minds: list[Mind], group: Group) -> se
 def plan_legs(ctrl: EpistemicController, m: Mind, view: RobotView) -> list[PlanLeg]:
     legs = []
     for step in m.plan:
-        if step.kind == "task" and step.target in m.tasks:
-            t = m.tasks[step.target]
+        if isinstance(step, PerformTask) and step.task in m.tasks:
+            t = m.tasks[step.task]
             legs.append(PlanLeg(t.position, t.duration_s))
-        elif step.kind == "return":
+        elif isinstance(step, ReturnToBase):
             legs.append(PlanLeg((float(view.home[0]), float(view.home[1])), 0.0, "return"))
-    if m.status == "returning" and not legs:
+    if m.status == Status.RETURNING and not legs:
         legs.append(PlanLeg((float(view.home[0]), float(view.home[1])), 0.0, "return"))
     return legs

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robotics_adapter.controller import Group, RobotView
+from robotics_adapter.epistemic.atoms import on_particle
 from robotics_adapter.methods.proposed.mind import Mind
 from robotics_adapter.methods.proposed.plans import (
     assignment_text,
@@ -47,7 +48,7 @@ def refresh_tracks(ctrl: EpistemicController, time_s: float, minds: list[Mind], 
 
 def set_on_track(ctrl: EpistemicController, time_s: float, m: Mind, on: int | None, witnesses: list[Mind]) -> None:
     m.on_track = on
-    facts = [f"track({m.name}, {on})"] if on is not None else [f"~track({m.name}, {b})" for b in range(1, m.nb + 1)]
+    facts = on_particle(m.name, on, m.nb)
     ctrl.knowledge.assign([x.name for x in witnesses], facts)
     ctrl._event(time_s, witnesses, "assign", assignment_text(facts))
     ctrl.truth.note(time_s, m.name, m.status, m.on_track)
