@@ -23,11 +23,11 @@ def _load():
 
 def test_quick_run_prints_both_tables(capsys):
     bench = _load()
-    assert bench.main(["--quick", "--steps", "15"]) == 0
+    assert bench.main(["--quick"]) == 0
     out = capsys.readouterr().out
-    assert "table 1: epistemic update + queries per robot per step" in out
+    assert "table 1: epistemic work (team model events + the minds' queries) per robot per step" in out
     assert "median" in out and "p95" in out and "lose_contact" in out
-    assert "target < 1000 us per robot per step at 8 robots:" in out
+    assert "target < 1000 us per robot per step at 8 robots: not measured" in out
     assert "table 2: whole missions, --method proposed" in out
     assert "x real" in out and "decide" in out
     missions = [line.split() for line in out[out.index("table 2"):].splitlines()]
