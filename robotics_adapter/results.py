@@ -15,6 +15,7 @@ True
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -23,6 +24,7 @@ from typing import Any
 from del_core.errors import ConfigError
 from del_core.parsing import as_formula
 from robotics_adapter.controller import BeliefTimeline, Event
+from robotics_adapter.epistemic.readings import History
 from robotics_adapter.epistemic.truth import TruthRecord, truth_at
 
 __all__ = ["TaskRecord", "RobotRecord", "FaultRecord", "FaultPlan", "MissionResult"]
@@ -111,6 +113,22 @@ class MissionResult:
         if self.beliefs is None:
             raise ConfigError(f"method {self.method or self.controller!r} keeps no epistemic states to ask")
         return self.beliefs.holds(robot, float(time_s), parsed)
+
+    def in_reading(self, knowledge: str) -> MissionResult:
+        """The same mission with its robots' states asked in another reading of ``K`` (``"sound"`` or
+        ``"paper"``): the robots act on beliefs, which the readings share, so the mission is the same.
+
+        >>> import dataclasses
+        >>> from robotics_adapter import load_scenario, run_mission
+        >>> scenario = dataclasses.replace(load_scenario("examples/missions/one_task.toml"), time_limit_s=7.0)
+        >>> sound = run_mission(scenario, "proposed")
+        >>> question = "K[uav1] track(ugv2, 1)"
+        >>> sound.ask("uav1", 6.0, question), sound.in_reading("paper").ask("uav1", 6.0, question)
+        (False, True)
+        """
+        if not isinstance(self.beliefs, History):
+            raise ConfigError(f"method {self.method or self.controller!r} keeps no epistemic states to ask")
+        return dataclasses.replace(self, beliefs=self.beliefs.in_reading(knowledge))
 
     def truth(self, time_s: float, formula: Any) -> bool:
         """Whether a formula without modalities is true in the world at ``time_s``: the robots' statuses

@@ -58,7 +58,7 @@ class MissionKnowledge(TeamModel):
         self.reading = Reading.parse(reading)
         self._times: list[float] = []
         self._snapshots: list[TeamSnapshot] = []
-        self.history = History(self)
+        self.history = History(self, self.reading)
 
     def record(self, time_s: float) -> None:
         """Keep the model as it is after the events at ``time_s``."""
@@ -74,10 +74,11 @@ class MissionKnowledge(TeamModel):
         k = bisect.bisect_right(self._times, time_s + 1e-9) - 1
         return self._snapshots[k] if k >= 0 else self._snapshots[0] if self._snapshots else self.snapshot()
 
-    def holds_at(self, robot: str, time_s: float, formula: Any) -> bool:
-        """Whether ``formula``, read in the mission's reading, holds in ``robot``'s state at ``time_s``."""
+    def holds_at(self, robot: str, time_s: float, formula: Any, reading: Reading | None = None) -> bool:
+        """Whether ``formula``, read in ``reading`` (default: the mission's), holds in ``robot``'s state at
+        ``time_s``."""
         f = as_formula(formula)
-        if self.reading is Reading.PAPER:
+        if (reading or self.reading) is Reading.PAPER:
             f = knowledge_as_belief(f)
         return self.snapshot_at(time_s).holds(robot, f)
 
@@ -91,15 +92,17 @@ class MissionKnowledge(TeamModel):
 
 
 class History:
-    """A mission's knowledge over time, as :class:`~robotics_adapter.controller.BeliefTimeline` asks it."""
+    """A mission's knowledge over time, as :class:`~robotics_adapter.controller.BeliefTimeline` asks it,
+    in one reading of ``K``."""
 
-    def __init__(self, knowledge: MissionKnowledge) -> None:
+    def __init__(self, knowledge: MissionKnowledge, reading: Reading) -> None:
         self.knowledge = knowledge
-
-    @property
-    def reading(self) -> Reading:
-        return self.knowledge.reading
+        self.reading = reading
 
     def holds(self, robot: str, time_s: float, formula: Any) -> bool:
         """Whether ``formula`` holds in ``robot``'s state after every event with time <= ``time_s``."""
-        return self.knowledge.holds_at(robot, time_s, formula)
+        return self.knowledge.holds_at(robot, time_s, formula, self.reading)
+
+    def in_reading(self, reading: str | Reading) -> History:
+        """The same history asked in another reading (the mission is the same in both)."""
+        return History(self.knowledge, Reading.parse(reading))

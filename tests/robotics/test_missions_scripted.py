@@ -32,13 +32,15 @@ def reading(request: pytest.FixtureRequest) -> str:
     return str(request.param)
 
 
-_RUNS: dict[tuple[str, str], MissionResult] = {}
+_RUNS: dict[str, MissionResult] = {}
 
 
 def _story(name: str, reading: str) -> MissionResult:
-    if (name, reading) not in _RUNS:
-        _RUNS[name, reading] = run_mission(load_scenario(MISSIONS / f"{name}.toml"), "proposed", knowledge=reading)
-    return _RUNS[name, reading]
+    """The story run once (the sound reading), asked in ``reading``; ``test_both_readings_give_the_same_mission``
+    runs one story in the paper's reading too (``benchmarks/readings_agree.py`` runs 60 missions both ways)."""
+    if name not in _RUNS:
+        _RUNS[name] = run_mission(load_scenario(MISSIONS / f"{name}.toml"), "proposed")
+    return _RUNS[name].in_reading(reading)
 
 
 @pytest.fixture(scope="module")
@@ -56,10 +58,12 @@ def two_tasks(reading: str) -> MissionResult:
     return _story("two_tasks", reading)
 
 
-@pytest.mark.parametrize("name", ["one_task", "lab", "two_tasks"])
-def test_both_readings_give_the_same_mission(name: str) -> None:
-    sound, paper = _story(name, "sound"), _story(name, "paper")
-    assert sound.to_json(reproducible=True) == paper.to_json(reproducible=True)
+def test_both_readings_give_the_same_mission() -> None:
+    paper = run_mission(load_scenario(MISSIONS / "one_task.toml"), "proposed", knowledge="paper")
+    assert paper.to_json(reproducible=True) == _story("one_task", "sound").to_json(reproducible=True)
+    questions = [("ugv2", 10.6, "K[ugv2] B[uav1] track(ugv2, 1)"), ("uav1", 6.0, "K[uav1] track(ugv2, 1)")]
+    for robot, time_s, formula in questions:
+        assert paper.ask(robot, time_s, formula) == _story("one_task", "paper").ask(robot, time_s, formula)
 
 
 def _events(result: MissionResult, action: str, robot: str | None = None, text: str | None = None) -> list[Event]:
