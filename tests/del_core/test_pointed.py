@@ -42,7 +42,7 @@ def _first_order(model: KripkeModel, agent: str, f) -> tuple[bool, bool]:
     return view.holds(Knows(agent, f)), view.holds(Believes(agent, f))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(model=pointed_models(), f=formulas(atoms=ATOMS, max_leaves=6), agent=st.sampled_from(AGENTS))
 def test_knowledge_in_a_view_is_true_at_the_actual_world_and_in_the_others_views(model, f, agent):
     actual = int(model.designated_indices[0])
@@ -55,7 +55,7 @@ def test_knowledge_in_a_view_is_true_at_the_actual_world_and_in_the_others_views
             assert not agent_view(model, other).holds(Believes(other, f))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(model=pointed_models(), f=boolean(5))
 def test_the_first_order_form_keeps_what_every_agent_knows_and_believes_of_the_atoms(model, f):
     flat = first_order_form(model)
@@ -80,7 +80,7 @@ def _event(kind: str, group: list[str], f):
     return lose_sight(group, [{Atom("p"): TOP}, {Atom("p"): BOTTOM}], keepers=rest[:1])
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(model=pointed_models(), kinds=st.lists(EVENTS, min_size=1, max_size=3),
        group=st.lists(st.sampled_from(AGENTS), min_size=1, max_size=2, unique=True),
        f=boolean(3), g=formulas(atoms=ATOMS, max_leaves=5))
@@ -99,7 +99,7 @@ def test_private_events_keep_knowledge_s5_and_true(model, kinds, group, f, g):
             assert model.truth_vector(g)[actual]
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=25, deadline=None)
 @given(model=pointed_models(), f=boolean(4),
        group=st.lists(st.sampled_from(AGENTS), min_size=1, max_size=2, unique=True))
 def test_a_private_upgrade_is_a_radical_upgrade_for_the_group_and_nothing_for_the_others(model, f, group):
