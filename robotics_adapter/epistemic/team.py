@@ -45,7 +45,7 @@ from del_core.actions import (
 from del_core.factored import product_model
 from del_core.models import KripkeModel
 from del_core.parsing import as_formula
-from del_core.pointed import agent_view, first_order_form
+from del_core.pointed import actual_world, agent_view, first_order_form
 from del_core.relations import BlockRelation
 from del_core.syntax import BOTTOM, TOP, Atom, Formula, Not, conjunction
 from del_core.update import product_update
@@ -251,7 +251,7 @@ class TeamModel(Vocabulary):
             self._require_true(key, literals, f"{', '.join(members)} announce")
             if _valid(self.component(key), literals):
                 continue  # true everywhere: the announcement changes nothing (up to bisimulation)
-            conj = conjunction([a if v else Not(a) for a, v in literals])
+            conj = _conjunction(literals)
             self._apply(key, private_announcement(conj, members, name="announce", soft=True))
 
     def upgrade(self, group: Iterable[str], facts: Iterable[Fact]) -> None:
@@ -262,7 +262,7 @@ class TeamModel(Vocabulary):
             self._completion(key, literals)
             if _valid(self.component(key), literals):
                 continue
-            conj = conjunction([a if v else Not(a) for a, v in literals])
+            conj = _conjunction(literals)
             self._apply(key, private_upgrade(conj, members, name="relay"))
 
     def discover(self, group: Sequence[str], tasks: Sequence[str]) -> None:
@@ -295,10 +295,8 @@ class TeamModel(Vocabulary):
             model = self.component(key)
             if _valid(model, values):
                 continue
-            actual = int(model.designated_indices[0])
-            if all(bool(model.truth(a)[actual]) == v for a, v in values):  # already so: the group sees it
-                conj = conjunction([a if v else Not(a) for a, v in values])
-                self._apply(key, private_announcement(conj, members, name="assign", soft=True))
+            if not _false_at_actual(model, values):  # already so: the group sees it
+                self._apply(key, private_announcement(_conjunction(values), members, name="assign", soft=True))
                 continue
             self._apply(key, private_assignment(assignment, members, name="assign", soft=True))
 
@@ -312,8 +310,7 @@ class TeamModel(Vocabulary):
 
     def _require_true(self, key: str, literals: Sequence[tuple[Atom, bool]], what: str) -> None:
         model = self.component(key)
-        actual = int(model.designated_indices[0])
-        false = [a if v else Not(a) for a, v in literals if bool(model.truth(a)[actual]) != v]
+        false = _false_at_actual(model, literals)
         if false:
             raise GroundingError(f"untruthful event: {what} {', '.join(map(str, false))}, which is false")
 
@@ -327,6 +324,16 @@ class TeamModel(Vocabulary):
     def sizes(self) -> dict[str, int]:
         """Worlds per component (robots, then the tasks mentioned)."""
         return self.snapshot().sizes()
+
+
+def _conjunction(literals: Iterable[tuple[Atom, bool]]) -> Formula:
+    return conjunction([a if v else Not(a) for a, v in literals])
+
+
+def _false_at_actual(model: KripkeModel, literals: Iterable[tuple[Atom, bool]]) -> list[Formula]:
+    """The literals that are false at the model's actual world."""
+    actual = actual_world(model)
+    return [a if v else Not(a) for a, v in literals if bool(model.truth(a)[actual]) != v]
 
 
 def _valid(model: KripkeModel, literals: Iterable[tuple[Atom, bool]]) -> bool:
