@@ -19,6 +19,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import lru_cache
 from graphlib import CycleError, TopologicalSorter
 from typing import Any
 
@@ -133,6 +134,18 @@ def evaluate(model: KripkeStructure, formula: s.Formula,
     return _Evaluator(model, actions).run(formula)
 
 
+@lru_cache(maxsize=2048)
+def _prepared(formula: s.Formula) -> tuple[s.Formula, Mapping[s.Formula, int]]:
+    """``formula`` hash-consed, and how many parents each of its sub-formulas has in that DAG
+    (remembered: programs ask the same formulas of many models)."""
+    shared = s.share(formula)
+    parents: dict[s.Formula, int] = {}
+    for node in s.walk(shared):
+        for child in set(node.children()):
+            parents[child] = parents.get(child, 0) + 1
+    return shared, parents
+
+
 class _Evaluator:
     """Labelling with an explicit stack.
 
@@ -150,20 +163,14 @@ class _Evaluator:
         self.children: dict[tuple[int, s.Formula], _Context] = {}
         self.contexts: dict[int, _Context] = {self.root.key: self.root}
         self.relation_cache: dict[tuple[int, str, Any], Relation] = {}
-        self.parents: dict[s.Formula, int] = {}
+        self.parents: Mapping[s.Formula, int] = {}
 
     def _new_context(self, model: KripkeStructure | None, kind: str, **links: Any) -> _Context:
         self.next_key += 1
         return _Context(self.next_key, model, kind, **links)
 
-    def _count_parents(self, formula: s.Formula) -> None:
-        for node in s.walk(formula):
-            for child in set(node.children()):
-                self.parents[child] = self.parents.get(child, 0) + 1
-
     def run(self, formula: s.Formula) -> Vector:
-        formula = s.share(formula)
-        self._count_parents(formula)
+        formula, self.parents = _prepared(formula)
         values = self.values
         stack: list[tuple[s.Formula, _Context]] = [(formula, self.root)]
         while stack:

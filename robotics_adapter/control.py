@@ -22,6 +22,7 @@ from robotics_adapter.geometry import GridSpec, segment_clear
 __all__ = ["apf_velocity", "obstacle_points", "step_dynamics"]
 
 _TURNS = (0.0, np.pi / 6, -np.pi / 6, np.pi / 3, -np.pi / 3, np.pi / 2, -np.pi / 2)
+_TURN_COS_SIN = tuple((np.cos(turn), np.sin(turn)) for turn in _TURNS)  # computed once: _guard runs every step
 
 
 def obstacle_points(occupied_or_log_odds: np.ndarray, grid: GridSpec, position: np.ndarray, radius_m: float,
@@ -71,8 +72,7 @@ def apf_velocity(position: np.ndarray, target: np.ndarray, occupied: np.ndarray,
 
 def _guard(position: np.ndarray, v: np.ndarray, occupied: np.ndarray, grid: GridSpec, dt: float) -> np.ndarray:
     for scale in (1.0, 0.5, 0.25):
-        for turn in _TURNS:
-            c, s = np.cos(turn), np.sin(turn)
+        for c, s in _TURN_COS_SIN:
             u = scale * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
             end = position + u * dt
             if grid.inside(end) and segment_clear(occupied, grid, position, end):

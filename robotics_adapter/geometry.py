@@ -46,8 +46,8 @@ class GridSpec:
 
     def to_cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Rows and columns of many points ``(..., 2)``, clipped to the grid."""
-        ix = np.clip(np.floor(xy[..., 0] / self.cell_m).astype(np.intp), 0, self.cols - 1)
-        iy = np.clip(np.floor(xy[..., 1] / self.cell_m).astype(np.intp), 0, self.rows - 1)
+        ix = np.minimum(np.maximum(np.floor(xy[..., 0] / self.cell_m).astype(np.intp), 0), self.cols - 1)
+        iy = np.minimum(np.maximum(np.floor(xy[..., 1] / self.cell_m).astype(np.intp), 0), self.rows - 1)
         return iy, ix
 
     def center(self, cell: tuple[int, int]) -> tuple[float, float]:

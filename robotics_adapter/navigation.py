@@ -62,7 +62,7 @@ class Navigator:
         self.goal: np.ndarray | None = None
         self.status = NAV_IDLE
         self.waypoints = np.zeros((0, 2))
-        self._cells = np.zeros((0, 2), dtype=np.intp)
+        self._margin = np.zeros(0, dtype=np.intp)
         self._next = 0
         self._hits = 0
         self._wait = 0
@@ -86,12 +86,14 @@ class Navigator:
 
     def _margin_hits(self, occupied: np.ndarray) -> int:
         """How many (path cell, margin offset) pairs fall on a known obstacle."""
-        cells = self._cells
-        if len(cells) == 0:
-            return 0
-        rows = np.clip(cells[:, None, 0] + self._offsets[None, :, 0], 0, self.grid.rows - 1)
-        cols = np.clip(cells[:, None, 1] + self._offsets[None, :, 1], 0, self.grid.cols - 1)
-        return int(occupied[rows, cols].sum())
+        return int(np.count_nonzero(occupied.reshape(-1)[self._margin])) if len(self._margin) else 0
+
+    def _set_cells(self, cells: np.ndarray) -> None:
+        """The path's cells ``(k, 2)``, and the flat indices of every (cell, margin offset) pair (clipped to
+        the grid), which :meth:`_margin_hits` reads every step."""
+        rows = np.minimum(np.maximum(cells[:, None, 0] + self._offsets[None, :, 0], 0), self.grid.rows - 1)
+        cols = np.minimum(np.maximum(cells[:, None, 1] + self._offsets[None, :, 1], 0), self.grid.cols - 1)
+        self._margin = (rows * self.grid.cols + cols).reshape(-1)
 
     def plan(self, position: np.ndarray, omap: OccupancyGrid) -> str:
         """(Re)plan if needed and return the status."""
@@ -117,8 +119,8 @@ class Navigator:
         blocked = inflate(occupied, self.radius_cells)
         start, goal_cell = self.grid.to_cell(position), self.grid.to_cell(self.goal)
         for cell in (start, goal_cell):  # waive the margin around both ends
-            rows = np.clip(cell[0] + self._offsets[:, 0], 0, self.grid.rows - 1)
-            cols = np.clip(cell[1] + self._offsets[:, 1], 0, self.grid.cols - 1)
+            rows = np.minimum(np.maximum(cell[0] + self._offsets[:, 0], 0), self.grid.rows - 1)
+            cols = np.minimum(np.maximum(cell[1] + self._offsets[:, 1], 0), self.grid.cols - 1)
             blocked[rows, cols] = occupied[rows, cols]
         path = astar(blocked, start, goal_cell)
         if path is None:  # a gap narrower than the margin, or a goal hugging an obstacle
@@ -132,7 +134,7 @@ class Navigator:
             self.status = NAV_UNREACHABLE
             self._wait = self.retry_calls
             self.waypoints = np.zeros((0, 2))
-            self._cells = np.zeros((0, 2), dtype=np.intp)
+            self._set_cells(np.zeros((0, 2), dtype=np.intp))
             return self.status
         waypoints = smooth_path(path, blocked, self.grid)
         if len(waypoints) < 2:
@@ -149,7 +151,7 @@ class Navigator:
         self._best_gap, self._stalled = np.inf, 0
         rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
         flat = np.unique(rows * self.grid.cols + cols)
-        self._cells = np.stack([flat // self.grid.cols, flat % self.grid.cols], axis=1)
+        self._set_cells(np.stack([flat // self.grid.cols, flat % self.grid.cols], axis=1))
         self._hits = self._margin_hits(occupied)
 
     def route(self, position: np.ndarray) -> np.ndarray:

@@ -20,6 +20,7 @@ from robotics_adapter.epistemic.atoms import STATUSES, track
 __all__ = ["Fact", "GroundingError", "UnknownAtomError", "Vocabulary", "is_task"]
 
 _TASK = re.compile(r"tau[1-9][0-9]*\Z")
+_KEYS_LIMIT = 20_000  # remembered formulas per vocabulary (then forgotten at once: memory stays flat)
 
 Fact = str | Formula
 
@@ -56,6 +57,7 @@ class Vocabulary:
             raise GroundingError(f"n_particles must be a positive integer, got {n_particles!r}")
         self.robots: tuple[str, ...] = names
         self.n_particles = n_particles
+        self._keys_of: dict[Formula, tuple[str, ...]] = {}  # formula -> the components it mentions
 
     def component_of(self, atom: Atom) -> str:
         """The component ``atom`` belongs to: a robot's or a task's name."""
@@ -139,7 +141,16 @@ class Vocabulary:
 
 
     def _formula_keys(self, f: Formula) -> tuple[str, ...]:
-        """The components ``f`` mentions: robots in team order, then tasks by number."""
+        """The components ``f`` mentions: robots in team order, then tasks by number (remembered:
+        controllers ask the same formulas every step)."""
+        found = self._keys_of.get(f)
+        if found is None:
+            if len(self._keys_of) > _KEYS_LIMIT:
+                self._keys_of.clear()
+            found = self._keys_of[f] = self._mentioned(f)
+        return found
+
+    def _mentioned(self, f: Formula) -> tuple[str, ...]:
         unknown = sorted(agents_of(f) - set(self.robots))
         if unknown:
             raise UnknownAgentError(f"formula mentions unknown agent(s) {', '.join(map(repr, unknown))}; "

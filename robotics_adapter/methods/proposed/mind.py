@@ -3,18 +3,41 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
-from del_core.syntax import Believes, Not
+from del_core.syntax import Believes, Formula, Not
 from robotics_adapter.allocation import Step
 from robotics_adapter.controller import KnownTask, MissionInfo
-from robotics_adapter.epistemic.atoms import Status, track
+from robotics_adapter.epistemic.atoms import Status, status, track
 from robotics_adapter.epistemic.common import CommonEpoch
 from robotics_adapter.epistemic.readings import MissionKnowledge
 
-__all__ = ["Mind"]
+__all__ = ["Mind", "believes_off_track", "believes_in"]
+
+
+@lru_cache(maxsize=4096)
+def believes_off_track(me: str, other: str, b: int) -> Formula:
+    """``B[me] ~track(other, b)``, built once: the team model's answers are found by the formula's
+    identity, and a controller asks these every step."""
+    return Believes(me, Not(track(other, b)))
+
+
+@lru_cache(maxsize=4096)
+def believes_in(me: str, other: str, statuses: tuple[Status, ...]) -> Formula:
+    """``B[me] (status(other, s1) | status(other, s2) | ...)``, built once (as above).
+
+    >>> str(believes_in("uav1", "ugv1", (Status.RETURNING, Status.FAILED)))
+    'B[uav1] (status(ugv1, returning) | status(ugv1, failed))'
+    >>> believes_in("uav1", "ugv1", (Status.FAILED,)) is believes_in("uav1", "ugv1", (Status.FAILED,))
+    True
+    """
+    first, *rest = (status(other, s) for s in statuses)
+    for f in rest:
+        first = first | f
+    return Believes(me, first)
 
 
 class Mind:
@@ -62,7 +85,7 @@ class Mind:
         wrong: the least b with ``~B[i] ~track(j, b)``; None when it believes j is on none (lost)."""
         me, other = self.name, self.info.names[j]
         for b in range(1, self.nb + 1):
-            if not self.believes(Believes(me, Not(track(other, b)))):
+            if not self.believes(believes_off_track(me, other, b)):
                 return b
         return None
 

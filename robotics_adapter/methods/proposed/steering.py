@@ -7,14 +7,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from del_core.syntax import Believes, Formula
+from del_core.syntax import Formula
 from robotics_adapter.allocation import Gossip, PerformTask
 from robotics_adapter.controller import Command, Group, RobotView
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.atoms import Status
 from robotics_adapter.epistemic.atoms import status as status_
 from robotics_adapter.mapping import frontier_mask
-from robotics_adapter.methods.proposed.mind import Mind
+from robotics_adapter.methods.proposed.mind import Mind, believes_in
 from robotics_adapter.methods.proposed.plans import (
     assignment_text,
     goal_command,
@@ -178,7 +178,7 @@ def believed_gone(ctrl: EpistemicController, m: Mind, j: int) -> bool:
     """Whether ``m`` believes teammate j has gone home or failed (so it neither waits for it nor
     plans with it)."""
     name = ctrl.info.names[j]
-    return m.believes(Believes(m.name, status_(name, Status.RETURNING) | status_(name, Status.FAILED)))
+    return m.believes(believes_in(m.name, name, (Status.RETURNING, Status.FAILED)))
 
 
 def frontier_cells(ctrl: EpistemicController, m: Mind, view: RobotView) -> np.ndarray:
@@ -197,8 +197,7 @@ def unseen_frontier(ctrl: EpistemicController, m: Mind, view: RobotView, group: 
         if j in group:
             continue
         name, b = ctrl.info.names[j], m.search_index(j)
-        apart = status_(name, Status.EXPLORING) | status_(name, Status.MEETING)
-        if b is None or not m.believes(Believes(m.name, apart)):
+        if b is None or not m.believes(believes_in(m.name, name, (Status.EXPLORING, Status.MEETING))):
             continue
         seen |= epoch.seen_by(j, b - 1)
     own = view.map
