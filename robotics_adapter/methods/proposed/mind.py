@@ -35,9 +35,10 @@ def believes_in(me: str, other: str, statuses: tuple[Status, ...]) -> Formula:
     True
     """
     first, *rest = (status(other, s) for s in statuses)
+    either: Formula = first
     for f in rest:
-        first = first | f
-    return Believes(me, first)
+        either = either | f
+    return Believes(me, either)
 
 
 class Mind:
