@@ -15,8 +15,7 @@ import dataclasses
 import time
 
 from robotics_adapter.missions import run_mission
-from robotics_adapter.sweep.cli import SWEEP_TIME_LIMIT_S
-from robotics_adapter.sweep.plan import SweepSpec, sweep_scenario
+from robotics_adapter.sweep.plan import SWEEP_TIME_LIMIT_S, SweepSpec, sweep_scenario
 
 
 def main() -> None:

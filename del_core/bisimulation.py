@@ -24,8 +24,6 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 import numpy as np
-from scipy import sparse
-from scipy.sparse import csgraph
 
 from del_core.errors import ModelError
 from del_core.kripke import KripkeStructure, SubsetNames
@@ -286,6 +284,9 @@ def bisimulation_classes(model: KripkeStructure, *, equal_ranks: bool = False) -
 def _quotient_relation(relation: Relation, ids: np.ndarray, size: int) -> Relation:
     if isinstance(relation, BlockRelation) and relation.is_partition():
         # blocks and knowledge cells form a bipartite graph; its components are the quotient's cells
+        from scipy import sparse  # heavy: only when a contraction is asked for
+        from scipy.sparse import csgraph
+
         labels = relation.labels
         offset = size
         graph = sparse.coo_array((np.ones(ids.size), (ids, offset + labels)),

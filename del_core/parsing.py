@@ -1,9 +1,10 @@
 """Formula text to :class:`~del_core.syntax.Formula`, with errors in human words.
 
-The LALR parser is built once from ``grammars/formula.lark`` and builds AST nodes directly while it
-reduces (a Lark ``transformer`` on an LALR parser), so no recursive tree walk is ever needed and
-100,000-deep formulas parse safely. Equal sub-formulas of one parse are shared (hash-consed), which
-makes later memoised traversals cheap.
+The LALR parser of ``grammars/formula.lark`` is loaded from the tables generated into
+:mod:`del_core.parser_tables` (Lark's standalone runtime: Lark itself is not imported, nor the grammar
+built, at run time) and builds AST nodes directly while it reduces (a Lark ``transformer`` on an LALR
+parser), so no recursive tree walk is ever needed and 100,000-deep formulas parse safely. Equal
+sub-formulas of one parse are shared (hash-consed), which makes later memoised traversals cheap.
 
 >>> str(parse("K_a p & [ ! p ] q"))
 'K[a] p & [!p] q'
@@ -23,11 +24,10 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from lark import Lark, Token, Transformer
-from lark.exceptions import LarkError, UnexpectedInput
-
+from del_core import parser_tables
 from del_core import syntax as s
 from del_core.errors import FormulaSyntaxError
+from del_core.parser_tables import Lark, LarkError, Token, Transformer, UnexpectedInput
 from del_core.syntax_errors import TokenWords, locate, snippet
 
 __all__ = ["parse", "parse_atom", "grammar_text", "as_formula"]
@@ -218,8 +218,7 @@ _LOCK = threading.Lock()
 @functools.cache
 def _parser() -> Lark:
     """The one LALR parser; it builds AST nodes while reducing (no recursive tree pass)."""
-    return Lark(grammar_text(), parser="lalr", lexer="contextual", strict=True, start=["start", "atom"],
-                transformer=_BUILDER, maybe_placeholders=False)
+    return parser_tables.load(parser_tables.FORMULA, transformer=_BUILDER)
 
 
 def _translate(error: UnexpectedInput, text: str) -> FormulaSyntaxError:

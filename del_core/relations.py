@@ -22,9 +22,12 @@ from abc import ABC, abstractmethod
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy import sparse
+
+if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is built: a small model never needs it
+    from scipy import sparse
 
 __all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "product_relation",
            "dense_matrix", "dense_union", "dense_closure"]
@@ -305,6 +308,8 @@ class EdgeRelation(Relation):
 
     @classmethod
     def from_sparse(cls, matrix: sparse.csr_array | sparse.csr_matrix) -> EdgeRelation:
+        from scipy import sparse  # heavy: only when a sparse matrix is at hand
+
         m = sparse.csr_array(matrix, dtype=bool)
         m.sum_duplicates()
         m.eliminate_zeros()
@@ -357,6 +362,8 @@ class EdgeRelation(Relation):
         return self.rows, self.indices
 
     def to_sparse(self) -> sparse.csr_array:
+        from scipy import sparse  # heavy: only when a sparse matrix is asked for
+
         data = np.ones(self.indices.size, dtype=bool)
         return sparse.csr_array((data, self.indices, self.indptr), shape=(self.size, self.size))
 
@@ -412,8 +419,10 @@ def union_reachability(relations: list[Relation], bad: Mask, alive: Mask | None 
     bad_worlds = np.flatnonzero(bad if alive is None else bad & alive)
     rev_src = np.concatenate([dst, np.full(bad_worlds.size, super_source)])
     rev_dst = np.concatenate([src, bad_worlds])
+    from scipy.sparse import csgraph  # heavy: only for models too large for the dense fixed point
+
     graph = _csr(rev_src, rev_dst, super_source + 1)
-    reached = sparse.csgraph.breadth_first_order(graph, super_source, directed=True, return_predecessors=False)
+    reached = csgraph.breadth_first_order(graph, super_source, directed=True, return_predecessors=False)
     reaches_bad = np.zeros(super_source + 1, dtype=bool)
     reaches_bad[reached] = True
     reaches_bad[super_source] = False
@@ -510,6 +519,8 @@ def _dense_reachability(relations: list[Relation], bad: Mask, alive: Mask | None
 
 
 def _csr(rows: Index, cols: Index, size: int) -> sparse.csr_array:
+    from scipy import sparse  # heavy: only when a sparse matrix is built
+
     data = np.ones(rows.size, dtype=bool)
     m = sparse.csr_array((data, (rows, cols)), shape=(size, size))
     m.sum_duplicates()

@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping, Set
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from del_core.parser_tables import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 __all__ = ["Located", "TokenWords", "locate", "snippet", "end_position", "with_expected"]
 

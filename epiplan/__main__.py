@@ -2,6 +2,6 @@
 
 import sys
 
-from del_core.cli import main
+from epiplan.cli import main
 
 sys.exit(main())

@@ -44,7 +44,7 @@ def test_dining_cryptographers(payer, capsys):
 
 
 def test_muddy_children_through_the_command_line(tmp_path, capsys):
-    from del_core.cli import main
+    from epiplan.cli import main
 
     model, father, nobody = (str(PUZZLES / f) for f in ("muddy3.toml", "father.toml", "nobody_knows.toml"))
     assert main(["update", model, father, "-o", str(tmp_path / "m1.toml")]) == 0

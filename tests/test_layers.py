@@ -25,6 +25,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "del_core"
 SUBPACKAGES = sorted(path.parent.name for path in PACKAGE.glob("*/__init__.py"))
 MAX_FUNCTION_LOCAL = 6  # imports of del_core's modules inside functions, in all of del_core
 MAX_SUBPACKAGE_LOCAL = 6  # imports of anything inside functions, in the subpackages
+GENERATED = "parser_tables.py"  # Lark's standalone runtime (a node importing only the standard library)
 LAZY_THIRD_PARTY = {"dd.cudd", "dd.autoref", "tomli_w"}  # what a subpackage may import inside a function
 
 
@@ -83,6 +84,8 @@ def _read() -> tuple[nx.DiGraph, list[Local], list[Local]]:
     local: list[Local] = []
     in_subpackages: list[Local] = []
     for path in files:
+        if path.name == GENERATED:
+            continue
         source = path.read_text(encoding="utf-8")
         lines = source.splitlines()
         here = _node(path)
@@ -134,11 +137,12 @@ def _reaches(module: str) -> set[str]:
 @pytest.mark.parametrize(("module", "allowed"), [
     ("errors", set()),
     ("nodes", set()),
-    ("syntax_errors", set()),
+    ("parser_tables", set()),  # generated: Lark's runtime and the grammars' tables
+    ("syntax_errors", {"parser_tables"}),
     ("relations", set()),
     ("syntax", {"nodes", "errors"}),  # syntax knows nothing of semantics (nor of its notations)
     ("printing", {"syntax", "nodes", "errors"}),
-    ("parsing", {"syntax", "nodes", "errors", "syntax_errors"}),
+    ("parsing", {"syntax", "nodes", "errors", "syntax_errors", "parser_tables"}),
 ])
 def test_the_language_and_the_relations_are_the_bottom_layers(module, allowed):
     assert _reaches(module) == {f"del_core.{name}" for name in allowed}
@@ -147,13 +151,26 @@ def test_the_language_and_the_relations_are_the_bottom_layers(module, allowed):
 @pytest.mark.parametrize("module", ["kripke", "events", "product", "upgrades", "checking", "bisimulation",
                                     "update", "explain", "render"])
 def test_the_logic_works_on_the_data_classes_below_the_facade(module):
-    above = {"models", "actions", "files", "puzzles", "commands", "cli"}
+    above = {"models", "actions", "files", "puzzles"}
     assert not _reaches(module) & {f"del_core.{name}" for name in above}
 
 
-def test_the_command_line_is_the_top():
-    assert set(GRAPH.predecessors("del_core.commands")) == {"del_core.cli"}
-    assert set(GRAPH.predecessors("del_core.cli")) <= {"del_core.__main__"}
+def _imported(package: str) -> set[str]:
+    """Every top-level package any import statement of ``package`` names (inside functions too)."""
+    found = set()
+    for path in (PACKAGE.parent / package).rglob("*.py"):
+        for statement in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
+            if isinstance(statement, ast.Import):
+                found.update(alias.name.split(".")[0] for alias in statement.names)
+            elif isinstance(statement, ast.ImportFrom) and statement.module:
+                found.add(statement.module.split(".")[0])
+    return found
+
+
+def test_the_libraries_never_import_the_program():
+    """``epiplan`` (the command line) sits on both libraries; ``del_core`` knows neither of the others."""
+    assert not _imported("del_core") & {"epiplan", "robotics_adapter"}
+    assert "epiplan" not in _imported("robotics_adapter")
 
 
 def _inside(sub: str) -> set[str]:
@@ -161,13 +178,11 @@ def _inside(sub: str) -> set[str]:
 
 
 @pytest.mark.parametrize("sub", ["symbolic", "smcdel"])
-def test_the_subpackages_sit_on_the_explicit_engine_and_under_the_command_line(sub):
+def test_the_subpackages_sit_on_the_explicit_engine(sub):
     package = {f"del_core.{sub}", *_inside(sub)}
     users = {source for source in GRAPH if source not in package and set(GRAPH.successors(source)) & package}
     # (the explicit puzzles re-export their symbolic versions)
-    assert users <= {"del_core.commands", "del_core.puzzles", "del_core.smcdel", *_inside("smcdel")}, users
-    for module in package:
-        assert not _reaches(module.removeprefix("del_core.")) & {"del_core.commands", "del_core.cli"}, module
+    assert users <= {"del_core.puzzles", "del_core.smcdel", *_inside("smcdel")}, users
 
 
 def test_the_symbolic_backend_never_reaches_the_smcdel_reader():
@@ -204,7 +219,8 @@ def test_the_symbolic_layers(module, below):
 
 @pytest.mark.parametrize(("module", "allowed"), [
     ("smcdel.syntax", {"nodes"}),
-    ("smcdel.parsing", {"smcdel.syntax", "nodes", "errors", "syntax_errors"}),
+    ("smcdel.detect", set()),
+    ("smcdel.parsing", {"smcdel.syntax", "nodes", "errors", "syntax_errors", "parser_tables"}),
 ])
 def test_the_smcdel_reader_parses_below_what_it_translates_and_runs(module, allowed):
     assert _reaches(module) == {f"del_core.{name}" for name in allowed}

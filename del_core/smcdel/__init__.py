@@ -1,3 +1,4 @@
+# ruff: noqa: F401 - the imports under TYPE_CHECKING name the lazy exports for type checkers
 """SMCDEL's input format: parse ``.smcdel.txt`` files, translate them to epiplan, answer their queries.
 
 `SMCDEL <https://github.com/jrclogic/SMCDEL>`_ (Gattinger) is the reference symbolic model checker for
@@ -5,6 +6,7 @@ Dynamic Epistemic Logic; its example files describe a knowledge structure (``VAR
 boolean ``LAW``, what each agent ``OBS``\\ erves) and ask ``TRUE?``, ``VALID?`` and ``WHERE?``. This
 package reads them unchanged and answers the way the ``smcdel`` program does:
 
+>>> from del_core.smcdel import parse_smcdel, run_smcdel
 >>> lines = run_smcdel(parse_smcdel('''
 ... -- two children, each sees the other
 ... VARS 1,2
@@ -43,33 +45,42 @@ Modules: :mod:`~del_core.smcdel.syntax` (SMCDEL's formulas and printer), :mod:`~
 queries) and :mod:`~del_core.smcdel.convert` (epiplan's knowledge-structure file).
 """
 
-from del_core.smcdel.convert import convert_smcdel_file, structure_document, to_structure_file
-from del_core.smcdel.parsing import (
-    Query,
-    SmcdelFile,
-    SmcdelFileError,
-    SmcdelSyntaxError,
-    load_smcdel,
-    looks_like_smcdel,
-    parse_smcdel,
-    parse_smcdel_formula,
-)
-from del_core.smcdel.run import run_smcdel, run_smcdel_file, smcdel_state_order
-from del_core.smcdel.syntax import pp_form
-from del_core.smcdel.translate import (
-    EpiplanStructure,
-    Translator,
-    UnsupportedSmcdelError,
-    atom_name,
-    atom_number,
-    to_epiplan,
-    translate_file,
-)
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "SmcdelFile", "Query", "SmcdelSyntaxError", "SmcdelFileError", "UnsupportedSmcdelError",
-    "parse_smcdel", "load_smcdel", "parse_smcdel_formula", "looks_like_smcdel", "pp_form",
-    "Translator", "to_epiplan", "translate_file", "EpiplanStructure", "atom_name", "atom_number",
-    "run_smcdel", "run_smcdel_file", "smcdel_state_order",
-    "to_structure_file", "convert_smcdel_file", "structure_document",
-]
+from del_core.lazy import lazy_names
+
+if TYPE_CHECKING:  # what the lazy names are, for type checkers
+    from del_core.smcdel.convert import convert_smcdel_file, structure_document, to_structure_file
+    from del_core.smcdel.detect import looks_like_smcdel
+    from del_core.smcdel.parsing import (
+        Query,
+        SmcdelFile,
+        SmcdelFileError,
+        SmcdelSyntaxError,
+        load_smcdel,
+        parse_smcdel,
+        parse_smcdel_formula,
+    )
+    from del_core.smcdel.run import run_smcdel, run_smcdel_file, smcdel_state_order
+    from del_core.smcdel.syntax import pp_form
+    from del_core.smcdel.translate import (
+        EpiplanStructure,
+        Translator,
+        UnsupportedSmcdelError,
+        atom_name,
+        atom_number,
+        to_epiplan,
+        translate_file,
+    )
+
+# imported on first use: telling an SMCDEL file from a model loads neither the runner nor the BDDs
+__all__, __getattr__, __dir__ = lazy_names(__name__, {
+    "del_core.smcdel.parsing": ("SmcdelFile", "Query", "SmcdelSyntaxError", "SmcdelFileError", "parse_smcdel",
+                                "load_smcdel", "parse_smcdel_formula"),
+    "del_core.smcdel.detect": ("looks_like_smcdel",),
+    "del_core.smcdel.syntax": ("pp_form",),
+    "del_core.smcdel.translate": ("Translator", "to_epiplan", "translate_file", "EpiplanStructure", "atom_name",
+                                  "atom_number", "UnsupportedSmcdelError"),
+    "del_core.smcdel.run": ("run_smcdel", "run_smcdel_file", "smcdel_state_order"),
+    "del_core.smcdel.convert": ("to_structure_file", "convert_smcdel_file", "structure_document"),
+})

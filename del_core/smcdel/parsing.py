@@ -43,16 +43,15 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-from lark import Lark, Token, Transformer
-from lark.exceptions import LarkError, UnexpectedInput
-
+from del_core import parser_tables
 from del_core.errors import FormulaSyntaxError, ModelFileError
+from del_core.parser_tables import Lark, LarkError, Token, Transformer, UnexpectedInput
 from del_core.smcdel import syntax as m
 from del_core.syntax_errors import TokenWords, locate, snippet
 
 __all__ = [
     "SmcdelFile", "Query", "QueryKind", "SmcdelSyntaxError", "SmcdelFileError", "parse_smcdel", "load_smcdel",
-    "parse_smcdel_formula", "looks_like_smcdel", "grammar_text",
+    "parse_smcdel_formula", "grammar_text",
 ]
 
 GRAMMAR_FILE = "smcdel.lark"
@@ -353,8 +352,7 @@ def grammar_text() -> str:
 
 @functools.cache
 def _parser() -> Lark:
-    return Lark(grammar_text(), parser="lalr", lexer="basic", strict=True, start=["start", "formula"],
-                transformer=_Builder(), maybe_placeholders=False)
+    return parser_tables.load(parser_tables.SMCDEL, transformer=_Builder())
 
 
 # -- error messages --------------------------------------------------------------------------------
@@ -431,30 +429,6 @@ def parse_smcdel(text: str, path: str = "") -> SmcdelFile:
     """
     raw = _run(text, "start", path)
     return _checked(raw, path)
-
-
-def looks_like_smcdel(path: str | Path) -> bool:
-    """Whether a file is meant as SMCDEL input: its name ends in ``.smcdel.txt``, or it is a ``.txt`` file
-    whose first word (after ``--`` comments) is ``VARS``. For the command line to choose a reader.
-
-    >>> looks_like_smcdel("Examples/MuddyChildren.smcdel.txt"), looks_like_smcdel("model.toml")
-    (True, False)
-    """
-    path = Path(path)
-    if path.name.lower().endswith(".smcdel.txt"):
-        return True
-    if path.suffix.lower() != ".txt":
-        return False
-    try:
-        with path.open(encoding="utf-8", errors="replace") as handle:
-            head = handle.read(4096)
-    except OSError:
-        return False
-    for line in head.splitlines():
-        words = line.split("--", 1)[0].split()
-        if words:
-            return words[0] == "VARS" or (words[0].startswith("VARS") and not words[0][4:5].isalnum())
-    return False
 
 
 def load_smcdel(path: str | Path) -> SmcdelFile:

@@ -28,7 +28,10 @@ from del_core.errors import ConfigError
 from robotics_adapter.config import Scenario
 from robotics_adapter.methods import METHODS
 
-__all__ = ["MissionKey", "SweepSpec", "sweep_scenario", "fingerprint"]
+__all__ = ["MissionKey", "SweepSpec", "sweep_scenario", "fingerprint", "SWEEP_TIME_LIMIT_S"]
+
+SWEEP_TIME_LIMIT_S = 1500.0
+"""The default base scenario's time limit: a flock held to a UGV at 20 % of its speed needs it."""
 
 
 @dataclass(frozen=True, slots=True, order=True)

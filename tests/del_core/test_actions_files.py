@@ -4,8 +4,8 @@ import pytest
 
 from del_core import ModelFileError
 from del_core.actions import private_announcement
-from del_core.cli import main
 from del_core.files import action_from_dict, action_to_dict, load_action, load_model, save_action
+from epiplan.cli import main
 
 PEEK = """
 name = "peek"

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from del_core import ModelBuilder
-from del_core.cli import main
+from epiplan.cli import main
 from tests.strategies import BASIC_MODEL, formulas, kripke_models
 
 

@@ -67,7 +67,7 @@ def test_huge_rank_in_action_file_is_a_model_file_error():
 
 
 def test_cli_huge_rank_exits_2_without_traceback(tmp_path, capsys):
-    from del_core.cli import main
+    from epiplan.cli import main
 
     path = tmp_path / "m.toml"
     path.write_text('agents = ["a"]\ndesignated = ["w1"]\n[worlds]\nw1 = ["p"]\nw2 = []\n[knowledge]\n'

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from del_core.cli import main
+from epiplan.cli import main
 
 MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
 ONE_TASK = str(MISSIONS / "one_task.toml")

@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from del_core.cli import main
 from del_core.errors import ConfigError
+from epiplan.cli import main
 from robotics_adapter.config import Scenario, load_scenario, scenario_from_dict
 
 MISSIONS = sorted((Path(__file__).parents[2] / "examples" / "missions").glob("*.toml"))

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from del_core.cli import main
+from epiplan.cli import main
 from robotics_adapter.config import load_scenario
 from robotics_adapter.controller import Command, Controller
 from robotics_adapter.missions import run_mission
@@ -110,7 +110,7 @@ def test_results_do_not_depend_on_the_process(tmp_path):
     outputs = []
     for hash_seed in ("1", "2"):
         env = dict(os.environ, PYTHONHASHSEED=hash_seed)
-        command = [sys.executable, "-m", "del_core", "sim", "run", str(SMALL), "--seed", "3", "--faults", "1",
+        command = [sys.executable, "-m", "epiplan", "sim", "run", str(SMALL), "--seed", "3", "--faults", "1",
                    "--json", "-", "--reproducible", "--no-progress"]
         done = subprocess.run(command,
                               capture_output=True, text=True, env=env, check=True)

@@ -92,7 +92,7 @@ def test_a_changed_seed_or_base_scenario_is_refused(tmp_path):
 
 
 def _sweep_command(out: Path, scenario: Path, jobs: int) -> list[str]:
-    return [sys.executable, "-m", "del_core", "sweep", "--teams", "2", "--worlds", "3", "--faults", "0,1",
+    return [sys.executable, "-m", "epiplan", "sweep", "--teams", "2", "--worlds", "3", "--faults", "0,1",
             "--methods", "ideal,proposed", "--seed", "11", "--scenario", str(scenario), "--jobs", str(jobs),
             "--out", str(out), "--no-progress"]
 
@@ -139,7 +139,7 @@ def test_bad_sweep_arguments_are_clear_errors():
         SweepSpec(teams=(1,))
     with pytest.raises(ConfigError, match="--faults"):
         SweepSpec(faults=(3,))
-    result = subprocess.run([sys.executable, "-m", "del_core", "sweep", "--worlds", "2"], capture_output=True,
+    result = subprocess.run([sys.executable, "-m", "epiplan", "sweep", "--worlds", "2"], capture_output=True,
                             text=True)
     assert result.returncode == 2 and "--out DIR is required" in result.stderr
 

@@ -1,4 +1,4 @@
-"""The exit statuses of the ``epiplan`` command, for the built-in sub-commands and those of plug-ins."""
+"""The exit statuses of the ``epiplan`` command, for every sub-command."""
 
 from __future__ import annotations
 

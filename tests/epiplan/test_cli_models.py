@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from del_core.cli import main
+from epiplan.cli import main
 from tests.strategies import BASIC_MODEL
 
 MODEL = BASIC_MODEL.read_text()

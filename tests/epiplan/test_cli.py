@@ -4,7 +4,7 @@ import json
 import subprocess
 import sys
 
-from del_core.cli import main
+from epiplan.cli import main
 
 
 def test_version(capsys):
@@ -56,6 +56,6 @@ def test_usage_error_exits_2(capsys):
 
 
 def test_python_dash_m_del_core():
-    done = subprocess.run([sys.executable, "-m", "del_core", "parse", "p & "], capture_output=True, text=True)
+    done = subprocess.run([sys.executable, "-m", "epiplan", "parse", "p & "], capture_output=True, text=True)
     assert done.returncode == 2
     assert "unexpected end of input" in done.stderr and "Traceback" not in done.stderr

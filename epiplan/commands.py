@@ -1,4 +1,9 @@
-"""Built-in sub-commands of ``epiplan``: parse, check, show, render, update, convert."""
+"""The logic sub-commands of ``epiplan``: parse, check, show, render, update, convert.
+
+Registering them imports none of their work: each handler imports the modules it needs when it runs
+(``parse`` needs only the parser and the printers, no numpy; ``check`` on a model the explicit checker,
+on a knowledge structure the BDDs, on an SMCDEL file the SMCDEL reader).
+"""
 
 from __future__ import annotations
 
@@ -6,25 +11,22 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from del_core.errors import ConfigError
-from del_core.events import ActionStructure
-from del_core.exitcodes import EXIT_FALSE, EXIT_OK
-from del_core.explain import explain
-from del_core.files import load_action, load_actions, load_model, read_document, save_model
-from del_core.parsing import parse
-from del_core.printing import to_unicode
-from del_core.render import render_action, render_model
-from del_core.smcdel import convert_smcdel_file, looks_like_smcdel, run_smcdel_file
-from del_core.symbolic.files import check_structure_file, is_structure_file
-from del_core.syntax import agents_of, atoms_of, modal_depth, size
-from del_core.update import conservative_upgrade, product_update, radical_upgrade
+from del_core.syntax import agents_of, atoms_of, modal_depth, size  # light: loaded with del_core
+from epiplan.exitcodes import EXIT_FALSE, EXIT_OK
+
+if TYPE_CHECKING:
+    from del_core.events import ActionStructure
 
 __all__ = ["REGISTRARS"]
 
 
 def _cmd_parse(args: argparse.Namespace) -> int:
+    from del_core.parsing import parse
+    from del_core.printing import to_unicode
+
     formula = parse(args.formula)
     if args.json:
         print(json.dumps({
@@ -49,6 +51,8 @@ def register_parse(subparsers: Any) -> None:
 
 
 def _load_actions(paths: list[str] | None) -> dict[str, ActionStructure]:
+    from del_core.files import load_actions
+
     found: dict[str, ActionStructure] = {}
     for path in paths or ():
         found.update(load_actions(path))
@@ -57,7 +61,12 @@ def _load_actions(paths: list[str] | None) -> dict[str, ActionStructure]:
 
 def _check_symbolic(args: argparse.Namespace) -> int | None:
     """``check`` on an SMCDEL file (its own queries) or a knowledge-structure file; None for a model."""
+    from del_core.smcdel.detect import looks_like_smcdel
+    from del_core.symbolic.files import check_structure_file, is_structure_file
+
     if looks_like_smcdel(args.model):
+        from del_core.smcdel.run import run_smcdel_file
+
         if args.formula is not None or args.explain or args.explain_true or args.world or args.json:
             raise ConfigError(f"{args.model}: an SMCDEL file carries its own queries: give no formula or options")
         print("\n".join(run_smcdel_file(args.model)))
@@ -77,6 +86,10 @@ def _check_symbolic(args: argparse.Namespace) -> int | None:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
+    from del_core.explain import explain
+    from del_core.files import load_model
+    from del_core.parsing import parse
+
     symbolic = _check_symbolic(args)
     if symbolic is not None:
         return symbolic
@@ -133,10 +146,14 @@ def register_check(subparsers: Any) -> None:
 
 def _is_action_file(path: str) -> bool:
     """Whether a model-or-action file argument is an action model (it lists ``events``)."""
+    from del_core.files import read_document
+
     return "events" in read_document(Path(path))
 
 
 def _show_action(args: argparse.Namespace) -> int:
+    from del_core.files import load_action
+
     action = load_action(args.model)
     relations = {a: action.relation(a).frame_properties().to_dict() for a in action.agents}
     if action.others is not None:
@@ -163,6 +180,8 @@ def _show_action(args: argparse.Namespace) -> int:
 
 
 def _cmd_show(args: argparse.Namespace) -> int:
+    from del_core.files import load_model
+
     if _is_action_file(args.model):
         return _show_action(args)
     model = load_model(args.model)
@@ -196,6 +215,9 @@ def register_show(subparsers: Any) -> None:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
+    from del_core.files import load_action, load_model
+    from del_core.render import render_action, render_model
+
     if _is_action_file(args.model):
         out = render_action(load_action(args.model), args.output, seed=args.seed)
     else:
@@ -222,6 +244,10 @@ def _upgrade_spec(text: str) -> tuple[str, str]:
 
 
 def _cmd_update(args: argparse.Namespace) -> int:
+    from del_core.files import load_action, load_model, save_model
+    from del_core.parsing import parse
+    from del_core.update import conservative_upgrade, product_update, radical_upgrade
+
     if not args.actions and not args.upgrade:
         raise ConfigError("give at least one action file or --upgrade")
     upgrades = [(kind, parse(formula)) for kind, formula in map(_upgrade_spec, args.upgrade)]
@@ -248,6 +274,9 @@ def register_update(subparsers: Any) -> None:
 
 
 def _cmd_convert(args: argparse.Namespace) -> int:
+    from del_core.smcdel.convert import convert_smcdel_file
+    from del_core.smcdel.detect import looks_like_smcdel
+
     if not looks_like_smcdel(args.file):
         raise ConfigError(f"{args.file}: convert reads SMCDEL files (FILE.smcdel.txt, starting with VARS)")
     convert_smcdel_file(args.file, args.output)

@@ -1,10 +1,14 @@
-"""The ``epiplan sim`` sub-commands (registered through the ``epiplan.commands`` entry point).
+"""The ``epiplan sim`` sub-commands.
 
 ``epiplan sim run [SCENARIO.toml] [--method proposed] [--seed N] [--team uav,ugv,ugv] [--ask "uav1@42: F"]
 [--gif OUT.gif] [--json OUT.json]`` runs one mission (the paper's defaults without a scenario file),
 prints a summary and one ``true``/``false`` line per question, and exits 0 when the mission completed,
 1 when it did not; bad input (a scenario key, an unknown robot or a bad formula in ``--ask``, a time
 outside the mission) exits 2 with a one-line message.
+
+Registering the command imports nothing of the robots: the handler imports the simulator when it runs,
+and the method names are read from :data:`robotics_adapter.methods.METHODS` only when argparse asks
+(to check ``--method`` or to print ``sim run --help``).
 """
 
 from __future__ import annotations
@@ -13,18 +17,37 @@ import argparse
 import dataclasses
 import math
 import sys
+from collections.abc import Iterator
 from pathlib import Path
-
-from tqdm import tqdm
+from typing import TYPE_CHECKING
 
 from del_core.errors import ConfigError
-from del_core.parsing import parse
 from del_core.syntax import Formula, modal_depth
-from robotics_adapter.config import Scenario, load_scenario, robot_names
-from robotics_adapter.methods import METHODS, make_controller, method_scenario
-from robotics_adapter.simulator import Simulator
+from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_FALSE, EXIT_OK
 
-__all__ = ["register", "run_command"]
+if TYPE_CHECKING:
+    from robotics_adapter.config import Scenario
+
+__all__ = ["register", "run_command", "parse_question", "parse_truth_question"]
+
+
+class _MethodNames:
+    """The names of the team strategies, looked up when argparse first reads them.
+
+    >>> "proposed" in _MethodNames(), list(_MethodNames())
+    (True, ['flock', 'ideal', 'proposed', 'reference'])
+    """
+
+    def _names(self) -> list[str]:
+        from robotics_adapter.methods import METHODS  # the controllers: only when a method is named
+
+        return sorted(METHODS)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._names()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -33,15 +56,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
     def show_help(args: argparse.Namespace) -> int:
         sim.print_help()
-        return 2
+        return EXIT_BAD_INPUT
 
     sim.set_defaults(handler=show_help)
     commands = sim.add_subparsers(dest="sim_command", metavar="SIM_COMMAND")
     run = commands.add_parser("run", help="run one mission (default method: proposed)",
                               description="Run one seeded mission, print its summary and answer questions.")
     run.add_argument("scenario", nargs="?", type=Path, help="scenario TOML file (default: the paper's values)")
-    run.add_argument("--method", default="proposed", choices=sorted(METHODS),
-                     help="the team's strategy (default: proposed, the paper's epistemic method)")
+    run.add_argument("--method", default="proposed", choices=_MethodNames(), metavar="METHOD",
+                     help="the team's strategy: %(choices)s (default: proposed, the paper's epistemic method)")
     run.add_argument("--ask", action="append", default=[], metavar="ROBOT@TIME: FORMULA",
                      help="ask a formula of ROBOT's epistemic state at TIME s (repeatable), "
                           "e.g. 'uav1@42: B[uav1] track(ugv2, 2)'")
@@ -67,6 +90,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def _scenario(args: argparse.Namespace) -> Scenario:
+    from robotics_adapter.config import Scenario, load_scenario
+
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
     if args.team is not None:
         names = tuple(t.strip() for t in args.team.split(","))
@@ -111,6 +136,8 @@ def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formu
     >>> parse_question("uav1@4.5: K[uav1] present(tau1)", ("uav1", "ugv1"))[:2]
     ('uav1', 4.5)
     """
+    from del_core.parsing import parse
+
     head, sep, formula_text = text.partition(":")
     robot, at, time_text = head.partition("@")
     if not sep or not at:
@@ -127,6 +154,8 @@ def parse_truth_question(text: str) -> tuple[float, Formula]:
     >>> parse_truth_question("4.5: present(tau1) & ~done(tau1)")[0]
     4.5
     """
+    from del_core.parsing import parse
+
     time_text, sep, formula_text = text.partition(":")
     if not sep:
         raise ConfigError(f"--truth: expected TIME: FORMULA, got {text!r}")
@@ -139,6 +168,12 @@ def parse_truth_question(text: str) -> tuple[float, Formula]:
 
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
+    from tqdm import tqdm
+
+    from robotics_adapter.config import robot_names
+    from robotics_adapter.methods import make_controller, method_scenario
+    from robotics_adapter.simulator import Simulator
+
     scenario = _scenario(args)
     questions = [parse_question(q, robot_names(scenario.team)) for q in args.ask]
     truths = [parse_truth_question(q) for q in args.truth]
@@ -186,4 +221,4 @@ def run_command(args: argparse.Namespace) -> int:
         print(f"{robot}@{time_s:g}: {formula}: {'true' if answer else 'false'}", file=out)
     for (time_s, formula), fact in zip(truths, facts, strict=True):
         print(f"world@{time_s:g}: {formula}: {'true' if fact else 'false'}", file=out)
-    return 0 if result.completed else 1
+    return EXIT_OK if result.completed else EXIT_FALSE

@@ -3,6 +3,8 @@
     epiplan sweep [--teams 2,3,5,8] [--worlds 15] [--faults 0,1,2] [--methods ideal,proposed,flock]
                   [--seed N] [--scenario BASE.toml] [--jobs N | --dask ADDRESS] --out DIR
     epiplan sweep report DIR
+
+Registering the command imports nothing of the robots; each handler imports the sweep when it runs.
 """
 
 from __future__ import annotations
@@ -12,14 +14,9 @@ import dataclasses
 from pathlib import Path
 
 from del_core.errors import ConfigError
-from robotics_adapter.config import Scenario, load_scenario
-from robotics_adapter.sweep.plan import SweepSpec
-from robotics_adapter.sweep.report import report
-from robotics_adapter.sweep.runner import run_sweep
+from epiplan.exitcodes import EXIT_OK
 
-__all__ = ["register", "SWEEP_TIME_LIMIT_S"]
-
-SWEEP_TIME_LIMIT_S = 1500.0
+__all__ = ["register", "sweep_command", "report_command"]
 
 
 def _ints(option: str):  # type: ignore[no-untyped-def]
@@ -54,14 +51,23 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def report_command(args: argparse.Namespace) -> int:
+    """Handler of ``epiplan sweep report DIR``."""
+    from robotics_adapter.sweep.report import report
+
     if not args.dir.is_dir():
         raise ConfigError(f"sweep report: {args.dir} is not a directory")
     print(report(args.dir), end="")
     print(f"wrote {args.dir / 'table.md'} and {args.dir / 'comparison.png'}")
-    return 0
+    return EXIT_OK
 
 
 def sweep_command(args: argparse.Namespace) -> int:
+    """Handler of ``epiplan sweep``."""
+    from robotics_adapter.config import Scenario, load_scenario
+    from robotics_adapter.sweep.plan import SWEEP_TIME_LIMIT_S, SweepSpec
+    from robotics_adapter.sweep.report import report
+    from robotics_adapter.sweep.runner import run_sweep
+
     if args.out is None:
         raise ConfigError("sweep: --out DIR is required (or: epiplan sweep report DIR)")
     if args.jobs is not None and args.dask is not None:
@@ -77,4 +83,4 @@ def sweep_command(args: argparse.Namespace) -> int:
     failed = sum(bool(r.get("failed")) for r in store.done.values())
     print(f"{len(store.done)} missions in {args.out / 'missions.jsonl'} ({failed} raised an error)")
     print(report(args.out), end="")
-    return 0
+    return EXIT_OK

@@ -1,10 +1,10 @@
 """The ``epiplan`` command line.
 
 Each sub-command lives in a small ``register(subparsers)`` function that adds its parser and sets
-``handler``; packages other than ``del_core`` contribute sub-commands through the
-``epiplan.commands`` entry-point group (``del_core`` never imports them).
+``handler``. Registering imports nothing heavy: every handler imports the libraries it needs when it
+runs, so ``epiplan parse`` never loads numpy, and ``epiplan --help`` loads neither library's engine.
 
-Exit status (:mod:`del_core.exitcodes`): 0 success (for queries: the formula holds), 1 the queried
+Exit status (:mod:`epiplan.exitcodes`): 0 success (for queries: the formula holds), 1 the queried
 formula does not hold, 2 bad input (a clear one-line message on stderr, never a traceback).
 
 >>> main(["--version"])  # doctest: +ELLIPSIS
@@ -17,45 +17,28 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
-from collections.abc import Callable, Sequence
-from importlib import metadata
+from collections.abc import Sequence
 
-from del_core import __version__, commands
+from del_core import __version__
 from del_core.errors import EpiplanError
-from del_core.exitcodes import EXIT_BAD_INPUT
+from epiplan import commands, sim, sweep
+from epiplan.exitcodes import EXIT_BAD_INPUT
 
 __all__ = ["main", "build_parser"]
 
-Registrar = Callable[["argparse._SubParsersAction[argparse.ArgumentParser]"], None]
-
-
-def _version() -> str:
-    try:
-        return metadata.version("epiplan")
-    except metadata.PackageNotFoundError:
-        return __version__
-
-
-def _plugin_registrars() -> list[Registrar]:
-    found: list[Registrar] = []
-    for entry in sorted(metadata.entry_points(group="epiplan.commands"), key=lambda e: e.name):
-        try:
-            found.append(entry.load())
-        except ImportError as exc:  # a broken optional plug-in must not break the core commands
-            logging.getLogger(__name__).warning("cannot load epiplan command %r: %s", entry.name, exc)
-    return found
+REGISTRARS = [*commands.REGISTRARS, sim.register, sweep.register]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser, with built-in and plug-in sub-commands."""
+    """The full argument parser, with every sub-command."""
     parser = argparse.ArgumentParser(
         prog="epiplan",
         description="Dynamic epistemic logic and epistemic planning for heterogeneous robot teams.",
     )
-    parser.add_argument("--version", action="version", version=f"epiplan {_version()}")
+    parser.add_argument("--version", action="version", version=f"epiplan {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for register in [*commands.REGISTRARS, *_plugin_registrars()]:
+    for register in REGISTRARS:
         register(subparsers)
     return parser
 

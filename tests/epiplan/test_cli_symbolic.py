@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from del_core.cli import main
 from del_core.symbolic.files import load_structure
+from epiplan.cli import main
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
 MUDDY = EXAMPLES / "structures" / "muddy3.toml"

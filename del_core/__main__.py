@@ -1,7 +1,0 @@
-"""``python -m del_core`` is the ``epiplan`` command."""
-
-import sys
-
-from del_core.cli import main
-
-sys.exit(main())
