@@ -7,9 +7,11 @@ heap-driven grid search in pure Python and many small numpy operations); never c
 reference time below no longer applies.
 
 ``REFERENCE_S`` was not measured on the reference machine (it was gone when the calibration was written):
-it is this workload's best time on the machine of 2026-12-24 (quiet) divided by 3.7, the ratio of the
-speeds of one program on the two machines (8-robot missions of the code of 2026-12-19: 26x real time
-there, 7.1x here).
+it is this workload's best time on the machine of 2026-12-24 (115 ms, run after the program below)
+divided by 3.1, the ratio of one program's speeds on the two machines (the 8-robot missions of
+``benchmarks/epistemic.py`` table 2 with the code of 2026-12-19, commit ea8852c: 26.1x real time there,
+8.4x here). Run it beside the figure it judges: this machine's speed drifts (the same workload took
+115 to 200 ms within minutes).
 
     python benchmarks/calibration.py
 """
@@ -22,7 +24,7 @@ import time
 
 import numpy as np
 
-REFERENCE_S = 0.094
+REFERENCE_S = 0.037
 """The workload's best wall time on the reference machine (estimated, see the module docstring)."""
 
 

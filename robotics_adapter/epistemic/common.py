@@ -101,6 +101,7 @@ class CommonEpoch:
         self.goals: list[np.ndarray | None] = [None] * n
         self._goal_time = np.full(n, -np.inf)
         self.dead = np.zeros(info.grid.shape, dtype=bool)
+        self._frontier: np.ndarray | None = None  # the frontier until the map or the dead cells change
         self.meeting: np.ndarray | None = None
         self.meeting_since_s: float | None = None
         self._progress = [(self.t0, p.copy()) for p in self.c]
@@ -153,6 +154,7 @@ class CommonEpoch:
         free = np.unique(scan.free % cells)
         flat = self.log_odds.reshape(-1)
         flat[free] = np.maximum(flat[free] + self._miss, -self._clamp)
+        self._frontier = None
         seen = self.seen_at.reshape(-1)  # (a cell repeated for one robot carries one value: no .at needed)
         seen[scan.free] = np.minimum(seen[scan.free], self.travelled[scan.free // cells])
 
@@ -204,8 +206,11 @@ class CommonEpoch:
         return moved < 0.1 * float(self.speeds[j]) * window_s
 
     def frontier(self) -> np.ndarray:
-        """The common map's frontier (minus cells already visited and given up)."""
-        return frontier_mask(self.map.free, self.map.unknown) & ~self.dead
+        """The common map's frontier (minus cells already visited and given up); read-only."""
+        if self._frontier is None:
+            self._frontier = frontier_mask(self.map.free, self.map.unknown) & ~self.dead
+            self._frontier.flags.writeable = False
+        return self._frontier
 
     def _assign_goals(self, frontier: np.ndarray) -> None:
         cells = np.argwhere(frontier)
@@ -233,6 +238,7 @@ class CommonEpoch:
 
     def _kill(self, goal: np.ndarray, radius_m: float) -> None:
         self.dead |= self.info.grid.cells_within(goal, radius_m)
+        self._frontier = None
 
     # -- particles --------------------------------------------------------------------------------
     def particle(self, robot: int, b: int) -> np.ndarray:
