@@ -11,9 +11,15 @@ Variable order
 A BDD variable is declared for each atom in the order of the structure's ``vocabulary`` (the first
 atom is the top of the diagrams) and CUDD's dynamic reordering is switched **off**, so the order is
 the one the caller chose, every run takes the same time, and results never depend on when CUDD
-decided to sift. The puzzles of :mod:`del_core.symbolic.puzzles` choose their vocabularies so that
-atoms that constrain each other are neighbours: each dining cryptographer's payment bit is followed
-by the coins it shares with the later ones; Sum and Product puts the sum's bits first, then the bits
+decided to sift. Sifting was measured on the dining cryptographers at n = 40 (821 variables) and
+costs far more than it saves there: from the order with each coin after the first of its two
+cryptographers, CUDD's automatic reordering built the conjunction of ``~K[ck] (paid(1) <-> coin(1,
+k))`` for 10 values of k in 3.5 s and for 20 in 29 s (the order below: all 39 in 0.023 s); one group
+sifting of the whole manager took 6 s, one of its 16 heaviest variables 0.4 s, after which the next
+conjuncts blew up again. :meth:`Manager.reorder` sifts once on request. The puzzles of
+:mod:`del_core.symbolic.puzzles` choose their vocabularies so that atoms that constrain each other
+are neighbours: each dining cryptographer's payment bit is followed by the coins it shares with the
+earlier ones; Sum and Product puts the sum's bits first, then the bits
 of x and y interleaved, then the product's (its law has 12,532 nodes; 21,000-23,000 in SMCDEL's
 order x, y, s, p); muddy children and the drinking logicians are symmetric, so any order is as good.
 Atoms added later (event atoms of knowledge transformers, copies of atoms changed by postconditions)
@@ -33,7 +39,7 @@ import logging
 import os
 import sys
 import weakref
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Container, Iterable, Iterator
 from typing import Any, TypeVar
 
 from del_core.symbolic.errors import SymbolicError
@@ -182,6 +188,14 @@ class Manager:
     def declared(self) -> int:
         return len(self.bdd.vars)
 
+    def reorder(self) -> None:
+        """Sift the variable order once now (CUDD's group sifting; dd.autoref's Rudell sifting, slow
+        beyond a few hundred variables). Every diagram keeps its function and stays valid; only
+        their sizes and the order of :meth:`assignments` and written laws change. Never automatic:
+        see "Variable order" above."""
+        if self.declared > 1:  # one variable has one order (and dd.autoref's sifting needs two)
+            _dd(self.backend).reorder(self.bdd)
+
     # -- operations --------------------------------------------------------------------------------
     def exist(self, names: frozenset[str], u: Node) -> Node:
         return self.bdd.exist(names, u) if names else u
@@ -207,6 +221,13 @@ class Manager:
     def cube(self, assignment: dict[str, bool]) -> Node:
         """The conjunction of literals ``name`` / ``~name``."""
         return self.bdd.cube(assignment) if assignment else self.true
+
+    def value_at(self, u: Node, true: Container[str]) -> bool:
+        """``u`` at the assignment making exactly the variables in ``true`` true (one path down)."""
+        while u.var is not None:
+            child = u.high if u.var in true else u.low
+            u = ~child if u.negated else child  # (see cofactors)
+        return bool(u == self.true)
 
     def support(self, u: Node) -> set[str]:
         return set(self.bdd.support(u))

@@ -170,9 +170,14 @@ def dining_cryptographers(n: int, payer: int = 1, coins: Iterable[tuple[int, int
     """n cryptographers; the NSA (``payer=0``) or exactly one of them paid; every pair shares a coin
     (``shared="all"``, SMCDEL's benchmark: n(n-1)/2 coins) or only neighbours (``"ring"``).
 
-    Variable order: ``paid(0)``, then for each cryptographer i its ``paid(i)`` followed by the coins it
-    shares with the later ones. The law (exactly one payer) mentions only the payers; each reveal
-    is a parity of atoms, linear in any order; this order keeps a cryptographer's atoms together.
+    Variable order: ``paid(0)``, then for each cryptographer j its ``paid(j)`` followed by the coins it
+    shares with the earlier ones, ``coin(1, j) .. coin(j-1, j)``. The law (exactly one payer) mentions
+    only the payers, each reveal is a parity of atoms: both are linear in any order. What cryptographer
+    k knows about a coin it shares with cryptographer 1 hangs on ``paid(k)`` (``K[ck] (paid(1) <->
+    coin(1, k))`` is ``paid(k) & ~coin(1, k)``), so the coin sits next to it: the conjunction of the
+    negations over k stays linear (39 conjuncts at n = 40: 121 nodes with the law), where the coins
+    in cryptographer 1's block (each cryptographer followed by its coins with the later ones) made it
+    2^k nodes.
     ``coins`` lists the coins that came up heads in the actual state.
     """
     if n < 2:
@@ -182,9 +187,9 @@ def dining_cryptographers(n: int, payer: int = 1, coins: Iterable[tuple[int, int
     owned = _coins_of(n, shared)
     payers = [paid(i) for i in range(n + 1)]
     vocabulary: list[s.Atom] = [payers[0]]
-    for i in range(1, n + 1):
-        vocabulary.append(payers[i])
-        vocabulary.extend(c for c in owned[i] if c.args[0] == i)
+    for j in range(1, n + 1):
+        vocabulary.append(payers[j])
+        vocabulary.extend(c for c in owned[j] if c.args[1] == j)
     observables = {cryptographer(i): [payers[i], *owned[i]] for i in range(1, n + 1)}
     heads = [coin(a, b) for a, b in coins]
     return KnowledgeStructure(vocabulary, exactly_one(payers), observables, state=[payers[payer], *heads],

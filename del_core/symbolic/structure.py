@@ -30,6 +30,7 @@ from del_core.symbolic.conversion import StructureData, explicit_model, structur
 from del_core.symbolic.errors import LawError, StateError, StructureSizeError, SymbolicError, VocabularyError
 from del_core.symbolic.frames import Context, Frame
 from del_core.symbolic.laws import bdd_formula
+from del_core.symbolic.pointed import PointedEvaluation
 from del_core.symbolic.transformers import KnowledgeTransformer, as_transformer
 from del_core.symbolic.translate import Evaluator, check_formula, nodes
 
@@ -217,7 +218,7 @@ class KnowledgeStructure:
     # -- views --------------------------------------------------------------------------------------
     @property
     def vocabulary(self) -> tuple[s.Atom, ...]:
-        """The atoms, in BDD variable order."""
+        """The atoms, in BDD variable order (as declared: :meth:`Manager.reorder` changes the diagrams' order)."""
         return self._vocabulary
 
     @property
@@ -277,12 +278,15 @@ class KnowledgeStructure:
     def _cube_of(self, atoms: frozenset[s.Atom]) -> dict[str, bool]:
         return {self._frame.atoms[a]: a in atoms for a in self._vocabulary}
 
+    def _variables_of(self, atoms: frozenset[s.Atom]) -> frozenset[str]:
+        """The BDD variables of vocabulary atoms."""
+        return frozenset(self._frame.atoms[a] for a in atoms)
+
     def _member(self, bdd: Node, state: Iterable[s.Atom | str]) -> bool:
         atoms = frozenset(_atom(a, "state") for a in state)
         if any(a not in self._frame.atoms for a in atoms):
             return False
-        values = self._cube_of(atoms)
-        return bool(self._manager.bdd.let(values, bdd) == self._manager.true)
+        return self._manager.value_at(bdd, self._variables_of(atoms))
 
     def _count(self, bdd: Node) -> int:
         return self._manager.count(bdd & self._law, len(self._frame.variables))
@@ -333,12 +337,18 @@ class KnowledgeStructure:
         """Whether ``formula`` holds at ``state`` (the set of true atoms; it must satisfy the law), or,
         with ``state=None``, at every state of the law (validity).
 
+        At a state, the connectives and announcements are evaluated there and only the modal
+        sub-formulas become BDDs (:mod:`del_core.symbolic.pointed`); validity needs the whole BDD.
+
         ``actions`` names the action models (or knowledge transformers) ``[name] f`` refers to.
         """
-        truth = self.truth(formula, actions)
         if state is None:
+            truth = self.truth(formula, actions)
             return bool(self._manager.box(self._law, truth, frozenset()) == self._manager.true)
-        return self._member(truth, self._as_state(state))
+        atoms = self._as_state(state)
+        f, evaluator, _ = self._prepare(formula, actions)
+        root = evaluator.context(self._frame, self._law)
+        return PointedEvaluation(evaluator, self._variables_of(atoms)).holds(f, root)
 
     def valid(self, formula: s.Formula | str, actions: Actions | None = None) -> bool:
         """Whether ``formula`` holds at every state."""

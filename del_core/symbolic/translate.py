@@ -21,12 +21,14 @@ For a structure ``F = (V, theta, O_1..O_n)`` (vocabulary, state law, observed at
 
 The translation walks the formula with an explicit stack, never recursing in Python, and computes each
 distinct sub-formula once per context (a context is a structure reached through announcements and
-actions). Values are only meaningful on the states of the context's law.
+actions). Values are only meaningful on the states of the context's law, so a connective over modal
+values is kept to them (``& law``): a conjunction of many knowledge formulas can be exponentially
+larger off the law than on it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Container, Iterable, Mapping
 from typing import Any
 
 from del_core import syntax as s
@@ -50,12 +52,12 @@ UNSUPPORTED: dict[type, str] = {
 _BOOLEAN_TYPES = (s.Atom, s.Top, s.Bottom, s.Not, s.And, s.Or, s.Implies, s.Iff)
 
 
-def nodes(formula: s.Formula) -> list[s.Formula]:
+def nodes(formula: s.Formula, known: Container[int] = frozenset()) -> list[s.Formula]:
     """The distinct node *objects* of a formula, children first (iterative; identity, not equality,
-    so no tree is compared)."""
+    so no tree is compared), leaving out the nodes whose id is ``known`` and everything under them."""
     seen: set[int] = set()
     order: list[s.Formula] = []
-    stack: list[tuple[s.Formula, bool]] = [(formula, False)]
+    stack: list[tuple[s.Formula, bool]] = [] if id(formula) in known else [(formula, False)]
     while stack:
         node, expanded = stack.pop()
         if expanded:
@@ -65,7 +67,7 @@ def nodes(formula: s.Formula) -> list[s.Formula]:
             continue
         seen.add(id(node))
         stack.append((node, True))
-        stack.extend((child, False) for child in node.children() if id(child) not in seen)
+        stack.extend((child, False) for child in node.children() if id(child) not in seen and id(child) not in known)
     return order
 
 
@@ -153,7 +155,7 @@ class Evaluator:
                 fresh = []
                 continue
             self._roots.append(formula)
-            listed = nodes(formula) if order is None or formula is not formulas[-1] else order
+            listed = nodes(formula, boolean) if order is None or formula is not formulas[-1] else order
             fresh = [node for node in listed if id(node) not in boolean]
             for node in fresh:
                 boolean[id(node)] = isinstance(node, _BOOLEAN_TYPES) and all(boolean[id(c)] for c in node.children())
@@ -247,6 +249,11 @@ class Evaluator:
             return [(node.operand, self.product(node.action, ctx)[1])]
         return [(child, ctx) for child in node.children()]
 
+    def after(self, announced: s.Formula, ctx: Context) -> Context:
+        """The context of ``ctx`` after the public announcement of ``announced`` (its BDD built first)."""
+        self.truth(announced, ctx)
+        return self._announcement(announced, ctx)
+
     def _announcement(self, announced: s.Formula, ctx: Context) -> Context:
         key = (ctx.key, id(announced))
         sub = self._announced.get(key)
@@ -280,6 +287,15 @@ class Evaluator:
         return found
 
     # -- operators ---------------------------------------------------------------------------------
+    def _on_law(self, node: s.Formula, value: Node, ctx: Context) -> Node:
+        """A binary connective over modal values, kept to the law's states (the only ones where values
+        mean anything): ``AND_k (~paid(k) | coin(k, n))`` has 2^k nodes, on exactly-one-payer states
+        k. Boolean nodes are shared by contexts with other laws; a negation is free and the connective
+        above it restricts (restricting it too made muddy children at n = 60 15% slower)."""
+        if self._boolean[id(node)] or not isinstance(node, s.BinaryOperator):
+            return value
+        return value & ctx.law
+
     def _knows(self, ctx: Context, group: Iterable[str], truth: Node) -> Node:
         return self.manager.box(ctx.law, truth, ctx.frame.unobserved(group))
 
@@ -332,7 +348,7 @@ class Evaluator:
         kids = [self.value(c, ctx) for c in node.children()]
         operator = _OPERATORS.get(kind)
         if operator is not None:
-            return operator(m, kids)
+            return self._on_law(node, operator(m, kids), ctx)
         match node:
             case s.Knows(agent=a):
                 return self._knows(ctx, [a], kids[0])
