@@ -37,6 +37,7 @@ class GridTravelTimes:
         self.blocked = np.asarray(blocked, dtype=bool)
         self._graph = _grid_graph(self.blocked)
         self._rows: dict[int, np.ndarray] = {}
+        self._pairs: dict[tuple[tuple[float, ...], tuple[float, ...]], float] = {}
         self.searches = 0
 
     def _cell(self, xy: tuple[float, ...]) -> int:
@@ -63,7 +64,10 @@ class GridTravelTimes:
         return d * self.grid.cell_m
 
     def __call__(self, robot: Robot, a: tuple[float, ...], b: tuple[float, ...]) -> float:
-        return self.distance_m(a, b) / robot.speed
+        d = self._pairs.get((a, b))
+        if d is None:  # the allocator asks every pair once per robot: the length is the same for all
+            d = self._pairs[(a, b)] = self.distance_m(a, b)
+        return d / robot.speed
 
 
 def _grid_graph(blocked: np.ndarray) -> sparse.csr_matrix:
