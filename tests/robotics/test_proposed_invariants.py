@@ -123,3 +123,16 @@ def test_what_robots_know_is_true_of_the_world_and_of_each_other(seed: int, team
     result = run_mission(scenario, "proposed", seed=seed)
     report = audit(result, [p * result.mission_time_s for p in picks])
     assert report.checks > 0 and report.failures == []
+
+
+def test_a_team_that_starts_out_of_range_explores_from_the_briefing_and_knows_only_truths() -> None:
+    """With a communication range below the robots' start spacing nobody is ever connected at the
+    start: the common belief starts from the briefing (starts, top speeds, an unknown map), each robot
+    loses contact at once, and what they know stays true."""
+    scenario = dataclasses.replace(_scenario(("uav", "ugv", "ugv"), 0), comms=CommsConfig(range_m=0.5))
+    result = run_mission(scenario, "proposed", seed=1)
+    first = [e for e in result.events if e.time_s == 0.0]
+    assert {e.action for e in first} == {"lose_contact"} and len(first) == 3
+    report = audit(result, [0.0, result.mission_time_s / 2, result.mission_time_s])
+    assert report.checks > 0 and report.failures == []
+    _run_checked(scenario, 1)  # and every step's invariants

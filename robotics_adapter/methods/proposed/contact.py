@@ -102,7 +102,6 @@ def step_apart(ctrl: EpistemicController, time_s: float, minds: list[Mind], grou
 
 
 def lose_contact(ctrl: EpistemicController, time_s: float, m: Mind) -> None:
-    assert ctrl._snapshot is not None, "robots start connected: a global snapshot exists"
     t0, positions, speeds, log_odds, plans = ctrl._snapshot
     epoch = ctrl._epochs.get(t0)
     if epoch is None:

@@ -41,12 +41,16 @@ class EpistemicController(Controller):
         self.minds = [Mind(i, info, self.knowledge) for i in range(len(info.team))]
         self.truth = TruthRecord(info.names)
         self.events: list[Event] = []
-        self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] | None = None
         self._epochs: dict[float, CommonEpoch] = {}
         self._orphans: frozenset[str] = frozenset()  # open tasks no plan held, last re-planned for
         self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
         self.top_speeds = np.array([info.robot_types[t].speed_mps for t in info.team], dtype=float)
         self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
+        # the last global snapshot; before the first, the briefing (every start and top speed, an unknown
+        # map, no plan), so a team that starts out of each other's range has a common belief too
+        self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] = (
+            0.0, np.asarray(info.starts, dtype=float), self.top_speeds.copy(),
+            np.zeros(info.grid.shape, dtype=np.float32), [[] for _ in info.team])
         self._perceive_radius = max(info.comms_range_m - info.epistemic.perception_margin_m, 0.0) \
             if np.isfinite(info.comms_range_m) else np.inf
         for m in self.minds:
