@@ -112,6 +112,13 @@ class KripkeStructure:
         self._designated = designated_idx
         self._caches: dict[str, Any] = {}
 
+    def __getstate__(self) -> dict[str, Any]:
+        """What a pickle keeps: the model, not the answers derived from it (equal models pickle equal)."""
+        state = dict(vars(self))
+        state["_caches"] = {}
+        state.pop("_names_tuple", None)
+        return state
+
     def _require_agent(self, agent: str, where: str) -> None:
         if agent not in self._agents:
             raise UnknownAgentError(f"{where}: unknown agent {agent!r} (agents: {', '.join(self._agents)})")

@@ -22,7 +22,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -151,6 +151,13 @@ class BlockRelation(Relation):
         if labels.size and labels.min() < 0:
             raise ValueError("block labels must be non-negative integers")
         self._pairs = pairs  # every block has at most two worlds (None: not yet known)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The relation without what is derived from it (equal relations pickle equal)."""
+        state = dict(vars(self))
+        state.pop("partner", None)
+        state["_pairs"] = None
+        return state
 
     @cached_property
     def partner(self) -> Index | None:
@@ -315,6 +322,12 @@ class EdgeRelation(Relation):
         m.eliminate_zeros()
         m.sort_indices()
         return cls(m.indptr, m.indices, m.shape[0])
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The relation without what is derived from it (equal relations pickle equal)."""
+        state = dict(vars(self))
+        state.pop("rows", None)
+        return state
 
     @cached_property
     def rows(self) -> Index:

@@ -27,12 +27,16 @@ from collections.abc import Sequence
 from enum import StrEnum
 from typing import Any
 
+from del_core.archive import ModelArchive
 from del_core.errors import ConfigError
+from del_core.models import KripkeModel
 from del_core.parsing import as_formula
 from del_core.syntax import knowledge_as_belief
 from robotics_adapter.epistemic.team import TeamModel, TeamSnapshot
 
 __all__ = ["Reading", "MissionKnowledge", "History"]
+
+_REBUILT = 16  # snapshots rebuilt from the archive and kept for further questions (asks come in runs)
 
 
 class Reading(StrEnum):
@@ -57,22 +61,49 @@ class MissionKnowledge(TeamModel):
         super().__init__(robots, n_particles)
         self.reading = Reading.parse(reading)
         self._times: list[float] = []
-        self._snapshots: list[TeamSnapshot] = []
+        self._entries: list[tuple[tuple[str, bytes], ...]] = []  # per recorded time: (component, digest)
+        self._archive = ModelArchive()
+        self._sizes: dict[bytes, int] = {}
+        self._live: dict[str, tuple[KripkeModel, bytes]] = {}  # the components last archived, by key
+        self._latest: TeamSnapshot | None = None
+        self._rebuilt: dict[int, TeamSnapshot] = {}  # a few snapshots rebuilt from the archive
         self.history = History(self, self.reading)
 
     def record(self, time_s: float) -> None:
-        """Keep the model as it is after the events at ``time_s``."""
-        snapshot = self.snapshot()
+        """Keep the model as it is after the events at ``time_s``: each component in the archive (once per
+        distinct content, compressed), so memory follows the distinct states, not the mission's length."""
+        snapshot = self._latest = self.snapshot()
+        entry = tuple((key, self._digest(key, model)) for key, model in snapshot.components().items())
         if self._times and self._times[-1] == time_s:
-            self._snapshots[-1] = snapshot
-            return
-        self._times.append(time_s)
-        self._snapshots.append(snapshot)
+            self._entries[-1] = entry
+        else:
+            self._times.append(time_s)
+            self._entries.append(entry)
+        self._rebuilt.pop(len(self._entries) - 1, None)
+
+    def _digest(self, key: str, model: KripkeModel) -> bytes:
+        live = self._live.get(key)
+        if live is not None and live[0] is model:
+            return live[1]
+        digest = self._archive.put(model)
+        self._sizes[digest] = model.size
+        self._live[key] = (model, digest)
+        return digest
 
     def snapshot_at(self, time_s: float) -> TeamSnapshot:
         """The model after every event with time <= ``time_s`` (the start, before any)."""
-        k = bisect.bisect_right(self._times, time_s + 1e-9) - 1
-        return self._snapshots[k] if k >= 0 else self._snapshots[0] if self._snapshots else self.snapshot()
+        if not self._entries:
+            return self.snapshot()
+        k = max(bisect.bisect_right(self._times, time_s + 1e-9) - 1, 0)
+        if k == len(self._entries) - 1 and self._latest is not None:
+            return self._latest
+        found = self._rebuilt.get(k)
+        if found is None:
+            if len(self._rebuilt) >= _REBUILT:
+                self._rebuilt.clear()
+            components = {key: self._archive.get(digest) for key, digest in self._entries[k]}
+            found = self._rebuilt[k] = TeamSnapshot(self, components, self._shared)
+        return found
 
     def holds_at(self, robot: str, time_s: float, formula: Any, reading: Reading | None = None) -> bool:
         """Whether ``formula``, read in ``reading`` (default: the mission's), holds in ``robot``'s state at
@@ -85,10 +116,14 @@ class MissionKnowledge(TeamModel):
     def sizes_over_time(self) -> dict[str, list[int]]:
         """Worlds per component in every snapshot, for robots' and for tasks' components."""
         out: dict[str, list[int]] = {"robot": [], "task": []}
-        for snap in self._snapshots:
-            for key, size in snap.sizes().items():
-                out["robot" if key in self.robots else "task"].append(size)
+        for entry in self._entries:
+            for key, digest in entry:
+                out["robot" if key in self.robots else "task"].append(self._sizes[digest])
         return out
+
+    def archive_size(self) -> tuple[int, int, int]:
+        """The history's archive: distinct components, their compressed and their raw bytes."""
+        return len(self._archive), self._archive.stored_bytes, self._archive.raw_bytes
 
 
 class History:

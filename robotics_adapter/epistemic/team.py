@@ -32,6 +32,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
+from types import MappingProxyType
 
 import numpy as np
 
@@ -85,6 +86,10 @@ class TeamSnapshot:
         self._vocabulary = vocabulary
         self._components = dict(components)
         self._shared = shared
+
+    def components(self) -> Mapping[str, KripkeModel]:
+        """The components changed from the start by some event (the others are their priors)."""
+        return MappingProxyType(self._components)
 
     def component(self, key: str) -> KripkeModel:
         """The pointed model of a robot's or a task's component (a task never mentioned: its prior)."""
