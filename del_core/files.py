@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from del_core.atomic import atomic_write_text
 from del_core.errors import ActionError, FormulaSyntaxError, ModelError, ModelFileError
 from del_core.events import ActionStructure
 from del_core.kripke import KripkeStructure
@@ -84,9 +85,9 @@ def write_document(data: Mapping[str, Any], path: str | Path, *, comments: Seque
         import tomli_w
 
         header = "".join(f"# {line}\n" for line in comments) + ("\n" if comments else "")
-        path.write_text(header + tomli_w.dumps(dict(data)), encoding="utf-8")
+        atomic_write_text(path, header + tomli_w.dumps(dict(data)))
     elif suffix == ".json":
-        path.write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+        atomic_write_text(path, json.dumps(data, indent=2, ensure_ascii=False) + "\n")
     else:
         raise ModelFileError(str(path), "", f"unknown file type {suffix or '(none)'!r}: use .toml or .json")
 

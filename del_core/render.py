@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from del_core.atomic import atomic_path, atomic_write_text
 from del_core.errors import ModelError
 from del_core.events import ActionStructure
 from del_core.kripke import KripkeStructure
@@ -512,15 +513,15 @@ def draw_picture(picture: Picture, *, seed: int = 0) -> Figure:
 def _save(picture: Picture, path: Path, seed: int) -> Path:
     suffix = path.suffix.lower()
     if suffix == ".dot":
-        path.write_text(picture_to_dot(picture), encoding="utf-8")
+        atomic_write_text(path, picture_to_dot(picture))
         return path
     if suffix not in (".png", ".svg"):
         raise ModelError(f"cannot render to {suffix or 'a file without suffix'!r}: use .png, .svg or .dot")
     import matplotlib
 
     fig = draw_picture(picture, seed=seed)
-    with matplotlib.rc_context({"svg.hashsalt": f"epiplan-{seed}"}):  # the same seed, the same file
-        fig.savefig(path, dpi=_DPI, metadata={"Software": None} if suffix == ".png" else {"Date": None})
+    with matplotlib.rc_context({"svg.hashsalt": f"epiplan-{seed}"}), atomic_path(path) as temporary:
+        fig.savefig(temporary, dpi=_DPI, metadata={"Software": None} if suffix == ".png" else {"Date": None})
     return path
 
 

@@ -208,7 +208,9 @@ def run_command(args: argparse.Namespace) -> int:
         if str(args.json) == "-":
             sys.stdout.write(text)
         else:
-            args.json.write_text(text, encoding="utf-8")
+            from del_core.atomic import atomic_write_text
+
+            atomic_write_text(args.json, text)
     if args.gif is not None:
         from robotics_adapter.render import write_animation
 

@@ -24,6 +24,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 from PIL import Image
 
+from del_core.atomic import atomic_path
 from del_core.errors import ConfigError
 from robotics_adapter.config import Scenario, robot_names
 from robotics_adapter.controller import Overlay
@@ -123,7 +124,8 @@ def save_frame(path: str | Path, world: World, frame: Frame, scenario: Scenario,
     """Write one frame as an image (format from the suffix, e.g. ``.png``)."""
     fig, ax = _figure(size_in)
     draw_frame(ax, world, frame, scenario)
-    fig.savefig(path, dpi=dpi)
+    with atomic_path(path) as temporary:
+        fig.savefig(temporary, dpi=dpi)
     return Path(path)
 
 
@@ -148,7 +150,7 @@ def write_animation(path: str | Path, world: World, frames: Sequence[Frame], sce
     fig, ax = _figure(size_in)
     if path.suffix.lower() == ".mp4":
         writer = animation.FFMpegWriter(fps=fps)
-        with writer.saving(fig, str(path), dpi):
+        with atomic_path(path) as temporary, writer.saving(fig, str(temporary), dpi):
             for frame in frames:
                 ax.clear()
                 draw_frame(ax, world, frame, scenario)
@@ -162,7 +164,8 @@ def write_animation(path: str | Path, world: World, frames: Sequence[Frame], sce
         fig.canvas.draw()
         rgba = np.asarray(typing.cast(FigureCanvasAgg, fig.canvas).buffer_rgba())  # _figure attaches an Agg canvas
         images.append(Image.fromarray(rgba[..., :3]).quantize(colors=64, method=Image.Quantize.MEDIANCUT))
-    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0,
-                   optimize=True)
+    with atomic_path(path) as temporary:
+        images[0].save(temporary, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0,
+                       optimize=True)
     log.info("wrote %s (%d frames)", path, len(images))
     return path

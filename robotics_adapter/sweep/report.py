@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from del_core.atomic import atomic_path, atomic_write_text
 from robotics_adapter.sweep.store import read_records
 
 __all__ = ["report", "PAPER_TABLE_I", "summarise"]
@@ -119,7 +120,7 @@ def report(out: Path, *, picture: bool = True) -> str:
             counts[(m, f, e)] = counts.get((m, f, e), 0) + 1
         lines += [f"* {m}, {f} faults: {e} (x{k})" for (m, f, e), k in sorted(counts.items())]
     text = "\n".join(lines) + "\n"
-    (out / "table.md").write_text(text, encoding="utf-8")
+    atomic_write_text(out / "table.md", text)
     if picture:
         _box_plot(cells, methods, faults, out / "comparison.png")
     return text
@@ -149,5 +150,6 @@ def _box_plot(cells: dict[tuple[str, int], Any], methods: list[str], faults: lis
     ax.legend(loc="upper left")
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_path(path) as temporary:
+        fig.savefig(temporary)
     plt.close(fig)
