@@ -1,20 +1,23 @@
 """``epiplan sweep``: run the comparison of methods, resumably, and ``epiplan sweep report DIR``.
 
     epiplan sweep [--teams 2,3,5,8] [--worlds 15] [--faults 0,1,2] [--methods ideal,proposed,flock]
-                  [--seed N] [--scenario BASE.toml] [--jobs N | --dask ADDRESS] --out DIR
+                  [--seed N] [--scenario BASE.toml] [--jobs N | --dask ADDRESS] [--retry-failed] --out DIR
     epiplan sweep report DIR
 
-Registering the command imports nothing of the robots; each handler imports the sweep when it runs.
+Exit status 0, 2 on bad input (or DIR held by another sweep, or a record that cannot be written), 130 on
+Ctrl-C (one line: what is done stays, a rerun resumes). Registering the command imports nothing of the
+robots; each handler imports the sweep when it runs.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import sys
 from pathlib import Path
 
 from del_core.errors import ConfigError
-from epiplan.exitcodes import EXIT_OK
+from epiplan.exitcodes import EXIT_INTERRUPTED, EXIT_OK
 
 __all__ = ["register", "sweep_command", "report_command"]
 
@@ -42,7 +45,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     sweep.add_argument("--jobs", type=int, help="worker processes (default: the CPU count)")
     sweep.add_argument("--dask", metavar="ADDRESS", help="run on the dask.distributed scheduler at ADDRESS")
     sweep.add_argument("--out", type=Path, help="the sweep directory (resumed if it exists)")
-    sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sweep.add_argument("--retry-failed", action="store_true", help="run again the missions recorded as failed")
+    sweep.add_argument("--no-progress", action="store_true",
+                       help="no progress (default: a bar on a terminal, else a line every tenth of the sweep)")
     sweep.set_defaults(handler=sweep_command)
     commands = sweep.add_subparsers(dest="sweep_command", metavar="SWEEP_COMMAND")
     rep = commands.add_parser("report", help="write DIR/table.md and DIR/comparison.png, print the table")
@@ -66,7 +71,7 @@ def sweep_command(args: argparse.Namespace) -> int:
     from robotics_adapter.config import Scenario, load_scenario
     from robotics_adapter.sweep.plan import SWEEP_TIME_LIMIT_S, SweepSpec
     from robotics_adapter.sweep.report import report
-    from robotics_adapter.sweep.runner import run_sweep
+    from robotics_adapter.sweep.runner import Interrupted, run_sweep
 
     if args.out is None:
         raise ConfigError("sweep: --out DIR is required (or: epiplan sweep report DIR)")
@@ -79,7 +84,12 @@ def sweep_command(args: argparse.Namespace) -> int:
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
     spec = SweepSpec(teams=args.teams, worlds=args.worlds, faults=args.faults, methods=methods, seed=args.seed,
                      base=base)
-    store = run_sweep(spec, args.out, jobs=args.jobs, dask=args.dask, progress=not args.no_progress)
+    try:
+        store = run_sweep(spec, args.out, jobs=args.jobs, dask=args.dask, progress=not args.no_progress,
+                          retry_failed=args.retry_failed)
+    except Interrupted as exc:
+        print(f"epiplan sweep: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     failed = sum(bool(r.get("failed")) for r in store.done.values())
     print(f"{len(store.done)} missions in {args.out / 'missions.jsonl'} ({failed} raised an error)")
     print(report(args.out), end="")

@@ -73,6 +73,16 @@ def _methods(cells: dict[tuple[str, int], Any]) -> list[str]:
     return [m for m in ORDER if m in found] + sorted(found - set(ORDER))
 
 
+def _ratio_row(cells: dict[tuple[str, int], dict[str, Any]], top: str, bottom: str, faults: list[int]) -> str:
+    """``top``'s mean mission time over ``bottom``'s per fault count (``-`` without both means), and the paper's."""
+    ours = []
+    for f in faults:
+        a, b = (cells.get((m, f), {}).get("mean", math.nan) for m in (top, bottom))
+        ours.append("-" if math.isnan(a) or math.isnan(b) else f"{a / b:.2f}")
+    theirs = [PAPER_TABLE_I[top][f] / PAPER_TABLE_I[bottom][f] for f in faults]
+    return f"| {top}/{bottom} | " + " | ".join(ours) + f" | {min(theirs):.2f}-{max(theirs):.2f} |"
+
+
 def report(out: Path, *, picture: bool = True) -> str:
     """Write ``table.md`` (and ``comparison.png``) for the sweep in ``out``; return the table text."""
     records = read_records(out)
@@ -99,14 +109,11 @@ def report(out: Path, *, picture: bool = True) -> str:
         if method in PAPER_TABLE_I:
             values = PAPER_TABLE_I[method]
             lines.append(f"| {method} (paper) | " + " | ".join(f"{values[f]:.1f}" for f in faults) + " |")
-    lines += ["", "| ratio | " + " | ".join(str(f) for f in faults) + " | paper |",
-              "|---|" + "---|" * (len(faults) + 1)]
-    for top, bottom in (("proposed", "ideal"), ("flock", "proposed")):
-        ours = [cells.get((top, f), {}).get("mean", math.nan) / cells.get((bottom, f), {}).get("mean", math.nan)
-                for f in faults]
-        theirs = [PAPER_TABLE_I[top][f] / PAPER_TABLE_I[bottom][f] for f in faults]
-        lines.append(f"| {top}/{bottom} | " + " | ".join(f"{r:.2f}" for r in ours)
-                     + f" | {min(theirs):.2f}-{max(theirs):.2f} |")
+    ratios = [_ratio_row(cells, top, bottom, faults) for top, bottom in (("proposed", "ideal"), ("flock", "proposed"))
+              if top in methods and bottom in methods]  # a method not swept: no row
+    if ratios:
+        lines += ["", "| ratio | " + " | ".join(str(f) for f in faults) + " | paper |",
+                  "|---|" + "---|" * (len(faults) + 1), *ratios]
     lines += ["", "Mean time until the work is done (last task finished, map covered as far as it got), s:", "",
               "| method | " + " | ".join(str(f) for f in faults) + " |", "|---|" + "---|" * len(faults)]
     for method in methods:

@@ -1,28 +1,42 @@
 """Run the missions of a sweep that are not in its directory yet, in parallel, appending as they finish.
 
-``jobs`` worker processes (a local pool) by default, or an existing ``dask.distributed`` cluster at
-``dask`` (the optional ``dask`` extra). How changes nothing in what is written: each record depends only
-on the sweep's seed, base scenario and the mission's key.
+``jobs`` worker processes (:mod:`.workers`) by default, in this process for ``jobs=1``, or an existing
+``dask.distributed`` cluster at ``dask`` (the optional ``dask`` extra). How changes nothing in what is
+written: each record depends only on the sweep's seed, base scenario and the mission's key. The
+directory is locked for the whole run (:mod:`.lock`); arguments are checked before anything is created.
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import os
+import sys
+import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from collections.abc import Callable, Generator, Iterable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from tqdm import tqdm
 
 from del_core.errors import ConfigError
 from robotics_adapter.config import Scenario
 from robotics_adapter.missions import run_mission
+from robotics_adapter.sweep.lock import hold
 from robotics_adapter.sweep.plan import MissionKey, SweepSpec, fingerprint, sweep_scenario
 from robotics_adapter.sweep.store import Store, open_store
+from robotics_adapter.sweep.workers import run_in_workers
 
-__all__ = ["run_sweep", "run_keyed", "longest_first"]
+__all__ = ["run_sweep", "run_keyed", "longest_first", "Interrupted", "Progress"]
+
+
+class Interrupted(Exception):
+    """Ctrl-C during a sweep: what was finished is on disk, the rest is redone on resume."""
+
+    def __init__(self, done: int, total: int) -> None:
+        super().__init__(f"interrupted: {done} of {total} done; rerun to resume")
+        self.done, self.total = done, total
 
 
 def run_keyed(base: Scenario, seed: int, key: MissionKey) -> dict[str, Any]:
@@ -37,27 +51,24 @@ def run_keyed(base: Scenario, seed: int, key: MissionKey) -> dict[str, Any]:
     return record
 
 
-def _pool(base: Scenario, seed: int, keys: list[MissionKey], jobs: int) -> Iterator[dict[str, Any]]:
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(run_keyed, base, seed, key) for key in keys]
-        for future in as_completed(futures):
-            yield future.result()
-
-
-def _dask(base: Scenario, seed: int, keys: list[MissionKey], address: str) -> Iterator[dict[str, Any]]:
+def _dask_client(address: str) -> Any:
+    """A client of the scheduler at ``address`` (:class:`ConfigError` if dask is missing or it is unreachable)."""
     try:
         from dask.distributed import Client
-        from dask.distributed import as_completed as dask_completed
     except ImportError:
         raise ConfigError('--dask needs dask.distributed: pip install "epiplan[dask]"') from None
     try:
-        client = Client(address, timeout="10s")
+        return Client(address, timeout="10s")
     except OSError as exc:
         raise ConfigError(f"--dask: cannot reach the scheduler at {address!r} ({exc})") from None
-    with client:
-        futures = client.map(run_keyed, [base] * len(keys), [seed] * len(keys), keys, pure=False)
-        for future in dask_completed(futures):
-            yield future.result()
+
+
+def _dask(client: Any, base: Scenario, seed: int, keys: list[MissionKey]) -> Generator[dict[str, Any], None, None]:
+    from dask.distributed import as_completed as dask_completed
+
+    futures = client.map(run_keyed, [base] * len(keys), [seed] * len(keys), keys, pure=False)
+    for future in dask_completed(futures):
+        yield future.result()
 
 
 def longest_first(keys: Iterable[MissionKey]) -> list[MissionKey]:
@@ -72,30 +83,79 @@ def longest_first(keys: Iterable[MissionKey]) -> list[MissionKey]:
     return sorted(keys, key=lambda k: (k.method != "flock", -k.team_size, -k.faults, k))
 
 
+class Progress:
+    """Missions done so far, on ``stream``: a tqdm bar on a terminal, else a plain line every tenth of
+    the sweep (or every minute, whichever comes first) and at the end, so logs get no carriage returns."""
+
+    def __init__(self, total: int, *, enabled: bool = True, stream: IO[str] | None = None) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        self.total, self.done, self.failed = total, 0, 0
+        self.enabled = enabled
+        terminal = enabled and self.stream.isatty()
+        self.bar = tqdm(total=total, unit="mission", desc="sweep", file=self.stream) if terminal else None
+        self.every = max(1, total // 10)
+        self.last = time.monotonic()
+
+    def step(self, failed: bool) -> None:
+        """One more mission done (``failed`` if it failed)."""
+        self.done += 1
+        self.failed += failed
+        if self.bar is not None:
+            self.bar.set_postfix(failed=self.failed, refresh=False)
+            self.bar.update(1)
+        elif self.enabled and (self.done % self.every == 0 or self.done == self.total
+                               or time.monotonic() - self.last >= 60):
+            print(f"sweep: {self.done}/{self.total} missions done ({self.failed} failed)", file=self.stream,
+                  flush=True)
+            self.last = time.monotonic()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _pending(spec: SweepSpec, store: Store, retry_failed: bool) -> list[MissionKey]:
+    """The missions to run: those without a record, and with ``retry_failed`` those that failed."""
+    return longest_first([key for key in spec.keys() if key not in store.done
+                          or (retry_failed and store.done[key].get("failed"))])
+
+
+def _records(spec: SweepSpec, keys: list[MissionKey], jobs: int,
+             client: Any) -> Generator[dict[str, Any], None, None]:
+    if client is not None:
+        return _dask(client, spec.base, spec.seed, keys)
+    mission = functools.partial(run_keyed, spec.base, spec.seed)
+    if jobs == 1:
+        return (mission(key) for key in keys)
+    return run_in_workers(mission, keys, jobs)
+
+
 def run_sweep(spec: SweepSpec, out: Path, *, jobs: int | None = None, dask: str | None = None,
-              progress: bool = True, on_record: Callable[[dict[str, Any]], None] | None = None) -> Store:
-    """Run every mission of ``spec`` missing from ``out``; returns the store with all records."""
-    store = open_store(out, seed=spec.seed, base_hash=fingerprint(spec.base))
-    pending = longest_first([key for key in spec.keys() if key not in store.done])
+              progress: bool = True, retry_failed: bool = False,
+              on_record: Callable[[dict[str, Any]], None] | None = None) -> Store:
+    """Run every mission of ``spec`` missing from ``out`` (and failed ones, with ``retry_failed``);
+    returns the store with all records. :class:`ConfigError` if ``out`` is another sweep's or in use,
+    :class:`Interrupted` on Ctrl-C, ``OSError`` if a record cannot be written (the file stays whole)."""
     jobs = jobs if jobs is not None else (os.cpu_count() or 1)
     if jobs < 1:
         raise ConfigError(f"--jobs: must be >= 1, got {jobs}")
-    if not pending:
-        return store
-    records: Iterable[dict[str, Any]]
-    if dask is not None:
-        records = _dask(spec.base, spec.seed, pending, dask)
-    elif jobs == 1:
-        records = (run_keyed(spec.base, spec.seed, key) for key in pending)
-    else:
-        records = _pool(spec.base, spec.seed, pending, jobs)
-    failed = 0
-    with tqdm(total=len(pending), unit="mission", disable=not progress, desc="sweep") as bar:
-        for record in records:
-            store.append(record)
-            failed += bool(record.get("failed"))
-            bar.set_postfix(failed=failed, refresh=False)
-            bar.update(1)
-            if on_record is not None:
-                on_record(record)
+    client = _dask_client(dask) if dask is not None else None
+    out.mkdir(parents=True, exist_ok=True)
+    with hold(out), client if client is not None else contextlib.nullcontext():
+        store = open_store(out, seed=spec.seed, base_hash=fingerprint(spec.base))
+        pending = _pending(spec, store, retry_failed)
+        if not pending:
+            return store
+        bar = Progress(len(pending), enabled=progress)
+        try:
+            with contextlib.closing(_records(spec, pending, jobs, client)) as records:
+                for record in records:
+                    store.append(record)
+                    bar.step(bool(record.get("failed")))
+                    if on_record is not None:
+                        on_record(record)
+        except KeyboardInterrupt:
+            raise Interrupted(sum(key in store.done for key in spec.keys()), len(spec.keys())) from None
+        finally:
+            bar.close()
     return store
