@@ -58,9 +58,9 @@ def _append_whole(path: Path, data: bytes) -> None:
         size = handle.tell()
         try:
             _write(handle.fileno(), data)
-        except OSError:
+        except OSError as exc:  # e.g. a full disk: the file keeps its whole lines only
             handle.truncate(size)
-            raise
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
 
 
 def _write(fd: int, data: bytes) -> None:

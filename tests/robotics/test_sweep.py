@@ -158,3 +158,212 @@ def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
     spec = SweepSpec(teams=(2,), worlds=1, faults=(0,), methods=("ideal",), base=small_base())
     with pytest.raises(ConfigError, match="cannot reach"):
         run_sweep(spec, tmp_path, dask="tcp://127.0.0.1:9", progress=False)
+
+
+# Fault injection (issue 25): a shared folder, torn and blank lines, lost workers, a killed parent, Ctrl-C,
+# a full disk. A "doomed" or "sleeper" method is registered in the test process: workers are forked from it.
+
+def _sweep_args(out: Path, scenario: Path, methods: str, jobs: int = 2) -> list[str]:
+    return ["sweep", "--teams", "2", "--worlds", "1", "--faults", "0", "--methods", methods, "--scenario",
+            str(scenario), "--jobs", str(jobs), "--out", str(out), "--no-progress"]
+
+
+def _small_file(tmp_path: Path) -> Path:
+    scenario = tmp_path / "small.toml"
+    scenario.write_text(SMALL)
+    return scenario
+
+
+def test_a_second_sweep_on_a_held_folder_names_the_holder_and_exits_2(tmp_path, capsys):
+    from epiplan.cli import main
+    from robotics_adapter.sweep.lock import hold
+
+    out = tmp_path / "sweep"
+    out.mkdir()
+    with hold(out):  # another open file description: flock refuses it even in this process
+        status = main(_sweep_args(out, _small_file(tmp_path), "ideal", jobs=1))
+    err = capsys.readouterr().err.splitlines()
+    assert status == 2 and len(err) == 1
+    assert f"in use by another sweep (pid {os.getpid()} on " in err[0] and " since 20" in err[0]
+    assert not (out / "missions.jsonl").exists()
+
+
+def test_a_refused_command_leaves_no_file(tmp_path, capsys):
+    from epiplan.cli import main
+
+    out = tmp_path / "never"
+    assert main(_sweep_args(out, _small_file(tmp_path), "ideal", jobs=0)) == 2
+    assert "--jobs: must be >= 1" in capsys.readouterr().err and not out.exists()
+
+
+def _key(world: int, method: str = "ideal") -> dict:
+    return {"team_size": 2, "world": world, "faults": 0, "method": method}
+
+
+def test_torn_and_blank_lines_and_the_record_guard_without_sweep_json(tmp_path):
+    out = tmp_path / "sweep"
+    store = open_store(out, seed=1, base_hash="aaaa")
+    store.append({"key": _key(0), "mission_time_s": 9.5})
+    with (out / "missions.jsonl").open("a") as handle:
+        handle.write('\n   \n{"key": {"team_size": 2, "wor')  # blank lines, then a torn last line
+    assert list(open_store(out, seed=1, base_hash="aaaa").done) == [MissionKey.from_dict(_key(0))]
+    assert json.loads(_lines(out)[0])["seed"] == 1 and _lines(out)[-1].strip() == ""
+    (out / "sweep.json").unlink()
+    with pytest.raises(ConfigError, match="line 1 is a mission of a sweep with --seed 1, not 2"):
+        open_store(out, seed=2, base_hash="aaaa")
+    with pytest.raises(ConfigError, match="base scenario"):
+        open_store(out, seed=1, base_hash="bbbb")
+    assert not (out / "sweep.json").exists()  # refused: nothing written
+    (out / "missions.jsonl").write_text(json.dumps({"key": _key(0)}) + "\n")  # no guard, no sweep.json
+    with pytest.raises(ConfigError, match="names no seed"):
+        open_store(out, seed=1, base_hash="aaaa")
+
+
+def test_no_ratio_row_for_a_method_not_swept_and_plain_progress_lines(tmp_path):
+    import io
+
+    from robotics_adapter.sweep.runner import Progress
+
+    store = open_store(tmp_path, seed=0, base_hash="x")
+    store.append({"key": _key(0), "completed": True, "mission_time_s": 10.0, "time_limit_s": 400.0})
+    text = report(tmp_path, picture=False)
+    assert "nan" not in text and "proposed/ideal" not in text and "| ratio |" not in text
+    stream = io.StringIO()
+    bar = Progress(20, stream=stream)
+    for k in range(20):
+        bar.step(failed=k == 3)
+    bar.close()
+    lines = stream.getvalue().splitlines()
+    assert "\r" not in stream.getvalue() and len(lines) == 10 and lines[-1] == "sweep: 20/20 missions done (1 failed)"
+
+
+fork_only = pytest.mark.skipif(__import__("multiprocessing").get_start_method() != "fork",
+                               reason="the test's methods reach the workers by fork")
+
+
+@fork_only
+def test_a_killed_worker_is_retried_once_then_recorded_and_retry_failed_reruns_it(tmp_path, monkeypatch):
+    from robotics_adapter.methods import METHODS, EpistemicController, Method
+
+    def dies():  # as the out-of-memory killer would
+        os.kill(os.getpid(), signal.SIGKILL)
+
+    marker = tmp_path / "died-once"
+
+    def dies_once():
+        if not marker.exists():
+            marker.touch()
+            dies()
+        return EpistemicController()
+
+    monkeypatch.setitem(METHODS, "doomed", Method("doomed", dies))
+    spec = SweepSpec(teams=(2,), worlds=1, faults=(0,), methods=("ideal", "doomed"), seed=3, base=small_base())
+    out = tmp_path / "sweep"
+    store = run_sweep(spec, out, jobs=2, progress=False)
+    doomed = store.done[MissionKey(2, 0, 0, "doomed")]
+    assert doomed["failed"] and "killed by SIGKILL" in doomed["error"] and "2 times" in doomed["error"]
+    assert store.done[MissionKey(2, 0, 0, "ideal")]["completed"]
+    monkeypatch.setitem(METHODS, "doomed", Method("doomed", dies_once))
+    assert len(run_sweep(spec, out, jobs=2, progress=False).done) == 2  # resume: nothing to do
+    store = run_sweep(spec, out, jobs=2, progress=False, retry_failed=True)
+    assert marker.exists() and store.done[MissionKey(2, 0, 0, "doomed")]["completed"]
+    assert len(_lines(out)) == 3 and report(out, picture=False).count("WorkerDied") == 0
+
+
+def test_a_full_disk_stops_the_sweep_with_one_line_and_the_file_stays_whole(tmp_path, capsys, monkeypatch):
+    import errno
+
+    from epiplan.cli import main
+    from robotics_adapter.sweep import store as store_module
+
+    write = store_module._write
+    calls = []
+
+    def fills_up(fd: int, data: bytes) -> None:
+        calls.append(fd)
+        if len(calls) == 2:
+            os.write(fd, data[: len(data) // 2])
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        write(fd, data)
+
+    monkeypatch.setattr(store_module, "_write", fills_up)
+    out = tmp_path / "sweep"
+    assert main(_sweep_args(out, _small_file(tmp_path), "ideal,proposed", jobs=1)) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err == [f"epiplan sweep: error: No space left on device: {out / 'missions.jsonl'}"]
+    assert [json.loads(line)["key"]["method"] for line in _lines(out)] == ["ideal"]
+    assert (out / "missions.jsonl").read_text().endswith("\n")
+
+
+SLEEPER = """
+import sys, time
+from robotics_adapter.methods import METHODS, Method
+METHODS["sleeper"] = Method("sleeper", lambda: time.sleep(600))  # a mission that never ends
+from epiplan.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def _children(pid: int) -> list[int]:
+    """The live child processes of ``pid`` (Linux /proc)."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            state, ppid = stat.read_text().rsplit(")", 1)[1].split()[:2]
+        except OSError:
+            continue
+        if int(ppid) == pid and state != "Z":
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def _until(condition, timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+def _sleeper_sweep(tmp_path: Path) -> tuple[subprocess.Popen, Path, list[int]]:
+    """A sweep of an ideal and a never-ending mission on 2 workers, once the ideal one is on disk."""
+    out = tmp_path / "sweep"
+    process = subprocess.Popen([sys.executable, "-c", SLEEPER, *_sweep_args(out, _small_file(tmp_path),
+                                                                           "ideal,sleeper")],
+                               stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+                               start_new_session=True)
+    path = out / "missions.jsonl"
+    assert _until(lambda: path.exists() and path.read_text().count("\n") == 1, 120)
+    workers = _children(process.pid)
+    assert len(workers) == 2
+    return process, out, workers
+
+
+@fork_only
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_no_worker_outlives_its_killed_parent(tmp_path):
+    process, _, workers = _sleeper_sweep(tmp_path)
+    process.kill()  # the parent alone, as kill -9 would
+    process.wait()
+    assert _until(lambda: not any(_alive(pid) for pid in workers), 3)
+
+
+@fork_only
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_ctrl_c_ends_the_sweep_at_once_with_one_line_and_status_130(tmp_path):
+    process, out, workers = _sleeper_sweep(tmp_path)
+    started = time.monotonic()
+    os.killpg(process.pid, signal.SIGINT)  # as a terminal does: the whole process group
+    _, err = process.communicate(timeout=30)
+    assert time.monotonic() - started < 3
+    assert process.returncode == 130
+    assert err.splitlines() == ["epiplan sweep: interrupted: 1 of 2 done; rerun to resume"]
+    assert not any(_alive(pid) for pid in workers) and len(_lines(out)) == 1
