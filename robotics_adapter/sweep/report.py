@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from del_core.atomic import atomic_path, atomic_write_text
 from robotics_adapter.sweep.store import read_records
 
 __all__ = ["report", "PAPER_TABLE_I", "summarise"]
@@ -72,6 +73,16 @@ def _methods(cells: dict[tuple[str, int], Any]) -> list[str]:
     return [m for m in ORDER if m in found] + sorted(found - set(ORDER))
 
 
+def _ratio_row(cells: dict[tuple[str, int], dict[str, Any]], top: str, bottom: str, faults: list[int]) -> str:
+    """``top``'s mean mission time over ``bottom``'s per fault count (``-`` without both means), and the paper's."""
+    ours = []
+    for f in faults:
+        a, b = (cells.get((m, f), {}).get("mean", math.nan) for m in (top, bottom))
+        ours.append("-" if math.isnan(a) or math.isnan(b) else f"{a / b:.2f}")
+    theirs = [PAPER_TABLE_I[top][f] / PAPER_TABLE_I[bottom][f] for f in faults]
+    return f"| {top}/{bottom} | " + " | ".join(ours) + f" | {min(theirs):.2f}-{max(theirs):.2f} |"
+
+
 def report(out: Path, *, picture: bool = True) -> str:
     """Write ``table.md`` (and ``comparison.png``) for the sweep in ``out``; return the table text."""
     records = read_records(out)
@@ -98,14 +109,11 @@ def report(out: Path, *, picture: bool = True) -> str:
         if method in PAPER_TABLE_I:
             values = PAPER_TABLE_I[method]
             lines.append(f"| {method} (paper) | " + " | ".join(f"{values[f]:.1f}" for f in faults) + " |")
-    lines += ["", "| ratio | " + " | ".join(str(f) for f in faults) + " | paper |",
-              "|---|" + "---|" * (len(faults) + 1)]
-    for top, bottom in (("proposed", "ideal"), ("flock", "proposed")):
-        ours = [cells.get((top, f), {}).get("mean", math.nan) / cells.get((bottom, f), {}).get("mean", math.nan)
-                for f in faults]
-        theirs = [PAPER_TABLE_I[top][f] / PAPER_TABLE_I[bottom][f] for f in faults]
-        lines.append(f"| {top}/{bottom} | " + " | ".join(f"{r:.2f}" for r in ours)
-                     + f" | {min(theirs):.2f}-{max(theirs):.2f} |")
+    ratios = [_ratio_row(cells, top, bottom, faults) for top, bottom in (("proposed", "ideal"), ("flock", "proposed"))
+              if top in methods and bottom in methods]  # a method not swept: no row
+    if ratios:
+        lines += ["", "| ratio | " + " | ".join(str(f) for f in faults) + " | paper |",
+                  "|---|" + "---|" * (len(faults) + 1), *ratios]
     lines += ["", "Mean time until the work is done (last task finished, map covered as far as it got), s:", "",
               "| method | " + " | ".join(str(f) for f in faults) + " |", "|---|" + "---|" * len(faults)]
     for method in methods:
@@ -119,7 +127,7 @@ def report(out: Path, *, picture: bool = True) -> str:
             counts[(m, f, e)] = counts.get((m, f, e), 0) + 1
         lines += [f"* {m}, {f} faults: {e} (x{k})" for (m, f, e), k in sorted(counts.items())]
     text = "\n".join(lines) + "\n"
-    (out / "table.md").write_text(text, encoding="utf-8")
+    atomic_write_text(out / "table.md", text)
     if picture:
         _box_plot(cells, methods, faults, out / "comparison.png")
     return text
@@ -149,5 +157,6 @@ def _box_plot(cells: dict[tuple[str, int], Any], methods: list[str], faults: lis
     ax.legend(loc="upper left")
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_path(path) as temporary:
+        fig.savefig(temporary)
     plt.close(fig)
