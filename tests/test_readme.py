@@ -18,6 +18,6 @@ def test_readme_starts_with_the_two_commands():
     text = README.read_text(encoding="utf-8")
     first_block = text.split("```sh\n", 1)[1].split("```", 1)[0].strip().splitlines()
     assert first_block[0].endswith("epiplan sim run --seed 1")
-    assert first_block[1].endswith("CI=1 .venv/bin/python -m pytest -q")
+    assert first_block[1].endswith("CI=1 .venv/bin/python -m pytest -q -n auto")
     ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
     assert first_block[1] in ci
