@@ -65,7 +65,7 @@ class Answers:
     """What a mission's snapshots share: each robot's view of each component, products of views, and
     answers, all keyed by the (immutable) component models they were computed from."""
 
-    LIMIT = 20_000
+    LIMIT = 2_048  # per table: a step asks about a hundred views and answers; more would hold dead models
 
     def __init__(self) -> None:
         self.views: dict[tuple[int, str], tuple[KripkeModel, KripkeModel]] = {}
