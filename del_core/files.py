@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from del_core.documents import NestingError, loads_bounded
 from del_core.errors import ActionError, FormulaSyntaxError, ModelError, ModelFileError
 from del_core.events import ActionStructure
 from del_core.kripke import KripkeStructure
@@ -62,7 +63,11 @@ def read_document(path: str | Path) -> dict[str, Any]:
         raise ModelFileError(str(path), "", f"cannot read file: {exc.strerror or exc}") from None
     try:
         text = raw.decode("utf-8")
-        data = tomllib.loads(text) if suffix == ".toml" else json.loads(text)
+        data = loads_bounded(tomllib.loads if suffix == ".toml" else json.loads, text)
+    except NestingError as exc:
+        raise ModelFileError(str(path), "", str(exc)) from None
+    except MemoryError:
+        raise ModelFileError(str(path), "", "too large to read into memory") from None
     except UnicodeDecodeError:
         raise ModelFileError(str(path), "", "the file is not UTF-8 text") from None
     except tomllib.TOMLDecodeError as exc:
