@@ -30,7 +30,10 @@ from del_core.errors import ConfigError
 __all__ = [
     "MAX_GRID_CELLS",
     "MAX_OBSTACLES",
+    "MAX_OBSTACLE_VERTICES",
     "MAX_RAY_SAMPLES",
+    "MAX_STEPS",
+    "MAX_TASKS",
     "WorldConfig",
     "RobotType",
     "SensingConfig",
@@ -50,12 +53,22 @@ __all__ = [
 ]
 
 
-MAX_GRID_CELLS = 4_000_000
-"""Largest occupancy grid a scenario may ask for (e.g. 1 km x 1 km at 0.5 m)."""
+# The caps below keep one mission's run time and memory bounded: each is far above any mission of the
+# paper or of the examples (whose grid has 10,000 cells, 15 obstacles and 1,500 steps), and each is
+# checked when the scenario is built, before any world is generated.
+MAX_GRID_CELLS = 1_000_000
+"""Largest occupancy grid a scenario may ask for (``world.width_m / cell_m`` x ``height_m / cell_m``,
+e.g. 500 m x 500 m at 0.5 m): every robot keeps maps of this size and updates them every step."""
 MAX_OBSTACLES = 1000
-"""Largest ``world.obstacles_max``."""
+"""Most obstacles a world may have: ``world.obstacles_max``, and the polygons of ``world.obstacles``."""
+MAX_OBSTACLE_VERTICES = 1000
+"""Most vertices of one polygon of ``world.obstacles``."""
 MAX_RAY_SAMPLES = 1_000_000
 """Largest number of ray samples per robot and scan (``rays`` x samples per ray)."""
+MAX_STEPS = 100_000
+"""Most simulation steps a mission may take (``time_limit_s / dt_s``; 20,000 s at the default 0.2 s)."""
+MAX_TASKS = 1000
+"""Most tasks a mission may have: ``tasks.count``, and the entries of ``tasks.placed``."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,12 +107,23 @@ class WorldConfig:
         if not (0 < x < self.width_m and 0 < y < self.height_m):
             raise ConfigError("key 'world.base_xy_m': the base must lie inside the world")
         _positive("world.base_radius_m", self.base_radius_m)
+        if len(self.obstacles) > MAX_OBSTACLES:
+            raise ConfigError(f"key 'world.obstacles': at most {MAX_OBSTACLES} polygons, got {len(self.obstacles)}")
         for k, polygon in enumerate(self.obstacles):
-            if len(polygon) < 3:
-                raise ConfigError(f"key 'world.obstacles[{k}]': a polygon needs at least 3 vertices [x, y]")
+            self._validate_obstacle(k, polygon)
         for k, (x, y) in enumerate(self.starts_m):
             if not (0 < x < self.width_m and 0 < y < self.height_m):
                 raise ConfigError(f"key 'world.starts_m[{k}]': the start must lie inside the world")
+
+    def _validate_obstacle(self, k: int, polygon: tuple[tuple[float, float], ...]) -> None:
+        """A placed polygon has 3 to :data:`MAX_OBSTACLE_VERTICES` vertices and reaches into the world."""
+        if not 3 <= len(polygon) <= MAX_OBSTACLE_VERTICES:
+            raise ConfigError(f"key 'world.obstacles[{k}]': a polygon needs 3 to {MAX_OBSTACLE_VERTICES} "
+                              f"vertices [x, y], got {len(polygon)}")
+        xs, ys = [x for x, _ in polygon], [y for _, y in polygon]
+        if max(xs) <= 0 or min(xs) >= self.width_m or max(ys) <= 0 or min(ys) >= self.height_m:
+            raise ConfigError(f"key 'world.obstacles[{k}]': wholly outside the world "
+                              f"(0..{self.width_m:g} m x 0..{self.height_m:g} m)")
 
 
 @dataclass(frozen=True, slots=True)
@@ -207,8 +231,10 @@ class TaskConfig:
     placed: tuple[PlacedTask, ...] = ()
 
     def validate(self) -> None:
-        if self.count < 0:
-            raise ConfigError("key 'tasks.count': must be >= 0")
+        if not 0 <= self.count <= MAX_TASKS:
+            raise ConfigError(f"key 'tasks.count': must lie in [0, {MAX_TASKS}], got {self.count}")
+        if len(self.placed) > MAX_TASKS:
+            raise ConfigError(f"key 'tasks.placed': at most {MAX_TASKS} tasks, got {len(self.placed)}")
         for k, task in enumerate(self.placed):
             req = task.requires
             if not req or any(not isinstance(n, int) or isinstance(n, bool) or n < 1 for n in req.values()):
@@ -360,6 +386,9 @@ class Scenario:
             raise ConfigError("key 'seed': must be >= 0")
         _positive("dt_s", self.dt_s)
         _positive("time_limit_s", self.time_limit_s)
+        if self.time_limit_s / self.dt_s > MAX_STEPS:
+            raise ConfigError(f"key 'dt_s': time_limit_s / dt_s = {self.time_limit_s / self.dt_s:.3g} steps, "
+                              f"at most {MAX_STEPS}; use a larger dt_s or a shorter time_limit_s")
         if not self.team:
             raise ConfigError("key 'team': needs at least one robot")
         for name in self.team:
@@ -381,6 +410,7 @@ class Scenario:
                               f"got {len(self.world.starts_m)}")
         if len(names) != len(set(names)) or any(not n.isidentifier() for n in names):
             raise ConfigError("key 'team': robot type names must be identifiers (they name agents in formulas)")
+        self._validate_placed_tasks()
         if self.faults.count > len(self.team):
             raise ConfigError("key 'faults.count': more faults than robots")
         samples = int(self.sensing.lidar_range_m / (self.world.cell_m * self.sensing.sample_step_cells))
@@ -390,6 +420,23 @@ class Scenario:
         if self.sensing.rays * samples > MAX_RAY_SAMPLES:
             raise ConfigError(f"key 'sensing.rays': {self.sensing.rays} rays x {samples} samples per ray "
                               f"(lidar_range_m / (cell_m * sample_step_cells)) exceed {MAX_RAY_SAMPLES}")
+
+    def _validate_placed_tasks(self) -> None:
+        """Every placed task needs known capabilities, and the team can staff it all at once."""
+        from robotics_adapter.tasks import can_staff  # robotics_adapter.tasks imports this module
+
+        known = {c for kind in self.robot_types.values() for c in kind.capabilities}
+        team_caps = [set(self.robot_types[name].capabilities) for name in self.team]
+        for k, task in enumerate(self.tasks.placed):
+            where = f"tasks.placed[{k}].requires"
+            unknown = sorted(set(task.requires) - known)
+            if unknown:
+                raise ConfigError(f"key {where!r}: unknown capability {unknown[0]!r} "
+                                  f"(known: {', '.join(sorted(known))})")
+            if sum(task.requires.values()) > len(self.team) or not can_staff(task.requires, team_caps):
+                wanted = ", ".join(f"{cap}={n}" for cap, n in sorted(task.requires.items()))
+                raise ConfigError(f"key {where!r}: the team ({', '.join(self.team)}) cannot staff "
+                                  f"{{{wanted}}} at once")
 
     def with_team(self, team: tuple[str, ...]) -> Scenario:
         """A copy with another team (validated)."""
