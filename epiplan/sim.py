@@ -21,14 +21,14 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from del_core.errors import ConfigError
+from del_core.errors import ConfigError, UnknownAgentError
 from del_core.syntax import Formula, modal_depth
 from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_FALSE, EXIT_OK
 
 if TYPE_CHECKING:
     from robotics_adapter.config import Scenario
 
-__all__ = ["register", "run_command", "parse_question", "parse_truth_question"]
+__all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions"]
 
 
 class _MethodNames:
@@ -166,6 +166,25 @@ def parse_truth_question(text: str) -> tuple[float, Formula]:
     return time_s, formula
 
 
+def check_questions(scenario: Scenario, questions: list[tuple[str, float, Formula]],
+                    truths: list[tuple[float, Formula]]) -> None:
+    """Fail before the mission runs on a question asked after the time limit, or of an atom or agent
+    outside the team's vocabulary (a time after the mission's end is known only once it has run)."""
+    from robotics_adapter.config import robot_names
+    from robotics_adapter.epistemic.vocabulary import UnknownAtomError, Vocabulary
+
+    vocabulary = Vocabulary(robot_names(scenario.team), n_particles=scenario.epistemic.particles)
+    asked = [("--ask", t, f) for _, t, f in questions] + [("--truth", t, f) for t, f in truths]
+    for option, time_s, formula in asked:
+        if time_s > scenario.time_limit_s:
+            raise ConfigError(f"{option}: time {time_s:g} s lies outside the mission (0 to its time limit, "
+                              f"{scenario.time_limit_s:g} s)")
+        try:
+            vocabulary.components(formula)
+        except (UnknownAtomError, UnknownAgentError) as exc:
+            raise ConfigError(f"{option}: {exc}") from None
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     from tqdm import tqdm
@@ -187,6 +206,7 @@ def run_command(args: argparse.Namespace) -> int:
     if args.json is not None and str(args.json) != "-":
         _check_output("--json", args.json)
     scenario = method_scenario(args.method, scenario)
+    check_questions(scenario, questions, truths)
     try:  # generating the world can still reject the scenario (e.g. no room for the obstacles)
         sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)
     except ConfigError as exc:

@@ -47,3 +47,22 @@ def test_a_deeply_nested_action_file_is_a_one_line_error(tmp_path, capsys):
     path.write_text('{"events": ' + "[" * 10_000 + "]" * 10_000 + "}", encoding="utf-8")
     line = _one_line_error(capsys, ["check", str(MODEL), "p", "--actions", str(path)])
     assert "nested too deeply" in line
+
+
+@pytest.mark.parametrize(("option", "question", "words"), [
+    ("--ask", "uav1@99999: K[uav1] done(tau1)", "outside the mission (0 to its time limit, 300 s)"),
+    ("--ask", "ugv7@5: done(tau1)", "unknown robot 'ugv7'"),
+    ("--ask", "uav1@5: K[bob] done(tau1)", "unknown agent(s) 'bob'"),
+    ("--ask", "uav1@5: K[uav1] foo", "unknown atom foo"),
+    ("--truth", "5: track(ugv1, 9)", "unknown atom track(ugv1, 9)"),
+    ("--truth", "1e9: done(tau1)", "outside the mission"),
+])
+def test_questions_are_checked_before_the_mission_runs(capsys, monkeypatch, option, question, words):
+    import robotics_adapter.simulator as simulator
+
+    def never(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the mission ran before the question was checked")
+
+    monkeypatch.setattr(simulator.Simulator, "run", never)
+    line = _one_line_error(capsys, ["sim", "run", "--no-progress", f"{option}={question}"])
+    assert line.startswith(f"epiplan sim: error: {option}: ") and words in line
