@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -20,14 +22,41 @@ from epiplan.exitcodes import EXIT_FALSE, EXIT_OK
 if TYPE_CHECKING:
     from del_core.events import ActionStructure
 
-__all__ = ["REGISTRARS"]
+__all__ = ["REGISTRARS", "read_formula", "add_formula_arguments"]
+
+log = logging.getLogger(__name__)
+
+
+def read_formula(args: argparse.Namespace) -> str | None:
+    """The formula's text: the ``formula`` argument, or the file ``-f`` names (``-`` for stdin), for a
+    formula longer than the system's limit on arguments; None if neither is given."""
+    if args.formula_file is None:
+        return args.formula
+    if args.formula is not None:
+        raise ConfigError("give the formula as an argument or with -f, not both")
+    if args.formula_file == "-":
+        return sys.stdin.read()
+    try:
+        return Path(args.formula_file).read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"-f {args.formula_file}: not UTF-8 text (byte {exc.start})") from None
+
+
+def add_formula_arguments(p: argparse.ArgumentParser, help: str) -> None:
+    """The optional ``formula`` argument, and ``-f FILE`` / ``-f -`` to read it from a file or stdin."""
+    p.add_argument("formula", nargs="?", help=help)
+    p.add_argument("-f", "--formula-file", metavar="FILE",
+                   help="read the formula from FILE ('-' for stdin) instead of the command line")
 
 
 def _cmd_parse(args: argparse.Namespace) -> int:
     from del_core.parsing import parse
     from del_core.printing import to_unicode
 
-    formula = parse(args.formula)
+    text = read_formula(args)
+    if text is None:
+        raise ConfigError("give a formula, or -f FILE ('-' for stdin)")
+    formula = parse(text)
     if args.json:
         print(json.dumps({
             "canonical": str(formula),
@@ -44,7 +73,7 @@ def _cmd_parse(args: argparse.Namespace) -> int:
 
 def register_parse(subparsers: Any) -> None:
     p = subparsers.add_parser("parse", help="parse a formula and print its canonical form")
-    p.add_argument("formula", help="formula text, e.g. 'K[a] (p -> q)'")
+    add_formula_arguments(p, "formula text, e.g. 'K[a] (p -> q)'")
     p.add_argument("--unicode", action="store_true", help="print with logical symbols")
     p.add_argument("--json", action="store_true", help="print canonical text, atoms, agents, size, depth")
     p.set_defaults(handler=_cmd_parse)
@@ -59,7 +88,7 @@ def _load_actions(paths: list[str] | None) -> dict[str, ActionStructure]:
     return found
 
 
-def _check_symbolic(args: argparse.Namespace) -> int | None:
+def _check_symbolic(args: argparse.Namespace, formula: str | None) -> int | None:
     """``check`` on an SMCDEL file (its own queries) or a knowledge-structure file; None for a model."""
     from del_core.smcdel.detect import looks_like_smcdel
     from del_core.symbolic.files import check_structure_file, is_structure_file
@@ -67,20 +96,22 @@ def _check_symbolic(args: argparse.Namespace) -> int | None:
     if looks_like_smcdel(args.model):
         from del_core.smcdel.run import run_smcdel_file
 
-        if args.formula is not None or args.explain or args.explain_true or args.world or args.json:
+        if formula is not None or args.explain or args.explain_true or args.world or args.json:
             raise ConfigError(f"{args.model}: an SMCDEL file carries its own queries: give no formula or options")
         print("\n".join(run_smcdel_file(args.model)))
         return EXIT_OK
     if not is_structure_file(args.model):
         return None
-    if args.formula is None:
+    if formula is None:
         raise ConfigError("check: give a formula to check on the knowledge structure")
     if args.explain or args.explain_true or args.world or args.json:
         raise ConfigError("check: --explain, --world and --json are for model files, not knowledge structures "
                           "(use --state)")
-    holds, text = check_structure_file(args.model, args.formula, actions=_load_actions(args.actions),
+    start = time.perf_counter()
+    holds, text = check_structure_file(args.model, formula, actions=_load_actions(args.actions),
                                       state=None if args.state is None else
                                       [a.strip() for a in args.state.split(",") if a.strip()])
+    log.info("loaded %s and checked the formula symbolically in %.3f s", args.model, time.perf_counter() - start)
     print(text)
     return EXIT_OK if holds else EXIT_FALSE
 
@@ -90,17 +121,24 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from del_core.files import load_model
     from del_core.parsing import parse
 
-    symbolic = _check_symbolic(args)
+    text = read_formula(args)
+    symbolic = _check_symbolic(args, text)
     if symbolic is not None:
         return symbolic
     if args.state is not None:
         raise ConfigError("check: --state is for knowledge-structure files (use --world on a model)")
-    if args.formula is None:
+    if text is None:
         raise ConfigError("check: give a formula to check on the model")
+    start = time.perf_counter()
     model = load_model(args.model)
-    formula = parse(args.formula)
+    log.info("loaded %s: %d worlds, agents %s, %d atoms (%.3f s)", args.model, model.size,
+             ", ".join(model.agents) or "(none)", len(model.atoms), time.perf_counter() - start)
+    formula = parse(text)
+    log.info("formula %s: size %d, modal depth %d", formula, size(formula), modal_depth(formula))
     actions = _load_actions(args.actions)
+    start = time.perf_counter()
     vector = model.truth_vector(formula, actions=actions)
+    log.info("checked at every world in %.3f s", time.perf_counter() - start)
     assigned = frozenset().union(*(a.assigned_atoms() for a in (actions or {}).values()))
     for atom in sorted(atoms_of(formula) - model.atoms - assigned, key=str):
         print(f"note: atom {atom} occurs in no world of {args.model} (it is false everywhere)", file=sys.stderr)
@@ -132,7 +170,7 @@ def register_check(subparsers: Any) -> None:
                                           "(vocabulary, law, observables) is checked symbolically (BDDs); an "
                                           "SMCDEL file (FILE.smcdel.txt) answers its own queries in order.")
     p.add_argument("model", help="model or knowledge-structure file (.toml or .json), or an SMCDEL .smcdel.txt")
-    p.add_argument("formula", nargs="?", help="formula text (not for SMCDEL files)")
+    add_formula_arguments(p, "formula text (not for SMCDEL files)")
     p.add_argument("--state", metavar="P,Q", help="knowledge structures: the true atoms of the state to check "
                                                    "(default: the file's state, else every state)")
     p.add_argument("--world", action="append", metavar="W", help="world to check (repeatable; default: designated)")

@@ -27,8 +27,10 @@ from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_FALSE, EXIT_OK
 
 if TYPE_CHECKING:
     from robotics_adapter.config import Scenario
+    from robotics_adapter.results import MissionResult
 
-__all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions"]
+__all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions",
+           "why_not_completed"]
 
 
 class _MethodNames:
@@ -74,7 +76,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--knowledge", choices=("sound", "paper"),
                      help="how robots' K reads: sound (default: true knowledge, what was heard is belief) "
                           "or paper (the paper's KD45 reading)")
-    run.add_argument("-v", "--verbose", action="count", default=0, help="log the mission's events")
+    run.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                     help="log the mission's events (also as epiplan -v sim run)")
     run.add_argument("--seed", type=int, help="random seed (default: the scenario's)")
     run.add_argument("--team", help="comma-separated robot types, e.g. uav,ugv,ugv")
     run.add_argument("--faults", type=int, choices=(0, 1, 2), help="number of faults (default: the scenario's)")
@@ -185,6 +188,22 @@ def check_questions(scenario: Scenario, questions: list[tuple[str, float, Formul
             raise ConfigError(f"{option}: {exc}") from None
 
 
+def why_not_completed(result: MissionResult) -> str:
+    """Why a mission did not complete: the time limit, the tasks not done, the robots not at the base.
+
+    Robots stopped by a fault (speed 0) are not expected home.
+    """
+    undone = [t.name or "undiscovered" for t in result.tasks if t.completed_at_s is None]
+    away = [r.name for r in result.robots
+            if not r.at_base and not (r.faults and r.faults[-1].speed_factor <= 0)]
+    reasons = [f"time limit {result.time_limit_s:g} s reached"]
+    if undone:
+        reasons.append(f"tasks not done: {', '.join(undone)}")
+    if away:
+        reasons.append(f"not at the base: {', '.join(away)}")
+    return "; ".join(reasons)
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     from tqdm import tqdm
@@ -223,6 +242,8 @@ def run_command(args: argparse.Namespace) -> int:
           f"{'completed' if result.completed else 'not completed'} in {result.mission_time_s:.1f} s simulated "
           f"({done}/{len(result.tasks)} tasks, coverage {result.coverage[-1][1]:.0%}, "
           f"{result.wall_time_s:.1f} s wall)", file=out)
+    if not result.completed:
+        print(f"not completed: {why_not_completed(result)}", file=out)
     if args.json is not None:
         text = result.to_json(reproducible=args.reproducible)
         if str(args.json) == "-":

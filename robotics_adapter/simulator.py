@@ -196,14 +196,15 @@ class Simulator:
         while self._fault_seen < len(self.faults) and self.faults[self._fault_seen].time_s <= self.time_s + 1e-9:
             fault = self.faults[self._fault_seen]
             self.speed_factor[fault.robot] = fault.speed_factor
-            log.info("t=%.1fs fault: robot %d now at %.0f%% speed", self.time_s, fault.robot, 100 * fault.speed_factor)
+            log.info("t=%.1fs fault: %s now at %.0f%% speed", self.time_s, self.names[fault.robot],
+                     100 * fault.speed_factor)
             self._fault_seen += 1
         self._move(commands, dt)
         self.steps += 1
         self.time_s = round(self.steps * dt, 9)
         self._sense()
         for task_id in self.tracker.update(self.time_s, dt, self.positions, self.capabilities):
-            log.info("t=%.1fs task %d completed", self.time_s, task_id)
+            log.info("t=%.1fs %s completed", self.time_s, self._task_label(task_id))
         self._perceive_tasks()
         self._communicate()
         self.connected_steps += len(self.components) == 1
@@ -267,6 +268,10 @@ class Simulator:
         self.timings["sensing"] += t1 - t0
         self.timings["mapping"] += t2 - t1
 
+    def _task_label(self, k: int) -> str:
+        """A task's name in the logs: ``tau1``... in order of discovery, ``task k`` before it is found."""
+        return self.task_names[k] or f"task {k}"
+
     def _perceive_tasks(self) -> None:
         if not len(self._task_xy):
             return
@@ -281,7 +286,7 @@ class Simulator:
                 if self.discovered_at[k] is None:
                     self.discovered_at[k], self.discovered_by[k] = self.time_s, int(r)
                     self.task_names[k] = f"tau{sum(n is not None for n in self.task_names) + 1}"
-                    log.info("t=%.1fs robot %d discovered task %d", self.time_s, r, task.id)
+                    log.info("t=%.1fs %s discovered %s", self.time_s, self.names[r], self._task_label(k))
                 self.knowledge[r].tasks[task.id] = KnownTask(task.id, task.position, task.requires, task.duration_s,
                                                              self.time_s, done, self.task_names[k] or "")
             elif done and not known.completed:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import pytest
@@ -66,3 +67,40 @@ def test_questions_are_checked_before_the_mission_runs(capsys, monkeypatch, opti
     monkeypatch.setattr(simulator.Simulator, "run", never)
     line = _one_line_error(capsys, ["sim", "run", "--no-progress", f"{option}={question}"])
     assert line.startswith(f"epiplan sim: error: {option}: ") and words in line
+
+
+@pytest.mark.parametrize("argv", [["parse", "p", "-v"], ["check", str(MODEL), "p", "-v"], ["-v", "parse", "p"]])
+def test_verbose_is_accepted_before_and_after_the_sub_command(capsys, argv):
+    assert main(argv) == 0
+
+
+def test_verbose_check_logs_what_was_loaded_and_how_long_it_took(caplog):
+    caplog.set_level(logging.INFO)  # in-process, pytest's handler takes the log lines
+    assert main(["check", str(MODEL), "K[a] p", "-v"]) == 0
+    err = caplog.text
+    assert f"loaded {MODEL}: 3 worlds" in err and "checked at every world in" in err
+
+
+def test_a_formula_longer_than_the_argument_limit_is_read_from_a_file(tmp_path, capsys):
+    path = tmp_path / "long.txt"
+    path.write_text("~" * 300_000 + "p\n", encoding="utf-8")
+    assert main(["parse", "-f", str(path), "--json"]) == 0
+    assert '"modal_depth": 0' in capsys.readouterr().out
+    assert main(["check", str(MODEL), "-f", str(path)]) in (0, 1)
+
+
+def test_a_formula_is_read_from_stdin(capsys, monkeypatch):
+    import io
+
+    monkeypatch.setattr("sys.stdin", io.StringIO("K[a] p\n"))
+    assert main(["check", str(MODEL), "-f", "-"]) == 0
+    assert "w1: true" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("argv", "words"), [
+    (["parse"], "give a formula, or -f FILE"),
+    (["parse", "p", "-f", "x.txt"], "not both"),
+    (["parse", "-f", "/no/such/formula.txt"], "No such file"),
+])
+def test_formula_input_errors_are_one_line(capsys, argv, words):
+    assert words in _one_line_error(capsys, argv)

@@ -3,6 +3,7 @@ naming the key and the cap (issue 25)."""
 
 from __future__ import annotations
 
+import logging
 import re
 
 import pytest
@@ -69,3 +70,17 @@ def test_the_cli_refuses_an_unstaffable_mission_in_one_line(tmp_path, capsys):
     assert main(["sim", "run", str(path), "--no-progress", "--method", "ideal"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and str(path) in err and "tasks.placed[0].requires" in err
+
+
+def test_a_mission_that_does_not_complete_says_why(capsys):
+    assert main(["sim", "run", "--team", "ugv", "--method", "ideal", "--no-progress"]) == 1
+    out = capsys.readouterr().out
+    assert "not completed: time limit 300 s reached" in out and "not at the base: ugv1" in out
+
+
+def test_simulator_logs_name_robots_and_tasks_as_the_events_do(caplog):
+    caplog.set_level(logging.INFO)  # in-process, pytest's handler takes the log lines
+    assert main(["sim", "run", "examples/missions/small.toml", "--seed", "1", "--method", "ideal", "--no-progress",
+                 "-v"]) == 0
+    err = caplog.text
+    assert "uav1 discovered tau1" in err and "tau1 completed" in err and "robot " not in err
