@@ -80,6 +80,21 @@ class KripkeModel(KripkeStructure):
         """The product update ``self ⊗ action``: see :func:`del_core.update.product_update`."""
         return product_update(self, action, contract=contract)
 
+    def announce(self, formula: Formula | str, actions: Mapping[str, ActionStructure] | None = None) -> Self:
+        """The model after the public announcement of ``formula``, as ``[!f]`` reads it: the submodel of
+        the worlds where ``formula`` holds (designated worlds where it fails are dropped, as
+        :meth:`~del_core.symbolic.structure.KnowledgeStructure.announce` drops its state).
+
+        >>> m = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).designate("w1").build()
+        >>> after = m.announce("p")
+        >>> list(after.worlds), after.holds("K[a] p"), m.holds("[!p] K[a] p")
+        (['w1'], True, True)
+        """
+        truth = self.truth_vector(formula, actions)
+        if not truth.any():
+            raise ModelError(f"cannot announce {as_formula(formula)}: it holds at no world")
+        return self.restrict(truth)
+
     def _repr_svg_(self) -> str | None:
         """The picture of :func:`del_core.render.render_model`, for Jupyter (None above its size limit)."""
         if self.size > MAX_RENDERED_WORLDS:

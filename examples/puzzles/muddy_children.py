@@ -9,6 +9,7 @@ Run: ``python examples/puzzles/muddy_children.py [n] [muddy children, e.g. 1 3 4
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from del_core.actions import public_announcement
@@ -16,10 +17,18 @@ from del_core.puzzles import father_announcement, muddy_children, nobody_knows
 from del_core.update import product_update
 
 
+def _arguments(argv: list[str] | None) -> argparse.Namespace:
+    """``[n] [muddy ...]``: ``--help`` prints the usage, a bad number is a usage error (exit 2)."""
+    parser = argparse.ArgumentParser(description="Muddy children, told step by step with action models.")
+    parser.add_argument("n", type=int, nargs="?", default=4, help="number of children (default 4)")
+    parser.add_argument("muddy", type=int, nargs="*", help="the muddy children, 1-based (default 1 2 3)")
+    return parser.parse_args(sys.argv[1:] if argv is None else argv)
+
+
 def main(argv: list[str] | None = None) -> list[str]:
-    args = sys.argv[1:] if argv is None else argv
-    n = int(args[0]) if args else 4
-    muddy = [int(a) for a in args[1:]] or [1, 2, 3]
+    args = _arguments(argv)
+    n = args.n
+    muddy = args.muddy or [1, 2, 3]
     children = [f"c{i}" for i in range(1, n + 1)]
     model = muddy_children(n, muddy)
     lines = [f"{n} children, muddy: {', '.join(f'c{i}' for i in muddy)}; {model.size} possible worlds."]
