@@ -21,14 +21,16 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from del_core.errors import ConfigError
+from del_core.errors import ConfigError, UnknownAgentError
 from del_core.syntax import Formula, modal_depth
 from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_FALSE, EXIT_OK
 
 if TYPE_CHECKING:
     from robotics_adapter.config import Scenario
+    from robotics_adapter.results import MissionResult
 
-__all__ = ["register", "run_command", "parse_question", "parse_truth_question"]
+__all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions",
+           "why_not_completed"]
 
 
 class _MethodNames:
@@ -74,7 +76,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--knowledge", choices=("sound", "paper"),
                      help="how robots' K reads: sound (default: true knowledge, what was heard is belief) "
                           "or paper (the paper's KD45 reading)")
-    run.add_argument("-v", "--verbose", action="count", default=0, help="log the mission's events")
+    run.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                     help="log the mission's events (also as epiplan -v sim run)")
     run.add_argument("--seed", type=int, help="random seed (default: the scenario's)")
     run.add_argument("--team", help="comma-separated robot types, e.g. uav,ugv,ugv")
     run.add_argument("--faults", type=int, choices=(0, 1, 2), help="number of faults (default: the scenario's)")
@@ -166,6 +169,41 @@ def parse_truth_question(text: str) -> tuple[float, Formula]:
     return time_s, formula
 
 
+def check_questions(scenario: Scenario, questions: list[tuple[str, float, Formula]],
+                    truths: list[tuple[float, Formula]]) -> None:
+    """Fail before the mission runs on a question asked after the time limit, or of an atom or agent
+    outside the team's vocabulary (a time after the mission's end is known only once it has run)."""
+    from robotics_adapter.config import robot_names
+    from robotics_adapter.epistemic.vocabulary import UnknownAtomError, Vocabulary
+
+    vocabulary = Vocabulary(robot_names(scenario.team), n_particles=scenario.epistemic.particles)
+    asked = [("--ask", t, f) for _, t, f in questions] + [("--truth", t, f) for t, f in truths]
+    for option, time_s, formula in asked:
+        if time_s > scenario.time_limit_s:
+            raise ConfigError(f"{option}: time {time_s:g} s lies outside the mission (0 to its time limit, "
+                              f"{scenario.time_limit_s:g} s)")
+        try:
+            vocabulary.components(formula)
+        except (UnknownAtomError, UnknownAgentError) as exc:
+            raise ConfigError(f"{option}: {exc}") from None
+
+
+def why_not_completed(result: MissionResult) -> str:
+    """Why a mission did not complete: the time limit, the tasks not done, the robots not at the base.
+
+    Robots stopped by a fault (speed 0) are not expected home.
+    """
+    undone = [t.name or "undiscovered" for t in result.tasks if t.completed_at_s is None]
+    away = [r.name for r in result.robots
+            if not r.at_base and not (r.faults and r.faults[-1].speed_factor <= 0)]
+    reasons = [f"time limit {result.time_limit_s:g} s reached"]
+    if undone:
+        reasons.append(f"tasks not done: {', '.join(undone)}")
+    if away:
+        reasons.append(f"not at the base: {', '.join(away)}")
+    return "; ".join(reasons)
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     from tqdm import tqdm
@@ -187,6 +225,7 @@ def run_command(args: argparse.Namespace) -> int:
     if args.json is not None and str(args.json) != "-":
         _check_output("--json", args.json)
     scenario = method_scenario(args.method, scenario)
+    check_questions(scenario, questions, truths)
     try:  # generating the world can still reject the scenario (e.g. no room for the obstacles)
         sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)
     except ConfigError as exc:
@@ -203,6 +242,8 @@ def run_command(args: argparse.Namespace) -> int:
           f"{'completed' if result.completed else 'not completed'} in {result.mission_time_s:.1f} s simulated "
           f"({done}/{len(result.tasks)} tasks, coverage {result.coverage[-1][1]:.0%}, "
           f"{result.wall_time_s:.1f} s wall)", file=out)
+    if not result.completed:
+        print(f"not completed: {why_not_completed(result)}", file=out)
     if args.json is not None:
         text = result.to_json(reproducible=args.reproducible)
         if str(args.json) == "-":
