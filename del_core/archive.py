@@ -34,6 +34,7 @@ class ModelArchive:
 
     def __init__(self, decoded: int = 256) -> None:
         self._blobs: dict[bytes, bytes] = {}
+        self._keys: dict[bytes, bytes] = {}
         self._decoded: OrderedDict[bytes, Any] = OrderedDict()
         self._limit = decoded
         self.raw_bytes = 0  # the pickles' total size, before compression (to report the ratio)
@@ -49,7 +50,8 @@ class ModelArchive:
     def put(self, model: Any) -> bytes:
         """Archive ``model`` (once per content) and return its digest."""
         raw = pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL)
-        key = hashlib.blake2b(raw, digest_size=16).digest()
+        digest = hashlib.blake2b(raw, digest_size=16).digest()
+        key = self._keys.setdefault(digest, digest)  # one digest object per content: callers keep many
         if key not in self._blobs:
             self._blobs[key] = zlib.compress(raw, 6)
             self.raw_bytes += len(raw)

@@ -64,6 +64,7 @@ class MissionKnowledge(TeamModel):
         self._entries: list[tuple[tuple[str, bytes], ...]] = []  # per recorded time: (component, digest)
         self._archive = ModelArchive()
         self._sizes: dict[bytes, int] = {}
+        self._pool: dict[tuple[tuple[str, bytes], ...], tuple[tuple[str, bytes], ...]] = {}
         self._live: dict[str, tuple[KripkeModel, bytes]] = {}  # the components last archived, by key
         self._latest: TeamSnapshot | None = None
         self._rebuilt: dict[int, TeamSnapshot] = {}  # a few snapshots rebuilt from the archive
@@ -74,6 +75,7 @@ class MissionKnowledge(TeamModel):
         distinct content, compressed), so memory follows the distinct states, not the mission's length."""
         snapshot = self._latest = self.snapshot()
         entry = tuple((key, self._digest(key, model)) for key, model in snapshot.components().items())
+        entry = self._pool.setdefault(entry, entry)  # states recur (a team that meets and parts again)
         if self._times and self._times[-1] == time_s:
             self._entries[-1] = entry
         else:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping
 
 import numpy as np
@@ -41,6 +42,7 @@ class EpistemicController(Controller):
         self.minds = [Mind(i, info, self.knowledge) for i in range(len(info.team))]
         self.truth = TruthRecord(info.names)
         self.events: list[Event] = []
+        self._groups: dict[tuple[str, ...], tuple[str, ...]] = {}
         self._epochs: dict[float, CommonEpoch] = {}
         self._orphans: frozenset[str] = frozenset()  # open tasks no plan held, last re-planned for
         self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
@@ -79,7 +81,8 @@ class EpistemicController(Controller):
                        statuses=tuple(m.status for m in self.minds), beliefs=tuple(lines))
 
     def _event(self, time_s: float, minds: list[Mind], action: str, text: str = "") -> None:
-        self.events.append(Event(time_s, tuple(m.name for m in minds), action, text))
+        robots = tuple(m.name for m in minds)  # the same groups and texts recur: each kept once
+        self.events.append(Event(time_s, self._groups.setdefault(robots, robots), action, sys.intern(text)))
         self.knowledge.record(time_s)
 
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
