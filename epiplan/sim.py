@@ -183,7 +183,7 @@ def check_questions(scenario: Scenario, questions: list[tuple[str, float, Formul
             raise ConfigError(f"{option}: time {time_s:g} s lies outside the mission (0 to its time limit, "
                               f"{scenario.time_limit_s:g} s)")
         try:
-            vocabulary.components(formula)
+            vocabulary.components_of(formula)
         except (UnknownAtomError, UnknownAgentError) as exc:
             raise ConfigError(f"{option}: {exc}") from None
 

@@ -81,7 +81,6 @@ class MissionKnowledge(TeamModel):
         else:
             self._times.append(time_s)
             self._entries.append(entry)
-        self._rebuilt.pop(len(self._entries) - 1, None)
 
     def _digest(self, key: str, model: KripkeModel) -> bytes:
         live = self._live.get(key)

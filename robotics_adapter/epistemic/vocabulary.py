@@ -140,11 +140,11 @@ class Vocabulary:
         return {atom: TOP if value else BOTTOM for atom, value in values.items()}
 
 
-    def components(self, formula: Fact) -> tuple[str, ...]:
+    def components_of(self, formula: Fact) -> tuple[str, ...]:
         """The components ``formula`` mentions; :class:`UnknownAgentError` or :class:`UnknownAtomError`
         for an agent or an atom outside the vocabulary (to check a question before a mission runs).
 
-        >>> Vocabulary(["uav1", "ugv1"]).components("K[uav1] (done(tau2) | track(ugv1, 3))")
+        >>> Vocabulary(["uav1", "ugv1"]).components_of("K[uav1] (done(tau2) | track(ugv1, 3))")
         ('ugv1', 'tau2')
         """
         return self._formula_keys(as_formula(formula))
