@@ -16,7 +16,7 @@ state is changed.
 from __future__ import annotations
 
 import textwrap
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
@@ -24,10 +24,13 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from del_core.atomic import atomic_path, atomic_write_text
+from del_core.checking import evaluate
 from del_core.errors import ModelError
 from del_core.events import ActionStructure
 from del_core.kripke import KripkeStructure
+from del_core.parsing import as_formula
 from del_core.relations import Relation
+from del_core.syntax import Formula
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -41,6 +44,7 @@ MAX_RENDERED_WORLDS = 300
 _PALETTE = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#bcbd22"]
 S5_NOTE = "S5 agents: reflexive loops not drawn"
 _DESIGNATED_FILL = "#fff3c4"
+_SHADED_FILL = "#b9e6c3"
 
 LinkKind = Literal["line", "arrow", "both"]
 
@@ -54,6 +58,14 @@ class Box:
     lines: tuple[str, ...]
     ranks: str = ""
     designated: bool = False
+    shaded: bool | None = None  # whether the picture's formula holds here (None: the picture has none)
+
+    @property
+    def fill(self) -> str:
+        """The box's colour: with a formula green where it holds, else yellow if designated; else white."""
+        if self.shaded is None:
+            return _DESIGNATED_FILL if self.designated else "white"
+        return _SHADED_FILL if self.shaded else "white"
 
     @property
     def label(self) -> str:
@@ -99,6 +111,7 @@ class Picture:
     agents: tuple[AgentStyle, ...]
     links: tuple[Link, ...]
     notes: tuple[str, ...]
+    formula: str | None = None  # the formula whose worlds are shaded
 
     @property
     def designated(self) -> tuple[str, ...]:
@@ -109,7 +122,12 @@ class Picture:
         what = "worlds" if self.kind == "kripke" else "events"
         entries = [f"{a.name} ({a.logic})" for a in self.agents]
         if self.designated:
-            entries.append(f"designated {what}: " + ", ".join(self.designated))
+            listed = ", ".join(self.designated) if len(self.designated) < len(self.boxes) or len(self.boxes) < 3 \
+                else f"all {len(self.boxes)}"
+            entries.append(f"designated {what}: " + "\n".join(_pack([listed], 60)))
+        if self.formula is not None:
+            shaded = sum(bool(b.shaded) for b in self.boxes)
+            entries.append(f"shaded: {self.formula} holds ({shaded} of {len(self.boxes)} {what})")
         return entries + list(self.notes)
 
 
@@ -151,7 +169,7 @@ def _links_of(agent: str, relation: Relation) -> tuple[list[Link], list[int], st
 
 
 def _picture(kind: Literal["kripke", "action"], boxes: list[Box], relations: dict[str, Relation],
-             ranked: str) -> Picture:
+             ranked: str, formula: str | None = None) -> Picture:
     """The picture; ``ranked`` names the first agent with ranks, for the legend ("" when none has)."""
     agents, links = [], []
     for k, (agent, relation) in enumerate(relations.items()):
@@ -161,7 +179,7 @@ def _picture(kind: Literal["kripke", "action"], boxes: list[Box], relations: dic
     notes = [S5_NOTE] if any(not a.loops_drawn for a in agents) else []
     if ranked:
         notes.append(f"rank {ranked}:k = plausibility for {ranked} (lower is more plausible)")
-    return Picture(kind, tuple(boxes), tuple(agents), tuple(links), tuple(notes))
+    return Picture(kind, tuple(boxes), tuple(agents), tuple(links), tuple(notes), formula)
 
 
 def _check_size(model: KripkeStructure) -> None:
@@ -170,8 +188,10 @@ def _check_size(model: KripkeStructure) -> None:
                          "(draw a generated or restricted submodel)")
 
 
-def model_picture(model: KripkeStructure) -> Picture:
-    """What a picture of ``model`` shows (boxes, links, loops, legend), before any layout.
+def model_picture(model: KripkeStructure, formula: Formula | str | None = None,
+                  actions: Mapping[str, ActionStructure] | None = None) -> Picture:
+    """What a picture of ``model`` shows (boxes, links, loops, legend), before any layout; given a
+    ``formula``, the worlds where it holds are shaded (``actions`` names the action models it uses).
 
     >>> from del_core.models import ModelBuilder
     >>> m = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).designate("w1").build()
@@ -180,8 +200,11 @@ def model_picture(model: KripkeStructure) -> Picture:
     (Link(agent='a', source=0, target=1, kind='line'),)
     >>> picture.legend()
     ['a (S5)', 'designated worlds: w1', 'S5 agents: reflexive loops not drawn']
+    >>> [b.shaded for b in model_picture(m, "~p").boxes], model_picture(m, "~p").legend()[2]
+    ([False, True], 'shaded: ~p holds (1 of 2 worlds)')
     """
     _check_size(model)
+    truth = None if formula is None else evaluate(model, as_formula(formula), actions)
     designated = set(model.designated_indices.tolist())
     ranks = {a: r for a in model.agents if (r := model.plausibility(a)) is not None}
     boxes = []
@@ -189,8 +212,9 @@ def model_picture(model: KripkeStructure) -> Picture:
         atoms = sorted(str(a) for a in model.true_atoms(i))
         rank = " ".join(f"{a}:{int(r[i])}" for a, r in ranks.items())
         boxes.append(Box(str(model.worlds[i]), tuple(_pack(atoms, 18) or ["∅"]), f"rank {rank}" if rank else "",
-                         i in designated))
-    return _picture("kripke", boxes, {a: model.knowledge(a) for a in model.agents}, next(iter(ranks), ""))
+                         i in designated, None if truth is None else bool(truth[i])))
+    return _picture("kripke", boxes, {a: model.knowledge(a) for a in model.agents}, next(iter(ranks), ""),
+                    None if formula is None else str(as_formula(formula)))
 
 
 def action_picture(action: ActionStructure) -> Picture:
@@ -220,8 +244,9 @@ def picture_to_dot(picture: Picture) -> str:
     lines = [f"digraph {picture.kind} {{", '  node [shape=box, style=rounded, fontname="Helvetica"];',
              '  edge [fontname="Helvetica", fontsize=10];']
     for i, box in enumerate(picture.boxes):
-        extra = f', peripheries=2, penwidth=2, style="rounded,filled", fillcolor="{_DESIGNATED_FILL}"' \
-            if box.designated else ""
+        extra = ', peripheries=2, penwidth=2' if box.designated else ""
+        if box.fill != "white":
+            extra += f', style="rounded,filled", fillcolor="{box.fill}"'
         lines.append(f'  w{i} [label="{_dot_escape(box.label)}"{extra}];')
     for agent in picture.agents:  # loops first, then the links, agent by agent
         attributes = f'label="{_dot_escape(agent.name)}", color="{agent.colour}", fontcolor="{agent.colour}"'
@@ -430,7 +455,7 @@ def draw_picture(picture: Picture, *, seed: int = 0) -> Figure:
         inner_w, inner_h = 2 * (half[k] - _PAD)
         patch = FancyBboxPatch((cx - inner_w / 2, cy - inner_h / 2), inner_w, inner_h,
                                boxstyle=f"round,pad={_PAD},rounding_size={min(0.09, _PAD + inner_h / 2)}",
-                               facecolor=_DESIGNATED_FILL if box.designated else "white", edgecolor="black",
+                               facecolor=box.fill, edgecolor="black",
                                linewidth=2.8 if box.designated else 1.2, zorder=4, gid=f"box-{k}")
         ax.add_patch(patch)
         patches.append(patch)
@@ -484,7 +509,10 @@ def draw_picture(picture: Picture, *, seed: int = 0) -> Figure:
     handles: list[Artist] = [Line2D([], [], color=a.colour, linewidth=2, label=entries.pop(0))
                              for a in picture.agents]
     if picture.designated:
-        handles.append(Patch(facecolor=_DESIGNATED_FILL, edgecolor="black", linewidth=2.4, label=entries.pop(0)))
+        handles.append(Patch(facecolor="white" if picture.formula is not None else _DESIGNATED_FILL,
+                             edgecolor="black", linewidth=2.4, label=entries.pop(0)))
+    if picture.formula is not None:
+        handles.append(Patch(facecolor=_SHADED_FILL, edgecolor="black", linewidth=1.2, label=entries.pop(0)))
     handles += [Line2D([], [], linestyle="none", label=note) for note in entries]
     legend = ax.legend(handles=handles, fontsize=8, loc="upper left",
                        frameon=True, framealpha=1.0, edgecolor="#999999", handlelength=1.6)
@@ -525,9 +553,11 @@ def _save(picture: Picture, path: Path, seed: int) -> Path:
     return path
 
 
-def render_model(model: KripkeStructure, path: str | Path, *, seed: int = 0) -> Path:
-    """Draw the model to ``path`` (``.png``, ``.svg`` or ``.dot``); the layout is seeded."""
-    return _save(model_picture(model), Path(path), seed)
+def render_model(model: KripkeStructure, path: str | Path, *, seed: int = 0,
+                 formula: Formula | str | None = None, actions: Mapping[str, ActionStructure] | None = None) -> Path:
+    """Draw the model to ``path`` (``.png``, ``.svg`` or ``.dot``), the worlds where ``formula`` holds
+    shaded; the layout is seeded."""
+    return _save(model_picture(model, formula, actions), Path(path), seed)
 
 
 def render_action(action: ActionStructure, path: str | Path, *, seed: int = 0) -> Path:

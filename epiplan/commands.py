@@ -1,4 +1,5 @@
-"""The logic sub-commands of ``epiplan``: parse, check, show, render, update, convert.
+"""The logic sub-commands of ``epiplan``: parse, check, show, render, update, convert (on knowledge
+structures and SMCDEL files, check, show and render hand over to :mod:`epiplan.structures`).
 
 Registering them imports none of their work: each handler imports the modules it needs when it runs
 (``parse`` needs only the parser and the printers, no numpy; ``check`` on a model the explicit checker,
@@ -18,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from del_core.errors import ConfigError
 from del_core.syntax import agents_of, atoms_of, modal_depth, size  # light: loaded with del_core
 from epiplan.exitcodes import EXIT_FALSE, EXIT_OK
+from epiplan.structures import check_structure, input_kind, render_structure, show_structure
 
 if TYPE_CHECKING:
     from del_core.events import ActionStructure
@@ -91,7 +93,7 @@ def _load_actions(paths: list[str] | None) -> dict[str, ActionStructure]:
 def _check_symbolic(args: argparse.Namespace, formula: str | None) -> int | None:
     """``check`` on an SMCDEL file (its own queries) or a knowledge-structure file; None for a model."""
     from del_core.smcdel.detect import looks_like_smcdel
-    from del_core.symbolic.files import check_structure_file, is_structure_file
+    from del_core.symbolic.files import is_structure_file
 
     if looks_like_smcdel(args.model):
         from del_core.smcdel.run import run_smcdel_file
@@ -104,16 +106,7 @@ def _check_symbolic(args: argparse.Namespace, formula: str | None) -> int | None
         return None
     if formula is None:
         raise ConfigError("check: give a formula to check on the knowledge structure")
-    if args.explain or args.explain_true or args.world or args.json:
-        raise ConfigError("check: --explain, --world and --json are for model files, not knowledge structures "
-                          "(use --state)")
-    start = time.perf_counter()
-    holds, text = check_structure_file(args.model, formula, actions=_load_actions(args.actions),
-                                      state=None if args.state is None else
-                                      [a.strip() for a in args.state.split(",") if a.strip()])
-    log.info("loaded %s and checked the formula symbolically in %.3f s", args.model, time.perf_counter() - start)
-    print(text)
-    return EXIT_OK if holds else EXIT_FALSE
+    return check_structure(args, formula, _load_actions(args.actions))
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -176,17 +169,12 @@ def register_check(subparsers: Any) -> None:
     p.add_argument("--world", action="append", metavar="W", help="world to check (repeatable; default: designated)")
     p.add_argument("--actions", action="append", metavar="FILE",
                    help="action-model file for [act] modalities (repeatable); the file's stem names the action")
-    p.add_argument("--explain", action="store_true", help="print why the formula fails at each requested world")
+    p.add_argument("--explain", action="store_true", help="print why the formula fails at each requested world "
+                                                          "(on a structure: at its state, or at a state where it "
+                                                          "fails, read on the explicit model)")
     p.add_argument("--explain-true", action="store_true", help="... and why it holds where it holds")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(handler=_cmd_check)
-
-
-def _is_action_file(path: str) -> bool:
-    """Whether a model-or-action file argument is an action model (it lists ``events``)."""
-    from del_core.files import read_document
-
-    return "events" in read_document(Path(path))
 
 
 def _show_action(args: argparse.Namespace) -> int:
@@ -220,7 +208,10 @@ def _show_action(args: argparse.Namespace) -> int:
 def _cmd_show(args: argparse.Namespace) -> int:
     from del_core.files import load_model
 
-    if _is_action_file(args.model):
+    kind = input_kind(args.model)
+    if kind in ("structure", "smcdel"):
+        return show_structure(args, kind)
+    if kind == "action":
         return _show_action(args)
     model = load_model(args.model)
     info: dict[str, Any] = {
@@ -238,36 +229,60 @@ def _cmd_show(args: argparse.Namespace) -> int:
     print(f"{info['worlds']} worlds, {len(model.agents)} agents, {len(info['atoms'])} atoms")
     print(f"designated: {', '.join(info['designated']) or '(none)'}")
     print(f"atoms: {', '.join(info['atoms']) or '(none)'}")
-    for kind in ("knowledge", "belief"):
-        for agent, props in info[kind].items():
+    for relation in ("knowledge", "belief"):
+        for agent, props in info[relation].items():
             flags = ", ".join(k for k, v in props.items() if v is True)
-            print(f"{kind} {agent}: {props['logic']} ({flags or 'no frame property'})")
+            print(f"{relation} {agent}: {props['logic']} ({flags or 'no frame property'})")
     return EXIT_OK
 
 
 def register_show(subparsers: Any) -> None:
-    p = subparsers.add_parser("show", help="summarise a model or action file: sizes, agents, frame properties")
-    p.add_argument("model", help="model or action-model file (.toml or .json)")
+    p = subparsers.add_parser("show", help="summarise a model, action, knowledge-structure or SMCDEL file: sizes, "
+                                           "agents, frame properties")
+    p.add_argument("model", help="model, action-model or knowledge-structure file (.toml or .json), or an SMCDEL "
+                                 ".smcdel.txt")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(handler=_cmd_show)
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from del_core.files import load_action, load_model
+    from del_core.parsing import parse
     from del_core.render import render_action, render_model
 
-    if _is_action_file(args.model):
+    kind = input_kind(args.model)
+    if args.formula is not None:
+        parse(args.formula)  # a bad formula fails before anything is loaded or drawn
+    if kind in ("structure", "smcdel"):
+        return render_structure(args, kind, _load_actions(args.actions))
+    if args.bdd:
+        raise ConfigError("render: --bdd draws knowledge structures and SMCDEL files, not explicit models")
+    if kind == "action":
+        if args.formula is not None or args.actions:
+            raise ConfigError("render: --formula and --actions shade the worlds of a model, not the events of an "
+                              "action model")
         out = render_action(load_action(args.model), args.output, seed=args.seed)
     else:
-        out = render_model(load_model(args.model), args.output, seed=args.seed)
+        out = render_model(load_model(args.model), args.output, seed=args.seed, formula=args.formula,
+                           actions=_load_actions(args.actions))
     print(f"wrote {out}")
     return EXIT_OK
 
 
 def register_render(subparsers: Any) -> None:
-    p = subparsers.add_parser("render", help="draw a model or an action model (png, svg or dot)")
-    p.add_argument("model", help="model or action-model file (.toml or .json)")
+    p = subparsers.add_parser("render", help="draw a model, an action model, a knowledge structure or an SMCDEL "
+                                             "file's structure (png, svg or dot)",
+                              description="A knowledge structure (or an SMCDEL file) of at most 16 states is drawn "
+                                          "as its explicit model, a larger one (or any with --bdd) as the BDD of "
+                                          "its law, each level marked with the agents that observe its atom.")
+    p.add_argument("model", help="model, action-model or knowledge-structure file (.toml or .json), or an SMCDEL "
+                                 ".smcdel.txt")
     p.add_argument("-o", "--output", required=True, help="OUT.png, OUT.svg or OUT.dot")
+    p.add_argument("--formula", metavar="F", help="shade the worlds where F holds (with --bdd: add the BDD of "
+                                                  "the states where F holds)")
+    p.add_argument("--actions", action="append", metavar="FILE",
+                   help="action-model file for [act] modalities in --formula (repeatable)")
+    p.add_argument("--bdd", action="store_true", help="draw a knowledge structure's BDDs even when it is small")
     p.add_argument("--seed", type=int, default=0, help="layout seed")
     p.set_defaults(handler=_cmd_render)
 

@@ -61,7 +61,7 @@ if TYPE_CHECKING:  # what the lazy names are, for type checkers
         parse_smcdel,
         parse_smcdel_formula,
     )
-    from del_core.smcdel.run import run_smcdel, run_smcdel_file, smcdel_state_order
+    from del_core.smcdel.run import load_smcdel_structure, run_smcdel, run_smcdel_file, smcdel_state_order
     from del_core.smcdel.syntax import pp_form
     from del_core.smcdel.translate import (
         EpiplanStructure,
@@ -81,6 +81,6 @@ __all__, __getattr__, __dir__ = lazy_names(__name__, {
     "del_core.smcdel.syntax": ("pp_form",),
     "del_core.smcdel.translate": ("Translator", "to_epiplan", "translate_file", "EpiplanStructure", "atom_name",
                                   "atom_number", "UnsupportedSmcdelError"),
-    "del_core.smcdel.run": ("run_smcdel", "run_smcdel_file", "smcdel_state_order"),
+    "del_core.smcdel.run": ("run_smcdel", "run_smcdel_file", "smcdel_state_order", "load_smcdel_structure"),
     "del_core.smcdel.convert": ("to_structure_file", "convert_smcdel_file", "structure_document"),
 })

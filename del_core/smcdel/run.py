@@ -41,7 +41,8 @@ from del_core.smcdel.parsing import SmcdelFile, SmcdelFileError, load_smcdel
 from del_core.smcdel.translate import EpiplanStructure, atom_number, translate_file
 from del_core.symbolic.structure import KnowledgeStructure
 
-__all__ = ["run_smcdel", "run_smcdel_file", "smcdel_state_order", "show_state", "holds_boolean", "EngineFactory"]
+__all__ = ["load_smcdel_structure", "run_smcdel", "run_smcdel_file",
+           "smcdel_state_order", "show_state", "holds_boolean", "EngineFactory"]
 
 EngineFactory = Callable[[list[str], Any, dict[str, list[str]]], Any]
 
@@ -221,3 +222,14 @@ def run_smcdel_file(path: str | Path, engine: EngineFactory | None = None) -> li
     The lead's ``epiplan check FILE.smcdel.txt`` prints these lines (``"\\n".join``) and exits 0.
     """
     return run_smcdel(load_smcdel(path), engine)
+
+
+def load_smcdel_structure(path: str | Path) -> KnowledgeStructure:
+    """The knowledge structure an SMCDEL file declares (``VARS``, ``LAW``, ``OBS``; its queries unasked).
+
+    >>> ks = load_smcdel_structure("examples/smcdel/muddy_readme.smcdel.txt")
+    >>> len(ks), ks.agents
+    (8, ('alice', 'bob', 'carol'))
+    """
+    translated = translate_file(load_smcdel(path))
+    return KnowledgeStructure(translated.vocabulary, translated.law, translated.observables)

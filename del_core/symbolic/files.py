@@ -17,17 +17,20 @@ Errors are :class:`~del_core.errors.ModelFileError`\\ s naming the file, the key
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from del_core.errors import EpiplanError, FormulaSyntaxError, ModelFileError
 from del_core.files import read_document, write_document
 from del_core.parsing import parse
+from del_core.symbolic.conversion import world_name
 from del_core.symbolic.errors import LawError, StateError, VocabularyError
 from del_core.symbolic.structure import Actions, KnowledgeStructure
+from del_core.syntax import Formula
 
 __all__ = ["load_structure", "structure_from_dict", "structure_to_dict", "save_structure", "is_structure_file",
-           "is_structure_document", "check_structure_file"]
+           "is_structure_document", "check_structure_file", "answer_structure", "StructureAnswer"]
 
 _KEYS = {"vocabulary", "law", "observables", "state"}
 
@@ -118,6 +121,71 @@ def save_structure(ks: KnowledgeStructure, path: str | Path) -> None:
     write_document(structure_to_dict(ks), path)
 
 
+@dataclass(frozen=True)
+class StructureAnswer:
+    """What a formula does on a structure: whether it holds at ``state`` (the set of its true atoms, or
+    at every state when ``None``), and its extension (``count`` states of ``total``; their list when at
+    most :data:`LISTED_STATES`)."""
+
+    formula: Formula
+    holds: bool
+    state: frozenset[str] | None
+    count: int
+    total: int
+    extension: tuple[frozenset[str], ...] | None
+    vocabulary: tuple[str, ...]
+
+    def show(self, state: frozenset[str]) -> str:
+        """A state as text: ``{m1, m2}``, atoms in vocabulary order."""
+        order = {a: i for i, a in enumerate(self.vocabulary)}
+        return "{" + ", ".join(sorted(state, key=order.__getitem__)) + "}"
+
+    def world(self, state: frozenset[str]) -> str:
+        """A state as its world's name in the explicit model (``{m1,m2}``), as ``--explain`` and pictures name it."""
+        return world_name(state, {a: i for i, a in enumerate(self.vocabulary)})
+
+    def lines(self) -> list[str]:
+        """What ``epiplan check`` prints."""
+        if self.state is not None:
+            lines = [f"at state {self.show(self.state)}: {'true' if self.holds else 'false'}"]
+        else:
+            lines = [f"valid on all {self.total} states: {'true' if self.holds else 'false'}"]
+        lines.append(f"extension: {self.count} of {self.total} states")
+        if self.extension is not None and len(self.extension) <= 20:
+            lines.extend("  " + self.show(state) for state in self.extension)
+        return lines
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"formula", "holds", "worlds": {world: bool}, "extension": [worlds] or null, "extension_size",
+        "states"}`` (JSON-ready, states named as the explicit model's worlds; ``worlds`` holds the state
+        checked, empty when validity was asked)."""
+        return {"formula": str(self.formula), "holds": self.holds,
+                "worlds": {} if self.state is None else {self.world(self.state): self.holds},
+                "extension": None if self.extension is None else [self.world(s) for s in self.extension],
+                "extension_size": self.count, "states": self.total}
+
+
+LISTED_STATES = 1000
+
+
+def answer_structure(ks: KnowledgeStructure, formula: Formula | str, *, actions: Actions | None = None,
+                     state: list[str] | None = None) -> StructureAnswer:
+    """Check ``formula`` on ``ks`` at ``state`` (default: the structure's state, else every state).
+
+    >>> ks = KnowledgeStructure(["p", "q"], "p | q", {"a": ["p"]}, state=["q"])
+    >>> answer = answer_structure(ks, "K[a] q")
+    >>> answer.holds, answer.lines(), answer.to_dict()["worlds"]
+    (True, ['at state {q}: true', 'extension: 1 of 3 states', '  {q}'], {'{q}': True})
+    """
+    f = parse(formula) if isinstance(formula, str) else formula
+    chosen = ks.state if state is None else ks.with_state(state).state
+    extension = ks.extension(f, actions)
+    total = len(ks)
+    holds = ks.holds(f, chosen, actions) if chosen is not None else extension.count == total
+    listed = tuple(extension) if extension.count <= LISTED_STATES else None
+    return StructureAnswer(f, holds, chosen, extension.count, total, listed, tuple(str(a) for a in ks.vocabulary))
+
+
 def check_structure_file(path: str | Path, formula_text: str, *, actions: Actions | None = None,
                          state: list[str] | None = None, backend: str | None = None) -> tuple[bool, str]:
     """What ``epiplan check STRUCTURE.toml FORMULA`` answers: whether the formula holds at the file's
@@ -132,23 +200,5 @@ def check_structure_file(path: str | Path, formula_text: str, *, actions: Action
     >>> holds, text.splitlines()[0]
     (True, 'at state {p}: true')
     """
-    ks = load_structure(path, backend=backend)
-    formula = parse(formula_text)
-    chosen = ks.state if state is None else ks.with_state(state).state
-    extension = ks.extension(formula, actions)
-    total = len(ks)
-    order = {str(a): i for i, a in enumerate(ks.vocabulary)}
-
-    def show(s: frozenset[str]) -> str:
-        return "{" + ", ".join(sorted(s, key=order.__getitem__)) + "}"
-
-    if chosen is not None:
-        holds = ks.holds(formula, chosen, actions)
-        lines = [f"at state {show(chosen)}: {'true' if holds else 'false'}"]
-    else:
-        holds = extension.count == total
-        lines = [f"valid on all {total} states: {'true' if holds else 'false'}"]
-    lines.append(f"extension: {extension.count} of {total} states")
-    if 0 < extension.count <= 20:
-        lines.extend("  " + show(state) for state in extension)
-    return holds, "\n".join(lines)
+    answer = answer_structure(load_structure(path, backend=backend), formula_text, actions=actions, state=state)
+    return answer.holds, "\n".join(answer.lines())

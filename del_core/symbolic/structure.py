@@ -23,10 +23,12 @@ from collections.abc import Iterable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any
 
 from del_core import syntax as s
+from del_core.diagrams import Diagram, diagram_svg
 from del_core.errors import FormulaSyntaxError
 from del_core.parsing import as_formula, parse_atom
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.conversion import StructureData, explicit_model, structure_data
+from del_core.symbolic.diagram import bdd_diagram
 from del_core.symbolic.errors import LawError, StateError, StructureSizeError, SymbolicError, VocabularyError
 from del_core.symbolic.frames import Context, Frame
 from del_core.symbolic.laws import bdd_formula
@@ -38,7 +40,9 @@ if TYPE_CHECKING:
     from del_core.events import ActionStructure
     from del_core.models import KripkeModel
 
-__all__ = ["KnowledgeStructure", "Extension"]
+__all__ = ["KnowledgeStructure", "Extension", "PICTURE_STATES"]
+
+PICTURE_STATES = 16  # a structure with at most this many states is pictured as its explicit model
 
 State = frozenset[str]
 Actions = Mapping[str, "ActionStructure | KnowledgeTransformer"]
@@ -427,6 +431,32 @@ class KnowledgeStructure:
         # the structure's own frame: pool variables are now atoms, so the pool restarts above them
         frame = Frame(atoms, new_frame.variables, new_frame.observed, new_frame.pool)
         return KnowledgeStructure._derived(self, prod.law, None, vocabulary=tuple(vocabulary), frame=frame)
+
+    # -- pictures -------------------------------------------------------------------------------------
+    def diagram(self, formula: s.Formula | str | None = None, actions: Actions | None = None) -> Diagram:
+        """The BDD of the law (and, given a formula, of the states where it holds) as a picture's data,
+        each level marked with the agents that observe its atom (:mod:`del_core.symbolic.diagram`).
+
+        >>> d = KnowledgeStructure(["p", "q"], "p | q", {"a": ["p"]}).diagram("K[a] p")
+        >>> [name for name, _ in d.roots], len(d), d.ruler()
+        (['law', 'law & K[a] p'], 3, ['p  (seen by a)', 'q  (seen by nobody)'])
+        """
+        roots = [("law", self._law)]
+        if formula is not None:
+            f = as_formula(formula)
+            roots.append((f"law & {f}", self.truth(f, actions) & self._law))
+        atoms = {self._frame.atoms[a]: str(a) for a in self._vocabulary}
+        observed = {agent: tuple(seen) for agent, seen in self._frame.observed.items()}
+        return bdd_diagram(self._manager, roots, atoms, observed,
+                           notes=[f"{len(self)} states of {len(self._vocabulary)} atoms"])
+
+    def _repr_svg_(self) -> str:
+        """For Jupyter: the explicit model's picture up to :data:`PICTURE_STATES` states, else the law's BDD."""
+        if 0 < len(self) <= PICTURE_STATES:
+            svg = self.to_model()._repr_svg_()
+            if svg is not None:
+                return svg
+        return diagram_svg(self.diagram())
 
     # -- conversion -----------------------------------------------------------------------------------
     def formula_of(self, bdd: Node, *, max_size: int = 200_000) -> s.Formula:

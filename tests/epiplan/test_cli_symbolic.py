@@ -54,7 +54,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys):
     assert "line 3, column 1" in err and "expected" in err and "Traceback" not in err
     assert main(["check", str(README), "p"]) == 2  # an SMCDEL file carries its own queries
     assert main(["check", str(MUDDY)]) == 2  # a structure needs a formula
-    assert main(["check", str(MUDDY), "K[c1] m1", "--explain"]) == 2
+    assert main(["check", str(MUDDY), "K[c1] m1", "--world", "w"]) == 2  # worlds are for models: --state
     assert main(["check", str(MUDDY), "m1", "--state", "m9"]) == 2  # not in the vocabulary
     assert main(["convert", str(MUDDY), "-o", str(tmp_path / "x.toml")]) == 2
     assert "error" in capsys.readouterr().err
