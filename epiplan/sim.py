@@ -19,7 +19,7 @@ import math
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TextIO
 
 from del_core.errors import ConfigError, UnknownAgentError
 from del_core.syntax import Formula, modal_depth
@@ -28,6 +28,7 @@ from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_FALSE, EXIT_OK
 if TYPE_CHECKING:
     from robotics_adapter.config import Scenario
     from robotics_adapter.results import MissionResult
+    from robotics_adapter.simulator import Simulator
 
 __all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions",
            "why_not_completed"]
@@ -83,6 +84,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--faults", type=int, choices=(0, 1, 2), help="number of faults (default: the scenario's)")
     run.add_argument("--global-comms", action="store_true", help="everyone hears everyone (the ideal setting)")
     run.add_argument("--gif", type=Path, metavar="OUT", help="write an animation (.gif, or .mp4 with ffmpeg)")
+    run.add_argument("--png", type=Path, metavar="OUT", help="write a still picture of the mission at its end (or "
+                                                              "--at), with a legend (.png or .svg)")
+    run.add_argument("--at", type=str, metavar="T",
+                     help="with --png: the picture just after T s (the first step after it, so the events at T are in "
+                          "it) instead of the end")
+    run.add_argument("--robot", metavar="R", help="draw the belief and empathy particles of robot R in --png and "
+                                                  "--gif (default: the first robot)")
     run.add_argument("--frame-every", type=float, default=1.0, metavar="S",
                      help="simulated seconds between animation frames (default 1)")
     run.add_argument("--json", type=Path, metavar="OUT", help="write the results JSON ('-' for stdout)")
@@ -204,6 +212,27 @@ def why_not_completed(result: MissionResult) -> str:
     return "; ".join(reasons)
 
 
+def _pictures(args: argparse.Namespace, sim: Simulator, scenario: Scenario, at: float | None, out: TextIO) -> None:
+    """Write ``--gif`` and ``--png`` of a mission that has run, with the particles of ``--robot``."""
+    from robotics_adapter.config import robot_names
+    from robotics_adapter.render import save_frame, write_animation
+
+    names = robot_names(scenario.team)
+    particles = any(f.overlay is not None and f.overlay.views for f in sim.frames)
+    if args.robot is not None and not particles:
+        raise ConfigError(f"--robot: method {args.method!r} keeps no particles to draw")
+    robot = names.index(args.robot or names[0]) if particles else None
+    if args.gif is not None:
+        write_animation(args.gif, sim.world, sim.frames, scenario, robot=robot)
+        print(f"wrote {args.gif} ({len(sim.frames)} frames)", file=out)
+    if args.png is not None:
+        if at is not None and at > sim.time_s + 1e-9:
+            raise ConfigError(f"--at: time {at:g} s lies after the mission's end ({sim.time_s:g} s)")
+        frame = sim.frames[-1] if at is None else next((f for f in sim.frames if f.time_s > at + 1e-9), sim.frames[-1])
+        save_frame(args.png, sim.world, frame, scenario, robot=robot)
+        print(f"wrote {args.png} (t = {frame.time_s:g} s)", file=out)
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Handler of ``epiplan sim run``."""
     from tqdm import tqdm
@@ -213,21 +242,36 @@ def run_command(args: argparse.Namespace) -> int:
     from robotics_adapter.simulator import Simulator
 
     scenario = _scenario(args)
-    questions = [parse_question(q, robot_names(scenario.team)) for q in args.ask]
+    names = robot_names(scenario.team)
+    questions = [parse_question(q, names) for q in args.ask]
     truths = [parse_truth_question(q) for q in args.truth]
     if args.gif is not None:
         from robotics_adapter.render import check_animation_path  # matplotlib only when drawing
 
         check_animation_path(args.gif)
         _check_output("--gif", args.gif)
+    if args.robot is not None and args.robot not in names:
+        raise ConfigError(f"--robot: unknown robot {args.robot!r} (the team is {', '.join(names)})")
+    at = None if args.at is None else _seconds("--at", args.at)
+    if at is not None and args.png is None:
+        raise ConfigError("--at: gives the time of the --png picture; add --png OUT.png")
+    if at is not None and at > scenario.time_limit_s:
+        raise ConfigError(f"--at: time {at:g} s lies outside the mission (0 to its time limit, "
+                          f"{scenario.time_limit_s:g} s)")
+    if args.png is not None:
+        if args.png.suffix.lower() not in (".png", ".svg"):
+            raise ConfigError(f"--png: {args.png}: pictures are written as .png or .svg")
+        _check_output("--png", args.png)
     if not 0 < args.frame_every < math.inf:
         raise ConfigError(f"--frame-every: must be a finite number > 0, got {args.frame_every!r}")
     if args.json is not None and str(args.json) != "-":
         _check_output("--json", args.json)
     scenario = method_scenario(args.method, scenario)
     check_questions(scenario, questions, truths)
+    drawn = args.gif is not None or args.png is not None
     try:  # generating the world can still reject the scenario (e.g. no room for the obstacles)
-        sim = Simulator(scenario, frame_every_s=args.frame_every if args.gif else None)
+        sim = Simulator(scenario, frame_every_s=args.frame_every if drawn else None,
+                        frame_at_s=() if at is None else (at,))
     except ConfigError as exc:
         raise ConfigError(f"{args.scenario}: {exc}" if args.scenario else str(exc)) from None
     with tqdm(total=round(scenario.time_limit_s), unit="sim s", disable=True if args.no_progress else None,
@@ -252,11 +296,8 @@ def run_command(args: argparse.Namespace) -> int:
             from del_core.atomic import atomic_write_text
 
             atomic_write_text(args.json, text)
-    if args.gif is not None:
-        from robotics_adapter.render import write_animation
-
-        write_animation(args.gif, sim.world, sim.frames, scenario)
-        print(f"wrote {args.gif} ({len(sim.frames)} frames)", file=out)
+    if args.gif is not None or args.png is not None:
+        _pictures(args, sim, scenario, at, out)
     if args.verbose:
         for event in result.events:
             print(f"  t={event.time_s:7.1f}  {event.action:12s} {','.join(event.robots):18s} {event.text}", file=out)

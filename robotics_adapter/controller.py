@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from robotics_adapter.epistemic.truth import TruthRecord
 
 __all__ = ["KnownTask", "Sighting", "RobotView", "Command", "MissionInfo", "Controller", "Event", "MissionLog",
-           "BeliefTimeline", "Group", "Overlay"]
+           "BeliefTimeline", "Group", "Overlay", "ParticleView"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -129,15 +129,28 @@ class BeliefTimeline(Protocol):
 
 
 @dataclass(frozen=True, slots=True)
+class ParticleView:
+    """One robot's particles on a frame: ``particles`` ``(N, N_b, 2)`` of its last common epoch (row j:
+    robot j's particles; its own row are its empathy particles, what the others believe of it), and
+    ``follows[j]``, the particle (1-based) it believes robot j follows (its own entry: the one it
+    steers by; None: lost, or stopped). Particles before ``follows[j]`` are ruled out."""
+
+    particles: np.ndarray
+    follows: tuple[int | None, ...]
+
+
+@dataclass(frozen=True, slots=True)
 class Overlay:
     """What a controller wants drawn on a frame: particles ``(N, N_b, 2)`` of the common belief (None
-    while everyone is connected), the meeting place, each robot's status, and one line per robot of
-    who it believes is where (e.g. ``uav1: ugv2@2 ugv1@1``)."""
+    while everyone is connected), the meeting place, each robot's status, one line per robot of who it
+    believes is where (e.g. ``uav1: ugv2@2 ugv1@1``), and each robot's own :class:`ParticleView`
+    (None while it is connected to everyone)."""
 
     particles: np.ndarray | None
     meeting: np.ndarray | None
     statuses: tuple[str, ...]
     beliefs: tuple[str, ...]
+    views: tuple[ParticleView | None, ...] = ()
 
 
 @dataclass(slots=True)

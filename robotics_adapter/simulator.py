@@ -109,6 +109,9 @@ class Simulator:
         Overrides ``scenario.seed``.
     frame_every_s
         Keep a :class:`Frame` every so many simulated seconds (None: no frames).
+    frame_at_s
+        With frames on, also keep one at the first step after each of these times (a still picture: the
+        events at the time itself are then in it).
 
     Attributes
     ----------
@@ -124,10 +127,12 @@ class Simulator:
     know comes from their own LiDAR, their own task sightings, and merges with connected teammates.
     """
 
-    def __init__(self, scenario: Scenario, seed: int | None = None, frame_every_s: float | None = None) -> None:
+    def __init__(self, scenario: Scenario, seed: int | None = None, frame_every_s: float | None = None,
+                 frame_at_s: Sequence[float] = ()) -> None:
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else _check_seed(seed)
         self.frame_every_s = frame_every_s
+        self._frame_at = sorted(frame_at_s, reverse=True)  # pending, the next one last
         self.hooks: list[Callable[[float, Group], None]] = []
         self.overlay: Callable[[], Overlay | None] = lambda: None
         self.reset()
@@ -366,7 +371,10 @@ class Simulator:
         if every is None:
             return
         period = max(int(round(every / self.scenario.dt_s)), 1)
-        if not force and self.steps % period:
+        due = bool(self._frame_at) and self._frame_at[-1] < self.time_s - 1e-9
+        while self._frame_at and self._frame_at[-1] < self.time_s - 1e-9:
+            self._frame_at.pop()
+        if not force and not due and self.steps % period:
             return
         union = merge_log_odds(self.maps.log_odds)
         thr = self.maps.view(0).known_threshold

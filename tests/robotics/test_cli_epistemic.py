@@ -98,3 +98,30 @@ def test_bad_truth_questions_exit_2_with_one_line(truth, message, capsys):
     assert main(["sim", "run", ONE_TASK, "--no-progress", "--truth", truth]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+def test_sim_run_writes_a_still_picture_and_an_animation_with_particles(tmp_path, capsys):
+    from PIL import Image
+
+    png, gif = tmp_path / "at.png", tmp_path / "m.gif"
+    assert main(["sim", "run", str(ONE_TASK), "--no-progress", "--png", str(png), "--at", "10.6", "--robot", "uav1",
+                 "--gif", str(gif), "--frame-every", "30"]) == 0
+    out = capsys.readouterr().out
+    assert f"wrote {png} (t = 10.8 s)" in out  # the first step after 10.6 s: uav1 has ruled out ugv2's p1
+    with Image.open(png) as image:
+        assert image.format == "PNG" and image.size == (990, 660)
+    with Image.open(gif) as image:
+        assert image.n_frames == 6 and image.size == (720, 480)  # every 30 s of 114 s, and the end
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--png", "x.png", "--robot", "ugv9"], "--robot: unknown robot 'ugv9'"),
+    (["--at", "5"], "--at: gives the time of the --png picture"),
+    (["--png", "x.gif"], "pictures are written as .png or .svg"),
+    (["--png", "x.png", "--at", "1e9"], "lies outside the mission"),
+])
+def test_sim_run_picture_options_are_checked_before_the_mission(extra, message, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["sim", "run", str(ONE_TASK), "--no-progress", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err

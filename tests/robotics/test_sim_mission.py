@@ -135,7 +135,7 @@ def test_a_frame_renders_to_png(tmp_path):
     scenario = load_scenario(SMALL)
     sim = Simulator(scenario, seed=1, frame_every_s=5.0)
     sim.run(ReferenceController())
-    png = save_frame(tmp_path / "f.png", sim.world, sim.frames[1], scenario, size_in=2.0, dpi=50)
+    png = save_frame(tmp_path / "f.png", sim.world, sim.frames[1], scenario, dpi=50)
     with Image.open(png) as im:
         assert im.size == (100, 100)
     assert sim.frames[-1].completed == (True, True) and len(sim.frames[1].frontier_xy)

@@ -7,7 +7,16 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from robotics_adapter.controller import Command, Controller, Event, Group, MissionInfo, MissionLog, Overlay
+from robotics_adapter.controller import (
+    Command,
+    Controller,
+    Event,
+    Group,
+    MissionInfo,
+    MissionLog,
+    Overlay,
+    ParticleView,
+)
 from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
 from robotics_adapter.epistemic.readings import MissionKnowledge
 from robotics_adapter.epistemic.truth import TruthRecord
@@ -64,21 +73,21 @@ class EpistemicController(Controller):
     def overlay(self) -> Overlay:
         epoch = next((m.epoch for m in self.minds if m.epoch is not None), None)
         lines = []
+        views: list[ParticleView | None] = []
         for m in self.minds:
             if m.epoch is None:
                 lines.append(f"{m.name} {m.status:<9} all connected")
+                views.append(None)
                 continue
-            parts = []
-            for j in range(m.n):
-                if j == m.index:
-                    continue
-                b = m.search_index(j)
-                parts.append(f"{self.info.names[j]} at p{b}" if b is not None else f"{self.info.names[j]} lost")
+            follows = tuple(m.track if j == m.index else m.search_index(j) for j in range(m.n))
+            parts = [f"{self.info.names[j]} at p{b}" if b is not None else f"{self.info.names[j]} lost"
+                     for j, b in enumerate(follows) if j != m.index]
             own = f"on p{m.track}" if m.track is not None else "stopped"
             lines.append(f"{m.name} {m.status:<9} {own}; believes " + ", ".join(parts))
+            views.append(ParticleView(m.epoch.particles(), follows))
         return Overlay(particles=epoch.particles() if epoch is not None else None,
                        meeting=None if epoch is None or epoch.meeting is None else epoch.meeting.copy(),
-                       statuses=tuple(m.status for m in self.minds), beliefs=tuple(lines))
+                       statuses=tuple(m.status for m in self.minds), beliefs=tuple(lines), views=tuple(views))
 
     def _event(self, time_s: float, minds: list[Mind], action: str, text: str = "") -> None:
         robots = tuple(m.name for m in minds)  # the same groups and texts recur: each kept once
