@@ -137,7 +137,7 @@ def test_a_frame_renders_to_png(tmp_path):
     sim.run(ReferenceController())
     png = save_frame(tmp_path / "f.png", sim.world, sim.frames[1], scenario, dpi=50)
     with Image.open(png) as im:
-        assert im.size == (100, 100)
+        assert im.size == (450, 300)  # the map and, beside it, the legend (9 x 6 in)
     assert sim.frames[-1].completed == (True, True) and len(sim.frames[1].frontier_xy)
 
 
