@@ -19,7 +19,7 @@ import math
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from del_core.errors import ConfigError, UnknownAgentError
 from del_core.syntax import Formula, modal_depth
@@ -53,7 +53,7 @@ class _MethodNames:
         return iter(self._names())
 
 
-def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+def register(subparsers: Any) -> None:
     """Add ``epiplan sim run`` to the command line."""
     sim = subparsers.add_parser("sim", help="run simulated robot missions")
 

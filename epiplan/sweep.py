@@ -15,6 +15,7 @@ import argparse
 import dataclasses
 import sys
 from pathlib import Path
+from typing import Any
 
 from del_core.errors import ConfigError
 from epiplan.exitcodes import EXIT_INTERRUPTED, EXIT_OK
@@ -31,7 +32,7 @@ def _ints(option: str):  # type: ignore[no-untyped-def]
     return parse
 
 
-def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+def register(subparsers: Any) -> None:
     """Add ``epiplan sweep`` to the command line."""
     sweep = subparsers.add_parser("sweep", help="run many missions and compare methods (Table I)",
                                   description="Run one mission per (team size, world, fault count, method), "

@@ -16,6 +16,7 @@ True
 from __future__ import annotations
 
 import dataclasses
+import html
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -144,6 +145,26 @@ class MissionResult:
             raise ConfigError(f"method {self.method or self.controller!r} keeps no record of statuses and tracks")
         tasks = {t.name: (t.discovered_at_s, t.completed_at_s) for t in self.tasks if t.name}
         return truth_at(self.truth_record, tasks, float(time_s), parsed)
+
+    def _repr_html_(self) -> str:
+        """For Jupyter: the summary ``epiplan sim run`` prints, as a table, then the event list."""
+        done = sum(t.completed_at_s is not None for t in self.tasks)
+        rows = [("mission", f"{self.scenario}, method {self.method or self.controller}, seed {self.seed}"),
+                ("team", ", ".join(r.name or r.type for r in self.robots)),
+                ("completed", f"{'yes' if self.completed else 'no'}, in {self.mission_time_s:.1f} s simulated"),
+                ("tasks done", f"{done} of {len(self.tasks)}"),
+                ("coverage", f"{self.coverage[-1][1]:.0%}" if self.coverage else "-"),
+                ("events", str(len(self.events)))]
+        head = "".join(f"<tr><th style='text-align:left'>{k}</th><td style='text-align:left'>{html.escape(v)}</td>"
+                       "</tr>" for k, v in rows)
+        events = "".join(f"<tr><td>{e.time_s:.1f}</td><td>{html.escape(e.action)}</td>"
+                         f"<td>{html.escape(', '.join(e.robots))}</td><td style='text-align:left'>"
+                         f"{html.escape(e.text)}</td></tr>" for e in self.events)
+        table = f"<table>{head}</table>"
+        if events:
+            table += ("<details><summary>events</summary><table><tr><th>t (s)</th><th>action</th><th>robots</th>"
+                      f"<th>what</th></tr>{events}</table></details>")
+        return table
 
     def to_dict(self, reproducible: bool = False) -> dict[str, Any]:
         """Plain data for JSON (times in s rounded to ms, distances to mm, coverage to 4 digits)."""

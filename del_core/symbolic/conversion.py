@@ -19,7 +19,8 @@ and :meth:`~del_core.symbolic.structure.KnowledgeStructure.from_model` hand it o
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any, NamedTuple
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -108,7 +109,8 @@ def _fresh(name: str, args: tuple[s.Arg, ...], taken: set[s.Atom]) -> s.Atom:
     return atom
 
 
-class StructureData(NamedTuple):
+@dataclass(frozen=True)
+class StructureData:
     """A knowledge structure as data: its vocabulary, its states (each the list of its true atoms), what
     each agent observes and the actual state (or ``None``)."""
 

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 from del_core import syntax as s
 from del_core.diagrams import Diagram, diagram_svg
 from del_core.errors import FormulaSyntaxError
+from del_core.events import ActionStructure
 from del_core.parsing import as_formula, parse_atom
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.conversion import StructureData, explicit_model, structure_data
@@ -37,7 +38,6 @@ from del_core.symbolic.transformers import KnowledgeTransformer, as_transformer
 from del_core.symbolic.translate import Evaluator, check_formula, nodes
 
 if TYPE_CHECKING:
-    from del_core.events import ActionStructure
     from del_core.models import KripkeModel
 
 __all__ = ["KnowledgeStructure", "Extension", "PICTURE_STATES"]
@@ -45,7 +45,7 @@ __all__ = ["KnowledgeStructure", "Extension", "PICTURE_STATES"]
 PICTURE_STATES = 16  # a structure with at most this many states is pictured as its explicit model
 
 State = frozenset[str]
-Actions = Mapping[str, "ActionStructure | KnowledgeTransformer"]
+Actions = Mapping[str, ActionStructure | KnowledgeTransformer]
 
 _BOOLEAN = (s.Atom, s.Top, s.Bottom, s.Not, s.BinaryOperator)
 _MEMO_LIMIT = 200_000  # stored sub-formula values per structure before they are dropped
