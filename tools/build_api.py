@@ -1,9 +1,10 @@
 """Build the API reference (HTML, from the docstrings) with pdoc: ``python tools/build_api.py [OUT]``.
 
 OUT defaults to ``docs/api`` (not checked in). The reference covers every module of ``del_core`` and
-``robotics_adapter`` and the program's modules (``epiplan.cli``, ``epiplan.commands``...); the ``epiplan`` package itself only re-exports
-``del_core`` lazily, so it is left out (pdoc would read its lazy names as missing submodules). Exits 1, listing
-them, if pdoc warns about anything (a broken cross-reference, a name in ``__all__`` that does not resolve).
+``robotics_adapter`` and the program's modules (``epiplan.cli``, ``epiplan.commands``...); the ``epiplan``
+package itself only re-exports ``del_core`` lazily, so it is left out (pdoc would read its lazy names as
+missing submodules). Exits 1, listing them, if pdoc warns about anything (a broken cross-reference, a name
+in ``__all__`` that does not resolve).
 """
 
 from __future__ import annotations
