@@ -119,7 +119,8 @@ def show_structure(args: argparse.Namespace, kind: InputKind) -> int:
     what = "an SMCDEL file's knowledge structure" if kind == "smcdel" else "knowledge structure"
     print(f"{what}: {info['states']} states, {len(ks.agents)} agents, {len(info['atoms'])} atoms")
     print(f"atoms: {', '.join(info['atoms']) or '(none)'}")
-    print(f"law: {info['law']} (a BDD of {info['law_bdd_nodes']} nodes)")
+    nodes = info["law_bdd_nodes"]
+    print(f"law: {info['law']} (a BDD of {nodes} node{'' if nodes == 1 else 's'})")
     print(f"state: {', '.join(info['state']) or '(no atom true)'}" if info["state"] is not None else
           "state: (none given: every state)")
     for agent, atoms in info["observables"].items():
