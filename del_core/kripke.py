@@ -234,6 +234,24 @@ class KripkeStructure:
         relation = self.belief(agent) if belief else self.knowledge(agent)
         return relation.frame_properties()
 
+    def designate(self, indices: np.ndarray | Iterable[int]) -> Self:
+        """This model with other designated worlds; everything else (and what was derived from it) shared.
+
+        >>> from del_core.models import KripkeModel
+        >>> from del_core.relations import BlockRelation
+        >>> m = KripkeModel(["u", "v"], ["a"], {"p": [True, False]}, {"a": BlockRelation([0, 0])}, [0])
+        >>> m.designate([1]).designated, m.designated
+        (('v',), ('u',))
+        """
+        designated = np.unique(np.asarray(indices, dtype=np.int64))
+        if designated.size and (designated.min() < 0 or designated.max() >= self.size):
+            raise ModelError("a designated world index is out of range")
+        designated.setflags(write=False)
+        clone = object.__new__(type(self))
+        clone.__dict__.update(self.__dict__)  # the caches depend on the frame only: shared on purpose
+        clone._designated = designated
+        return clone
+
     def restrict(self, keep: np.ndarray | Iterable[str]) -> Self:
         """The submodel on the kept worlds (a bool mask over worlds, or world names).
 

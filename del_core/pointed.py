@@ -59,10 +59,7 @@ def _cell(model: KripkeStructure, agent: str, world: int) -> np.ndarray:
 
 def agent_view(model: M, agent: str) -> M:
     """``model`` with ``agent``'s cell of the actual world designated (what ``agent``'s state is)."""
-    cell = _cell(model, agent, actual_world(model))
-    ranks = {a: r for a in model.agents if (r := model.plausibility(a)) is not None}
-    return type(model)(model.worlds, model.agents, model.valuation, {a: model.knowledge(a) for a in model.agents},
-                       cell, ranks)
+    return model.designate(_cell(model, agent, actual_world(model)))
 
 
 def first_order_form(model: M) -> M:
