@@ -86,6 +86,9 @@ class TeamSnapshot:
         self._vocabulary = vocabulary
         self._components = dict(components)
         self._shared = shared
+        # answers of this snapshot by (robot, id of the formula object): a controller asks the same
+        # interned formulas every step, and a snapshot never changes (the formula is kept, so ids stay valid)
+        self._asked: dict[tuple[str | None, int], tuple[Formula, bool]] = {}
 
     def components(self) -> Mapping[str, KripkeModel]:
         """The components changed from the start by some event (the others are their priors)."""
@@ -124,6 +127,14 @@ class TeamSnapshot:
         return self._answer(None, as_formula(formula))
 
     def _answer(self, robot: str | None, f: Formula) -> bool:
+        asked = self._asked.get((robot, id(f)))
+        if asked is not None and asked[0] is f:
+            return asked[1]
+        answer = self._answer_afresh(robot, f)
+        self._asked[(robot, id(f))] = (f, answer)
+        return answer
+
+    def _answer_afresh(self, robot: str | None, f: Formula) -> bool:
         keys = self._vocabulary._formula_keys(f)
         models = tuple(self.component(k) for k in keys)
         hit = self._shared.answers.get((robot, f))
