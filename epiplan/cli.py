@@ -22,7 +22,7 @@ from collections.abc import Sequence
 from del_core import __version__
 from del_core.errors import EpiplanError
 from epiplan import commands, sim, sweep
-from epiplan.exitcodes import EXIT_BAD_INPUT
+from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 
 __all__ = ["main", "build_parser"]
 
@@ -83,6 +83,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"epiplan {args.command}: error: out of memory: the input is too large for this machine",
               file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:  # Ctrl-C outside a sweep's own handling: whatever was written is whole
+        print(f"epiplan {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -26,7 +26,7 @@ from robotics_adapter.missions import run_mission
 from robotics_adapter.sweep.lock import hold
 from robotics_adapter.sweep.plan import MissionKey, SweepSpec, fingerprint, sweep_scenario
 from robotics_adapter.sweep.store import Store, open_store
-from robotics_adapter.sweep.workers import run_in_workers
+from robotics_adapter.sweep.workers import TRIES, run_in_workers
 
 __all__ = ["run_sweep", "run_keyed", "longest_first", "Interrupted", "Progress"]
 
@@ -66,9 +66,16 @@ def _dask_client(address: str) -> Any:
 def _dask(client: Any, base: Scenario, seed: int, keys: list[MissionKey]) -> Generator[dict[str, Any], None, None]:
     from dask.distributed import as_completed as dask_completed
 
-    futures = client.map(run_keyed, [base] * len(keys), [seed] * len(keys), keys, pure=False)
+    # a mission never raises (run_keyed records its error), so what fails here is the cluster: a worker
+    # lost under the task (dask reschedules it, then gives up with KilledWorker) or a lost connection
+    futures = client.map(run_keyed, [base] * len(keys), [seed] * len(keys), keys, pure=False, retries=TRIES - 1)
+    key_of = {future.key: key for future, key in zip(futures, keys, strict=True)}
     for future in dask_completed(futures):
-        yield future.result()
+        try:
+            yield future.result()
+        except Exception as exc:  # noqa: BLE001 - one lost mission must not end the sweep
+            yield {"key": key_of[future.key].to_dict(), "failed": True,
+                   "error": f"{type(exc).__name__} on the dask cluster: {exc}"}
 
 
 def longest_first(keys: Iterable[MissionKey]) -> list[MissionKey]:

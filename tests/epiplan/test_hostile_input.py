@@ -104,3 +104,18 @@ def test_a_formula_is_read_from_stdin(capsys, monkeypatch):
 ])
 def test_formula_input_errors_are_one_line(capsys, argv, words):
     assert words in _one_line_error(capsys, argv)
+
+
+def test_ctrl_c_during_a_mission_ends_it_with_one_line_and_status_130():
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    process = subprocess.Popen([sys.executable, "-m", "epiplan", "sim", "run", "--seed", "1", "--no-progress"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)  # imports done, the mission under way
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=30)
+    assert process.returncode == 130, err
+    assert err.strip().splitlines() == ["epiplan sim: interrupted"]

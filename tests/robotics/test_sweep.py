@@ -153,6 +153,32 @@ def test_the_dask_path_writes_what_the_process_pool_writes(tmp_path):
     assert _records(tmp_path / "dask") == _records(tmp_path / "pool")
 
 
+def _lost_on_the_cluster(base, seed, key):
+    raise OSError("worker lost")  # what the cluster reports for a mission whose worker vanished
+
+
+def test_a_mission_lost_on_the_dask_cluster_is_retried_then_recorded_as_failed(tmp_path, monkeypatch):
+    distributed = pytest.importorskip("dask.distributed")
+    from robotics_adapter.sweep import runner
+
+    original, tries = runner.run_keyed, tmp_path / "tries"
+
+    def flaky(base, seed, key):  # (dask may copy the function: the tries are counted in a file)
+        with tries.open("a") as log:
+            log.write(f"{key.world}\n")
+        return _lost_on_the_cluster(base, seed, key) if key.world == 0 else original(base, seed, key)
+
+    monkeypatch.setattr(runner, "run_keyed", flaky)
+    spec = SweepSpec(teams=(2,), worlds=2, faults=(0,), methods=("ideal",), seed=4, base=small_base())
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        store = run_sweep(spec, tmp_path / "out", dask=cluster.scheduler_address, progress=False)
+    lost = [r for r in store.done.values() if r.get("failed")]
+    assert len(store.done) == 2 and len(lost) == 1
+    assert lost[0]["key"]["world"] == 0 and "OSError on the dask cluster: worker lost" in lost[0]["error"]
+    assert tries.read_text().split().count("0") == 2  # tried twice before it was recorded
+
+
 def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
     pytest.importorskip("dask.distributed")
     spec = SweepSpec(teams=(2,), worlds=1, faults=(0,), methods=("ideal",), base=small_base())
