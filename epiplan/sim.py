@@ -81,6 +81,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--seed", type=int, help="random seed (default: the scenario's)")
     run.add_argument("--team", help="comma-separated robot types, e.g. uav,ugv,ugv")
     run.add_argument("--faults", type=int, choices=(0, 1, 2), help="number of faults (default: the scenario's)")
+    run.add_argument("--tasks-known", type=int, metavar="N",
+                     help="the team knows there are N tasks: once it knows N done it goes home")
     run.add_argument("--global-comms", action="store_true", help="everyone hears everyone (the ideal setting)")
     run.add_argument("--gif", type=Path, metavar="OUT", help="write an animation (.gif, or .mp4 with ffmpeg)")
     run.add_argument("--frame-every", type=float, default=1.0, metavar="S",
@@ -107,6 +109,11 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         scenario = scenario.with_seed(args.seed)
     if args.faults is not None:
         scenario = dataclasses.replace(scenario, faults=dataclasses.replace(scenario.faults, count=args.faults))
+    if args.tasks_known is not None:
+        try:
+            scenario = dataclasses.replace(scenario, tasks_known=args.tasks_known)
+        except ConfigError as exc:
+            raise ConfigError(str(exc).replace("key 'tasks_known'", "--tasks-known")) from None
     if args.global_comms:
         scenario = dataclasses.replace(scenario, comms=dataclasses.replace(scenario.comms, global_=True))
     if args.knowledge is not None:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
+import types
 import typing
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -230,6 +231,11 @@ class TaskConfig:
     )
     placed: tuple[PlacedTask, ...] = ()
 
+    @property
+    def total(self) -> int:
+        """How many tasks the world has: the placed ones, else ``count`` at random places."""
+        return len(self.placed) if self.placed else self.count
+
     def validate(self) -> None:
         if not 0 <= self.count <= MAX_TASKS:
             raise ConfigError(f"key 'tasks.count': must lie in [0, {MAX_TASKS}], got {self.count}")
@@ -375,6 +381,9 @@ class Scenario:
     faults: FaultConfig = field(default_factory=FaultConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
     epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
+    tasks_known: int | None = None
+    """How many tasks there are, when the team knows it before deployment (the paper: it "may be known a
+    priori"): once a robot knows that many done it stops exploring and goes home. None: not known."""
 
     def __post_init__(self) -> None:
         self.validate()
@@ -411,6 +420,9 @@ class Scenario:
         if len(names) != len(set(names)) or any(not n.isidentifier() for n in names):
             raise ConfigError("key 'team': robot type names must be identifiers (they name agents in formulas)")
         self._validate_placed_tasks()
+        if self.tasks_known is not None and self.tasks_known != self.tasks.total:
+            raise ConfigError(f"key 'tasks_known': the scenario has {self.tasks.total} task(s), "
+                              f"got {self.tasks_known}")
         if self.faults.count > len(self.team):
             raise ConfigError("key 'faults.count': more faults than robots")
         samples = int(self.sensing.lidar_range_m / (self.world.cell_m * self.sensing.sample_step_cells))
@@ -536,6 +548,9 @@ def _convert_fields(cls: type, data: Mapping[str, Any], prefix: str,
 def _convert(hint: Any, value: Any, where: str) -> Any:
     origin = typing.get_origin(hint)
     args = typing.get_args(hint)
+    if origin is types.UnionType and type(None) in args:  # X | None: TOML has no null, so a value is an X
+        (inner,) = (a for a in args if a is not type(None))
+        return _convert(inner, value, where)
     if dataclasses.is_dataclass(hint):
         return _build(typing.cast(type, hint), value, where)  # is_dataclass narrows to class-or-instance
     if hint is bool:

@@ -98,6 +98,21 @@ class MissionInfo:
     epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
     motion: Any = None
     mapping: Any = None
+    tasks_known: int | None = None  # how many tasks there are, when known before deployment
+
+    def all_tasks_done(self, done: int) -> bool:
+        """Whether a robot that knows ``done`` tasks done knows there is nothing left to look for (only
+        when the number of tasks is known before deployment).
+
+        >>> import dataclasses
+        >>> from robotics_adapter.geometry import GridSpec
+        >>> info = MissionInfo(GridSpec(2, 2, 1.0), np.zeros(2), 1.0, (), {}, np.zeros((0, 2)), 0.2, 1.0, 5.0, 10.0,
+        ...                    tasks_known=1)
+        >>> unknown = dataclasses.replace(info, tasks_known=None)
+        >>> info.all_tasks_done(0), info.all_tasks_done(1), unknown.all_tasks_done(1)
+        (False, True, False)
+        """
+        return self.tasks_known is not None and done >= self.tasks_known
 
 
 Group = Mapping[int, RobotView]

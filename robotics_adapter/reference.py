@@ -123,7 +123,8 @@ class ReferenceController(Controller):
                 self._release(r)
             else:
                 return Command(goal=task.position)
-        goal = self._frontier(time_s, view, views)
+        done = sum(t.completed for t in view.tasks.values())
+        goal = None if self.info.all_tasks_done(done) else self._frontier(time_s, view, views)
         if goal is not None:
             return Command(goal=(float(goal[0]), float(goal[1])))
         self.goal[r] = None

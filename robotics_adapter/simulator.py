@@ -178,7 +178,8 @@ class Simulator:
                                 starts=self.world.starts.copy(), dt_s=sc.dt_s, task_radius_m=sc.tasks.radius_m,
                                 lidar_range_m=sc.sensing.lidar_range_m,
                                 comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m,
-                                names=self.names, epistemic=sc.epistemic, motion=sc.motion, mapping=sc.mapping)
+                                names=self.names, epistemic=sc.epistemic, motion=sc.motion, mapping=sc.mapping,
+                                tasks_known=sc.tasks_known)
         self._sense()
         self._perceive_tasks()
         self._communicate()

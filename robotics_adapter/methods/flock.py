@@ -83,7 +83,8 @@ class FlockController(Controller):
         if frozenset(open_tasks) != self.planned:
             self._plan(time_s, group, movable, open_tasks)
         task = next((open_tasks[t] for t in self.order if t in open_tasks), None)
-        going_home = task is None and self._frontier_goal(time_s, view) is None
+        done = sum(t.completed for t in view.tasks.values())
+        going_home = task is None and (self.info.all_tasks_done(done) or self._frontier_goal(time_s, view) is None)
         target = np.asarray(task.position) if task is not None else (
             view.home if going_home else self.goal)
         assert target is not None

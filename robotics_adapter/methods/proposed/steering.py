@@ -56,6 +56,8 @@ def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Grou
                 continue
             return Status.TASKING
         return Status.RETURNING
+    if ctrl.info.all_tasks_done(len(m.done)):  # every task there is is done: nothing left to look for
+        return Status.RETURNING
     if len(group) == len(ctrl.minds):  # everyone here
         unfinished = frontier_cells(ctrl, m, view).any() or bool(m.open_tasks())
         if not unfinished:
