@@ -29,6 +29,9 @@ from robotics_adapter.epistemic.truth import TruthRecord, truth_at
 
 __all__ = ["TaskRecord", "RobotRecord", "FaultRecord", "FaultPlan", "MissionResult"]
 
+COVERED = 0.95
+"""The share of the true free cells known at which a mission's map counts as covered."""
+
 
 @dataclass(frozen=True, slots=True)
 class TaskRecord:
@@ -94,6 +97,9 @@ class MissionResult:
     connected_fraction: float = 1.0  # share of steps on which the communication graph was connected
     fault_plan: tuple[FaultPlan, ...] = ()
     events: tuple[Event, ...] = ()
+    coverage_bound_s: float | None = None
+    """The physical floor of the map's cover: the true free area over the team's swath rate, the sum over
+    robots of 2 x LiDAR range x top speed (no team can cover the world faster)."""
     beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
     truth_record: TruthRecord | None = field(default=None, compare=False, repr=False)
 
@@ -145,6 +151,25 @@ class MissionResult:
         tasks = {t.name: (t.discovered_at_s, t.completed_at_s) for t in self.tasks if t.name}
         return truth_at(self.truth_record, tasks, float(time_s), parsed)
 
+    @property
+    def tasks_done_s(self) -> float | None:
+        """When the last task was done (0 with no tasks; None if one never was)."""
+        ends = [t.completed_at_s for t in self.tasks]
+        return None if None in ends else max((e for e in ends if e is not None), default=0.0)
+
+    def covered_s(self, threshold: float = COVERED) -> float | None:
+        """When the team first knew ``threshold`` of the true free cells (None if it never did)."""
+        return next((t for t, c in self.coverage if c >= threshold - 1e-9), None)
+
+    @property
+    def work_time_s(self) -> float | None:
+        """When the work was done: every task done and the map covered (:data:`COVERED`); None if not.
+
+        The paper's Table I compares this "coverage time": its missions end as "all robots route to base".
+        """
+        done, covered = self.tasks_done_s, self.covered_s()
+        return None if done is None or covered is None else max(done, covered)
+
     def to_dict(self, reproducible: bool = False) -> dict[str, Any]:
         """Plain data for JSON (times in s rounded to ms, distances to mm, coverage to 4 digits)."""
         return {
@@ -186,6 +211,10 @@ class MissionResult:
                 for r in self.robots
             ],
             "coverage": [[_ms(t), round(c, 4)] for t, c in self.coverage],
+            "times": {"tasks_done_s": _ms(self.tasks_done_s), "covered_s": _ms(self.covered_s()),
+                      "covered_threshold": COVERED, "work_s": _ms(self.work_time_s),
+                      "home_s": _ms(self.mission_time_s) if self.completed else None,
+                      "coverage_bound_s": _ms(self.coverage_bound_s)},
             "wall_time_s": None if reproducible else round(self.wall_time_s, 3),
         }
 

@@ -359,6 +359,14 @@ class Simulator:
         known = typing.cast(np.ndarray, (np.abs(self.maps.log_odds) >= self.maps.view(0).known_threshold).any(axis=0))
         return self.world.free_fraction_known(known)
 
+    def coverage_bound_s(self) -> float:
+        """The true free area over the team's swath rate (sum of 2 x LiDAR range x top speed): no team
+        covers the world faster."""
+        sc = self.scenario
+        area = float((~self.world.occupied).sum()) * self.world.grid.cell_m ** 2
+        swath = sum(2.0 * sc.sensing.lidar_range_m * sc.robot_types[t].speed_mps for t in sc.team)
+        return area / swath
+
     def _record_coverage(self) -> None:
         self.coverage.append((self.time_s, self.known_fraction()))
 
@@ -451,6 +459,7 @@ class Simulator:
             connected_fraction=self.connected_steps / self.steps if self.steps else 1.0,
             fault_plan=tuple(FaultPlan(self.names[f.robot], f.time_s, f.speed_factor) for f in self.faults),
             events=tuple(log.events) if log is not None else (),
+            coverage_bound_s=self.coverage_bound_s(),
             beliefs=log.beliefs if log is not None else None,
             truth_record=log.truth if log is not None else None,
         )

@@ -86,11 +86,13 @@ class SweepSpec:
 
 def sweep_scenario(base: Scenario, seed: int, key: MissionKey) -> Scenario:
     """The scenario of one mission: a random UAV/UGV make-up with at least one of each (UAVs listed
-    first, so they are uav1, uav2...), a world seed, and the fault count; the method is not used."""
+    first, so they are uav1, uav2...), the world, and the fault count; the method is not used. World k
+    is the same for every team size (its seed depends on the sweep's seed and k only), as the paper
+    runs each team in the same 15 environments."""
     rng = np.random.default_rng([seed, key.team_size, key.world])
     uavs = 1 + int(rng.binomial(key.team_size - 2, 0.5))
     team = ("uav",) * uavs + ("ugv",) * (key.team_size - uavs)
-    world_seed = int(rng.integers(2**31))
+    world_seed = int(np.random.default_rng([seed, key.world]).integers(2**31))
     faults = dataclasses.replace(base.faults, count=key.faults, placed=())
     return dataclasses.replace(base, team=team, seed=world_seed, faults=faults,
                                name=f"sweep-{key.team_size}-{key.world}-{key.faults}")

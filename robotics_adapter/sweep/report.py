@@ -1,10 +1,11 @@
-"""Table I and Fig. 8 of a sweep: mean mission time per method and fault count, next to the paper's.
+"""Table I and Fig. 8 of a sweep: mean time per method and fault count, next to the paper's.
 
-``report(out)`` writes ``out/table.md`` and ``out/comparison.png`` (box plots of mission time per fault
-count and method) and returns the table's text. A mission's time is the simulator's: until every task
-is done and every robot that can move is back at base. The report also gives the time until the work
-is done (the last task finished and the map covered as far as it ever got), because the paper's
-simulations end at "all robots route to base" and its Table I times (28-180 s) are closer to that.
+``report(out)`` writes ``out/table.md`` and ``out/comparison.png`` (box plots per fault count and method)
+and returns the table's text. Table I is in the **work time**: until every task is done and the map is
+covered (:data:`~robotics_adapter.results.COVERED` of the free cells known), the metric closest to the
+paper's, whose missions end as "all robots route to base" and whose text compares "coverage time". Beside
+it: the paired comparisons (same team size and world), the time until every robot is home (the
+simulator's mission time), and each cell's coverage lower bound with the ratio of each method to it.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 from scipy import stats
 
 from del_core.atomic import atomic_path, atomic_write_text
+from robotics_adapter.results import COVERED
 from robotics_adapter.sweep.store import read_records
 
 __all__ = ["report", "PAPER_TABLE_I", "summarise"]
@@ -30,41 +32,43 @@ PAPER_TABLE_I: dict[str, tuple[float, float, float]] = {  # mean mission time (s
 ORDER = ("ideal", "proposed", "flock", "reference")
 
 
-def work_time(record: dict[str, Any]) -> float:
-    """When the work was done: the last task finished and the coverage at its final value."""
-    coverage = record.get("coverage") or [[record["mission_time_s"], 1.0]]
-    final = max(c for _, c in coverage)
-    covered = next(t for t, c in coverage if c >= final - 1e-4)
-    finished = [t["completed_at_s"] for t in record.get("tasks", []) if t["completed_at_s"] is not None]
-    return float(max([covered, *finished]))
-
-
 def _interval(values: Sequence[float]) -> float:
     if len(values) < 2:
         return math.nan
     return float(stats.t.ppf(0.975, len(values) - 1) * np.std(values, ddof=1) / math.sqrt(len(values)))
 
 
+def _mean(values: Sequence[float]) -> float:
+    return float(np.mean(values)) if values else math.nan
+
+
 def summarise(records: list[dict[str, Any]]) -> dict[tuple[str, int], dict[str, Any]]:
-    """Per (method, fault count): missions, completed share, mean and 95% CI of the mission time
-    (completed missions), mean work time, and the failures' errors."""
+    """Per (method, fault count): missions, completed share, the work time (every task done and the map
+    covered, the table's metric) and the mission time (until everyone is home) of completed missions with
+    their means and 95% CI, the coverage bound's mean, the failures' errors, and each completed mission's
+    work time by (team size, world) for pairing."""
     cells: dict[tuple[str, int], dict[str, Any]] = {}
     for record in records:
         key = record["key"]
-        cell = cells.setdefault((key["method"], key["faults"]), {"n": 0, "times": [], "work": [], "failed": []})
+        cell = cells.setdefault((key["method"], key["faults"]), {
+            "n": 0, "work": [], "home": [], "bound": [], "failed": [], "paired": {}})
         cell["n"] += 1
+        times = record.get("times") or {}
         if record.get("failed"):
             cell["failed"].append(record["error"])
-        elif record["completed"]:
-            cell["times"].append(record["mission_time_s"])
-            cell["work"].append(work_time(record))
-        else:
+        elif not record["completed"]:
             cell["failed"].append(f"not completed in {record['time_limit_s']:g} s")
+        elif times.get("work_s") is None:
+            cell["failed"].append("no work time (map never covered, or a record from before times were kept)")
+        else:
+            cell["work"].append(times["work_s"])
+            cell["home"].append(record["mission_time_s"])
+            cell["bound"].append(times["coverage_bound_s"])
+            cell["paired"][(key["team_size"], key["world"])] = times["work_s"]
     for cell in cells.values():
-        cell["completed"] = len(cell["times"]) / cell["n"]
-        cell["mean"] = float(np.mean(cell["times"])) if cell["times"] else math.nan
-        cell["ci"] = _interval(cell["times"])
-        cell["mean_work"] = float(np.mean(cell["work"])) if cell["work"] else math.nan
+        cell["completed"] = len(cell["work"]) / cell["n"]
+        cell["mean"], cell["ci"] = _mean(cell["work"]), _interval(cell["work"])
+        cell["mean_home"], cell["mean_bound"] = _mean(cell["home"]), _mean(cell["bound"])
     return cells
 
 
@@ -74,7 +78,7 @@ def _methods(cells: dict[tuple[str, int], Any]) -> list[str]:
 
 
 def _ratio_row(cells: dict[tuple[str, int], dict[str, Any]], top: str, bottom: str, faults: list[int]) -> str:
-    """``top``'s mean mission time over ``bottom``'s per fault count (``-`` without both means), and the paper's."""
+    """``top``'s mean work time over ``bottom``'s per fault count (``-`` without both means), and the paper's."""
     ours = []
     for f in faults:
         a, b = (cells.get((m, f), {}).get("mean", math.nan) for m in (top, bottom))
@@ -83,16 +87,35 @@ def _ratio_row(cells: dict[tuple[str, int], dict[str, Any]], top: str, bottom: s
     return f"| {top}/{bottom} | " + " | ".join(ours) + f" | {min(theirs):.2f}-{max(theirs):.2f} |"
 
 
+def _paired_row(cells: dict[tuple[str, int], dict[str, Any]], low: str, high: str, faults: list[int]) -> str:
+    """In how many missions both completed (same team size and world) ``low`` took no longer than ``high``."""
+    row = []
+    for f in faults:
+        a, b = (cells.get((m, f), {}).get("paired", {}) for m in (low, high))
+        both = sorted(set(a) & set(b))
+        row.append(f"{sum(a[k] <= b[k] + 1e-9 for k in both)}/{len(both)}" if both else "-")
+    return f"| {low} <= {high} | " + " | ".join(row) + " |"
+
+
+def _table(title: str, cells: dict[tuple[str, int], dict[str, Any]], methods: list[str], faults: list[int],
+           value: Any) -> list[str]:
+    lines = ["", title, "", "| method | " + " | ".join(str(f) for f in faults) + " |", "|---|" + "---|" * len(faults)]
+    for method in methods:
+        lines.append(f"| {method} | " + " | ".join(
+            value(cells[(method, f)]) if (method, f) in cells else "-" for f in faults) + " |")
+    return lines
+
+
 def report(out: Path, *, picture: bool = True) -> str:
     """Write ``table.md`` (and ``comparison.png``) for the sweep in ``out``; return the table text."""
     records = read_records(out)
     cells = summarise(records)
     methods = _methods(cells)
     faults = sorted({f for _, f in cells})
-    lines = [f"# Table I: mean mission time (s), {len(records)} missions", "",
-             "Mission time = until every task is done and every robot that can move is back at base; mean "
-             "over completed missions +- 95% confidence interval (missions, share completed). "
-             "Paper: Bramblett and Bezzo, Table I.", "",
+    lines = [f"# Table I: mean work time (s), {len(records)} missions", "",
+             f"Work time = until every task is done and {COVERED:.0%} of the free cells are known (the paper's "
+             "\"coverage time\": its missions end as all robots route to base); mean over completed missions +- "
+             "95% confidence interval (missions, share completed). Paper: Bramblett and Bezzo, Table I.", "",
              "| method | " + " | ".join(f"{f} fault{'s' if f != 1 else ''}" for f in faults) + " |",
              "|---|" + "---|" * len(faults)]
     for method in methods:
@@ -102,23 +125,26 @@ def report(out: Path, *, picture: bool = True) -> str:
             if cell is None:
                 row.append("-")
             else:
-                mean = f"{cell['mean']:.1f}" if cell["times"] else "-"
-                ci = f" +- {cell['ci']:.1f}" if len(cell["times"]) > 1 else ""
+                mean = f"{cell['mean']:.1f}" if cell["work"] else "-"
+                ci = f" +- {cell['ci']:.1f}" if len(cell["work"]) > 1 else ""
                 row.append(f"{mean}{ci} ({cell['n']}, {cell['completed']:.0%})")
         lines.append(f"| {method} | " + " | ".join(row) + " |")
         if method in PAPER_TABLE_I:
             values = PAPER_TABLE_I[method]
             lines.append(f"| {method} (paper) | " + " | ".join(f"{values[f]:.1f}" for f in faults) + " |")
-    ratios = [_ratio_row(cells, top, bottom, faults) for top, bottom in (("proposed", "ideal"), ("flock", "proposed"))
-              if top in methods and bottom in methods]  # a method not swept: no row
-    if ratios:
+    pairs = [(top, bottom) for top, bottom in (("proposed", "ideal"), ("flock", "proposed"))
+             if top in methods and bottom in methods]  # a method not swept: no row
+    if pairs:
         lines += ["", "| ratio | " + " | ".join(str(f) for f in faults) + " | paper |",
-                  "|---|" + "---|" * (len(faults) + 1), *ratios]
-    lines += ["", "Mean time until the work is done (last task finished, map covered as far as it got), s:", "",
-              "| method | " + " | ".join(str(f) for f in faults) + " |", "|---|" + "---|" * len(faults)]
-    for method in methods:
-        lines.append(f"| {method} | " + " | ".join(
-            f"{cells[(method, f)]['mean_work']:.1f}" if (method, f) in cells else "-" for f in faults) + " |")
+                  "|---|" + "---|" * (len(faults) + 1), *(_ratio_row(cells, t, b, faults) for t, b in pairs)]
+        lines += ["", "Paired missions (same team size and world, both completed) where the first took no longer:",
+                  "", "| pair | " + " | ".join(str(f) for f in faults) + " |", "|---|" + "---|" * len(faults),
+                  *(_paired_row(cells, b, t, faults) for t, b in pairs)]
+    lines += _table("Mean mission time until every robot is home, s:", cells, methods, faults,
+                    lambda c: f"{c['mean_home']:.1f}" if c["home"] else "-")
+    lines += _table("Mean work time over the mean coverage bound (free area / sum of 2 x LiDAR range x top "
+                    "speed; the bound in s in brackets):", cells, methods, faults,
+                    lambda c: f"{c['mean'] / c['mean_bound']:.2f} ({c['mean_bound']:.1f})" if c["work"] else "-")
     failures = [(m, f, e) for (m, f), c in sorted(cells.items()) for e in c["failed"]]
     if failures:
         lines += ["", f"Missions not completed ({len(failures)}):", ""]
@@ -143,7 +169,7 @@ def _box_plot(cells: dict[tuple[str, int], Any], methods: list[str], faults: lis
     width = 0.8 / max(len(methods), 1)
     colours = plt.get_cmap("tab10")
     for k, method in enumerate(methods):
-        data = [cells.get((method, f), {}).get("times") or [math.nan] for f in faults]
+        data = [cells.get((method, f), {}).get("work") or [math.nan] for f in faults]
         places = [i + (k - (len(methods) - 1) / 2) * width for i in range(len(faults))]
         parts = ax.boxplot(data, positions=places, widths=width * 0.9, patch_artist=True, showfliers=True,
                            medianprops={"color": "black", "linewidth": 1.5})
@@ -152,8 +178,8 @@ def _box_plot(cells: dict[tuple[str, int], Any], methods: list[str], faults: lis
             box.set_alpha(0.7)
         ax.plot([], [], color=colours(k), linewidth=8, alpha=0.7, label=method)
     ax.set_xticks(range(len(faults)), [f"{f} fault{'s' if f != 1 else ''}" for f in faults])
-    ax.set_ylabel("mission time (s)")
-    ax.set_title("Mission time per method (Fig. 8)")
+    ax.set_ylabel(f"work time (s): tasks done, {COVERED:.0%} covered")
+    ax.set_title("Work time per method (Fig. 8)")
     ax.legend(loc="upper left")
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()

@@ -30,9 +30,12 @@ __all__ = ["step_connected", "announce_everything", "step_apart", "lose_contact"
            "shared_misses"]
 
 
-def step_connected(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Group) -> None:
+def step_connected(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Group, *,
+                   slowed: bool = False) -> None:
+    """A step of the whole team together: hear tasks and news, re-plan when the set of tasks, the team's
+    contact or a member's speed (``slowed``: a fault everyone sees) changed, and announce everything."""
     views = [group[m.index] for m in minds]
-    changed = any(m.epoch is not None or not m.group for m in minds)
+    changed = slowed or any(m.epoch is not None or not m.group for m in minds)
     new_tasks = hear_tasks(ctrl, minds, views)
     done = hear_done(ctrl, minds, views)
     for m in minds:

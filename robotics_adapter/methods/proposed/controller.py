@@ -88,14 +88,13 @@ class EpistemicController(Controller):
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
         members = tuple(sorted(group))
         minds = [self.minds[m] for m in members]
-        for mind in minds:
-            note_faults(self, time_s, mind, group[mind.index])
+        slowed = [note_faults(self, time_s, mind, group[mind.index]) for mind in minds]
         if len(minds) > 1:  # the group shares which frontier goals proved unreachable or were visited
             dead = np.logical_or.reduce([m.dead for m in minds])
             for mind in minds:
                 mind.dead = dead.copy()
         if len(members) == len(self.minds):
-            step_connected(self, time_s, minds, group)
+            step_connected(self, time_s, minds, group, slowed=any(slowed))
         else:
             step_apart(self, time_s, minds, group)
         for mind in minds:

@@ -21,6 +21,7 @@ from robotics_adapter.methods.proposed.plans import (
 )
 from robotics_adapter.methods.proposed.search import task_site
 from robotics_adapter.navigation import retire_goal
+from robotics_adapter.tasks import can_staff
 
 if TYPE_CHECKING:
     from robotics_adapter.methods.proposed.controller import EpistemicController
@@ -50,7 +51,8 @@ def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Grou
             if here and (m.arrived_at is None or m.arrived_at[0] != step.task):
                 m.arrived_at = (step.task, time_s)
             since = m.arrived_at[1] if m.arrived_at is not None and m.arrived_at[0] == step.task else time_s
-            if time_s - since > ctrl.wait_limit_s and not crew_coming(ctrl, m, step.task, group):
+            if time_s - since > ctrl.wait_limit_s and not crew_coming(ctrl, m, step.task, group) \
+                    and not crew_here(ctrl, m, step.task, group):
                 m.plan.pop(0)
                 m.arrived_at = None
                 continue
@@ -59,6 +61,8 @@ def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Grou
     if ctrl.info.all_tasks_done(len(m.done)):  # every task there is is done: nothing left to look for
         return Status.RETURNING
     if len(group) == len(ctrl.minds):  # everyone here
+        if 0 < m.factor < 1:  # the team sees a degraded robot: it leaves the search to the others
+            return Status.RETURNING
         unfinished = frontier_cells(ctrl, m, view).any() or bool(m.open_tasks())
         if not unfinished:
             return Status.RETURNING
@@ -74,6 +78,16 @@ def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Grou
         # place everybody ends at, where its slowness costs the mission least
         return Status.RETURNING if 0 < m.factor < 1 else Status.MEETING
     return Status.EXPLORING
+
+
+def crew_here(ctrl: EpistemicController, m: Mind, task: str, group: Group) -> bool:
+    """Whether the members of the group at ``task`` for it can staff it (then it is under way: the last
+    of the crew may have just arrived as the first one's wait ran out)."""
+    spot = np.asarray(m.tasks[task].position)
+    here = [ctrl.capabilities[x.index] for x in (ctrl.minds[k] for k in group)
+            if x.plan and isinstance(x.plan[0], PerformTask) and x.plan[0].task == task
+            and float(np.hypot(*(group[x.index].position - spot))) <= ctrl.info.task_radius_m]
+    return can_staff(dict(m.tasks[task].requires), here)
 
 
 def crew_coming(ctrl: EpistemicController, m: Mind, task: str, group: Group) -> bool:
@@ -222,9 +236,13 @@ def explore(ctrl: EpistemicController, time_s: float, m: Mind, group: Group,
         m.goal = None
         return None
     points = grid.centers(cells[:, 0], cells[:, 1])
-    explorers = [k for k in sorted(group) if k == m.index or not ctrl.minds[k].plan]
+    explorers = [k for k in sorted(group) if k == m.index or
+                 (not ctrl.minds[k].plan and ctrl.minds[k].status == Status.EXPLORING)]
     positions = np.array([group[k].position for k in explorers])
-    pick = frontier_goal(points, positions, ctrl.weights[explorers], explorers.index(m.index), ctrl.delta)
+    # psi_j by capability: the type's weight, over the speed the group sees (a slowed robot gets less)
+    factors = np.array([max(group[k].speed_factor, 1e-3) for k in explorers])
+    weights = ctrl.weights[explorers] / factors
+    pick = frontier_goal(points, positions, weights, explorers.index(m.index), ctrl.delta)
     m.goal = points[pick] if pick is not None else None
     m.goal_time = time_s
     return m.goal

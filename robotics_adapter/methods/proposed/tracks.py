@@ -20,15 +20,17 @@ if TYPE_CHECKING:
 __all__ = ["note_faults", "refresh_tracks", "set_on_track"]
 
 
-def note_faults(ctrl: EpistemicController, time_s: float, mind: Mind, view: RobotView) -> None:
+def note_faults(ctrl: EpistemicController, time_s: float, mind: Mind, view: RobotView) -> bool:
+    """Take a change of the robot's speed factor (a fault) into its mind; return whether there was one."""
     if view.speed_factor == mind.factor:
-        return
+        return False
     mind.factor = view.speed_factor
     factors = ctrl.info.epistemic.speed_factors
     feasible = [b + 1 for b, f in enumerate(factors) if f <= mind.factor + 1e-9]
     mind.track = feasible[0] if feasible and mind.factor > 0 else None
     if mind.factor <= 0:
         mind.plan = []
+    return True
 
 
 def refresh_tracks(ctrl: EpistemicController, time_s: float, minds: list[Mind], group: Group) -> None:

@@ -1,0 +1,44 @@
+"""Ideal as the upper bound it is meant to be (issue 21): with global communication the team sees a
+robot slow down, re-plans, gives it a smaller share of the map and sends it home; and every mission
+record carries the times Table I is read in."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from robotics_adapter import Scenario, run_mission
+from robotics_adapter.config import FaultConfig, PlacedFault
+
+
+def _slowed(factor: float = 0.2) -> Scenario:
+    faults = FaultConfig(placed=(PlacedFault(robot="ugv2", time_s=5.0, factor=factor),))
+    return dataclasses.replace(Scenario(team=("uav", "ugv", "ugv")), faults=faults, seed=3)
+
+
+def test_under_ideal_a_slowed_robot_goes_home_at_once():
+    result = run_mission(_slowed(), "ideal")
+    home = [e for e in result.events if e.action in ("reset", "assign") and "status(ugv2, returning)" in e.text]
+    assert result.completed and home and home[0].time_s <= 5.0 + 2 * result.dt_s
+    assert result.truth(home[0].time_s + 1.0, "status(ugv2, returning)")
+
+
+def test_under_ideal_a_fault_seen_by_everyone_triggers_a_new_plan_when_tasks_are_open():
+    scenario = dataclasses.replace(_slowed(0.6), faults=FaultConfig(
+        placed=(PlacedFault(robot="ugv2", time_s=40.0, factor=0.6),)))
+    result = run_mission(scenario, "ideal")
+    discovered = [t.discovered_at_s for t in result.tasks if t.discovered_at_s is not None]
+    open_at_fault = any(t.discovered_at_s is not None and t.discovered_at_s <= 40.0 and
+                        (t.completed_at_s is None or t.completed_at_s > 40.2) for t in result.tasks)
+    plans = [e.time_s for e in result.events if e.action == "allocate" and 40.0 <= e.time_s <= 40.0 + 2 * result.dt_s]
+    assert discovered and (plans or not open_at_fault)
+
+
+def test_every_record_carries_the_times_of_table_i():
+    result = run_mission(Scenario(), "proposed", seed=2)
+    times = result.to_dict()["times"]
+    assert result.completed
+    assert times["tasks_done_s"] <= times["work_s"] and times["covered_s"] <= times["work_s"]
+    assert times["work_s"] <= times["home_s"] == result.to_dict()["mission_time_s"]
+    assert times["covered_threshold"] == 0.95
+    # the bound: a 50 m x 50 m world, 5 m LiDAR, 6 + 2 + 2 m/s: at most 2,500 / 100 = 25 s
+    assert 15.0 < times["coverage_bound_s"] <= 25.0 < times["covered_s"]
