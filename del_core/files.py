@@ -45,8 +45,8 @@ from del_core.relations import BlockRelation, EdgeRelation, Relation
 from del_core.syntax import Atom, Formula
 
 __all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "load_action", "load_actions",
-           "save_action", "action_from_dict", "action_to_dict", "read_document", "write_document", "SchemaReader",
-           "relation_to_data"]
+           "save_action", "action_from_dict", "action_to_dict", "read_document", "parse_document", "write_document",
+           "SchemaReader", "relation_to_data"]
 
 MAX_RANK = 2**63 - 1  # ranks are stored as int64 (they only order worlds: updates renumber them densely)
 _MODEL_KEYS = {"agents", "designated", "worlds", "knowledge", "plausibility", "belief"}
@@ -64,20 +64,36 @@ def read_document(path: str | Path) -> dict[str, Any]:
         raise ModelFileError(str(path), "", f"cannot read file: {exc.strerror or exc}") from None
     try:
         text = raw.decode("utf-8")
-        data = loads_bounded(tomllib.loads if suffix == ".toml" else json.loads, text)
-    except NestingError as exc:
-        raise ModelFileError(str(path), "", str(exc)) from None
-    except MemoryError:
-        raise ModelFileError(str(path), "", "too large to read into memory") from None
     except UnicodeDecodeError:
         raise ModelFileError(str(path), "", "the file is not UTF-8 text") from None
+    return parse_document(text, suffix[1:], str(path))
+
+
+def parse_document(text: str, kind: str, source: str = "<document>") -> dict[str, Any]:
+    """Read TOML or JSON text (``kind`` is ``"toml"`` or ``"json"``) into a dict; errors name ``source``.
+
+    >>> parse_document('agents = ["a"]', "toml")
+    {'agents': ['a']}
+    >>> parse_document("[1]", "json", "<pasted>")
+    Traceback (most recent call last):
+    ...
+    del_core.errors.ModelFileError: <pasted>: the top level must be a table/object
+    """
+    if kind not in ("toml", "json"):
+        raise ModelFileError(source, "", f"unknown document kind {kind!r}: use toml or json")
+    try:
+        data = loads_bounded(tomllib.loads if kind == "toml" else json.loads, text)
+    except NestingError as exc:
+        raise ModelFileError(source, "", str(exc)) from None
+    except MemoryError:
+        raise ModelFileError(source, "", "too large to read into memory") from None
     except tomllib.TOMLDecodeError as exc:
-        raise ModelFileError(str(path), "", f"invalid TOML: {exc}") from None
+        raise ModelFileError(source, "", f"invalid TOML: {exc}") from None
     except json.JSONDecodeError as exc:
         problem = f"invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})"
-        raise ModelFileError(str(path), "", problem) from None
+        raise ModelFileError(source, "", problem) from None
     if not isinstance(data, dict):
-        raise ModelFileError(str(path), "", "the top level must be a table/object")
+        raise ModelFileError(source, "", "the top level must be a table/object")
     return data
 
 
