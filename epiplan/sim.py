@@ -29,7 +29,7 @@ if TYPE_CHECKING:
     from robotics_adapter.config import Scenario
     from robotics_adapter.results import MissionResult
 
-__all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions",
+__all__ = ["register", "run_command", "parse_question", "question", "parse_truth_question", "check_questions",
            "why_not_completed"]
 
 
@@ -139,12 +139,22 @@ def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formu
     >>> parse_question("uav1@4.5: K[uav1] present(tau1)", ("uav1", "ugv1"))[:2]
     ('uav1', 4.5)
     """
-    from del_core.parsing import parse
-
     head, sep, formula_text = text.partition(":")
     robot, at, time_text = head.partition("@")
     if not sep or not at:
         raise ConfigError(f"--ask: expected ROBOT@TIME: FORMULA, got {text!r}")
+    return question(robot, time_text, formula_text, names)
+
+
+def question(robot: str, time_text: str, formula_text: str, names: tuple[str, ...]) -> tuple[str, float, Formula]:
+    """The parts of an ``--ask`` question, read and checked as :func:`parse_question` does (the web
+    explorer's questions come in parts).
+
+    >>> question("ugv2", "10.6", "B[ugv2] track(ugv2, 1)", ("uav1", "ugv2"))[:2]
+    ('ugv2', 10.6)
+    """
+    from del_core.parsing import parse
+
     robot = robot.strip()
     if robot not in names:
         raise ConfigError(f"--ask: unknown robot {robot!r} (the team is {', '.join(names)})")
