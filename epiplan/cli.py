@@ -21,12 +21,12 @@ from collections.abc import Sequence
 
 from del_core import __version__
 from del_core.errors import EpiplanError
-from epiplan import commands, sim, sweep
+from epiplan import commands, serve, sim, sweep
 from epiplan.exitcodes import EXIT_BAD_INPUT
 
 __all__ = ["main", "build_parser"]
 
-REGISTRARS = [*commands.REGISTRARS, sim.register, sweep.register]
+REGISTRARS = [*commands.REGISTRARS, sim.register, sweep.register, serve.register]
 
 
 def build_parser() -> argparse.ArgumentParser:
