@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 SMALL_MODEL = Path(__file__).resolve().parents[2] / "examples" / "models" / "basic.toml"
-HEAVY = {"scipy", "matplotlib", "networkx", "robotics_adapter", "lark", "tqdm", "dd", "PIL"}
+HEAVY = {"scipy", "matplotlib", "networkx", "robotics_adapter", "lark", "tqdm", "dd", "PIL", "starlette", "uvicorn"}
 PROBE = """import sys
 from epiplan.cli import main
 main(sys.argv[1:])
@@ -23,7 +23,7 @@ def _loaded(*argv: str) -> set[str]:
     return set(done.stdout.splitlines()[-1].split())
 
 
-@pytest.mark.parametrize("argv", [("--help",), ("parse", "K[a] p"), ("sweep", "--help")])
+@pytest.mark.parametrize("argv", [("--help",), ("parse", "K[a] p"), ("sweep", "--help"), ("serve", "--help")])
 def test_parsing_and_help_load_no_numpy_and_nothing_heavy(argv):
     loaded = _loaded(*argv)
     assert not loaded & (HEAVY | {"numpy"}), loaded & (HEAVY | {"numpy"})
