@@ -20,7 +20,7 @@ from typing import Literal
 
 from del_core.errors import ConfigError
 
-__all__ = ["Example", "Catalogue", "examples_folder"]
+__all__ = ["Example", "Catalogue", "Format", "examples_folder"]
 
 Kind = Literal["model", "structure", "smcdel", "action"]
 Format = Literal["toml", "json", "smcdel"]
@@ -46,6 +46,15 @@ def examples_folder() -> Path:
     if packaged.is_dir():
         return Path(str(packaged))
     return Path(__file__).resolve().parents[2] / "examples"
+
+
+def _format_of(path: Path) -> Format | None:
+    """An example file's format from its name (None for the Python scripts beside them)."""
+    if path.name.endswith(".smcdel.txt"):
+        return "smcdel"
+    if path.suffix == ".toml":
+        return "toml"
+    return "json" if path.suffix == ".json" else None
 
 
 def _kind_of(text: str, fmt: Format) -> Kind:
@@ -90,8 +99,7 @@ class Catalogue:
         found = _puzzles()
         for sub in ("puzzles", "models", "structures", "smcdel"):
             for path in sorted((root / sub).glob("*")):
-                fmt: Format | None = "smcdel" if path.name.endswith(".smcdel.txt") else \
-                    {".toml": "toml", ".json": "json"}.get(path.suffix)  # type: ignore[assignment]
+                fmt = _format_of(path)
                 if fmt is None:
                     continue
                 text = path.read_text(encoding="utf-8")

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import io
 import threading
-from typing import Any, Literal
+from typing import Any
 
 from del_core.errors import ConfigError
 from del_core.explain import explain
@@ -27,10 +27,10 @@ from del_core.models import KripkeModel
 from del_core.parsing import parse
 from del_core.symbolic.files import is_structure_document, structure_from_dict, structure_to_dict
 from del_core.symbolic.structure import KnowledgeStructure
+from epiplan.web.examples import Format
 
-__all__ = ["Format", "FORMATS", "MAX_PICTURE_WORLDS", "load", "check", "picture", "update", "EXAMPLE"]
+__all__ = ["FORMATS", "MAX_PICTURE_WORLDS", "load", "check", "picture", "update", "EXAMPLE"]
 
-Format = Literal["toml", "json", "smcdel"]
 FORMATS: tuple[str, ...] = ("toml", "json", "smcdel")
 SOURCE = "<model>"
 """How messages name the text of a request (the command line names the file)."""
