@@ -210,10 +210,15 @@ def why_not_completed(result: MissionResult) -> str:
 
     Robots stopped by a fault (speed 0) are not expected home.
     """
+    from robotics_adapter.results import COVERED
+
     undone = [t.name or "undiscovered" for t in result.tasks if t.completed_at_s is None]
     away = [r.name for r in result.robots
             if not r.at_base and not (r.faults and r.faults[-1].speed_factor <= 0)]
     reasons = [f"time limit {result.time_limit_s:g} s reached"]
+    covered = max((c for _, c in result.coverage), default=0.0)
+    if covered < COVERED:
+        reasons.append(f"map {covered:.0%} covered (a mission covers {COVERED:.0%} unless tasks_known is set)")
     if undone:
         reasons.append(f"tasks not done: {', '.join(undone)}")
     if away:

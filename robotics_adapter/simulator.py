@@ -52,7 +52,7 @@ from robotics_adapter.controller import (
 from robotics_adapter.coverage import weighted_voronoi
 from robotics_adapter.mapping import TeamMaps, frontier_mask, merge_log_odds
 from robotics_adapter.navigation import Navigator
-from robotics_adapter.results import FaultPlan, FaultRecord, MissionResult, RobotRecord, TaskRecord
+from robotics_adapter.results import COVERED, FaultPlan, FaultRecord, MissionResult, RobotRecord, TaskRecord
 from robotics_adapter.sensing import cast_rays, visible
 from robotics_adapter.tasks import Fault, TaskTracker, plan_faults
 from robotics_adapter.world import World, generate_world
@@ -211,10 +211,11 @@ class Simulator:
         self.connected_steps += len(self.components) == 1
         if self.steps % max(int(round(1.0 / dt)), 1) == 0:
             self._record_coverage()
-        # done: every task done and every robot that can still move back at the base (a robot stopped by
-        # a fault never can)
+        # done: every task done, the map explored (COVERED of the free cells known, unless the team knows
+        # how many tasks there are: then the tasks are the mission) and every robot that can still move back
+        # at the base (a robot stopped by a fault never can)
         home = self.at_base() | (self.speed_factor <= 0)
-        terminated = self.done_at is None and self.tracker.all_done and bool(home.all())
+        terminated = self.done_at is None and self.tracker.all_done and bool(home.all()) and self._explored()
         if terminated:
             self.done_at = self.time_s
         truncated = not terminated and self.time_s >= sc.time_limit_s - 1e-9
@@ -366,6 +367,9 @@ class Simulator:
         area = float((~self.world.occupied).sum()) * self.world.grid.cell_m ** 2
         swath = sum(2.0 * sc.sensing.lidar_range_m * sc.robot_types[t].speed_mps for t in sc.team)
         return area / swath
+
+    def _explored(self) -> bool:
+        return self.scenario.tasks_known is not None or self.known_fraction() >= COVERED - 1e-9
 
     def _record_coverage(self) -> None:
         self.coverage.append((self.time_s, self.known_fraction()))

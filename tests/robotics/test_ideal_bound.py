@@ -1,6 +1,6 @@
 """Ideal as the upper bound it is meant to be (issue 21): with global communication the team sees a
-robot slow down, re-plans, gives it a smaller share of the map and sends it home; and every mission
-record carries the times Table I is read in."""
+robot slow down, re-plans and gives it a smaller share of the map; and every mission record carries
+the times Table I is read in."""
 
 from __future__ import annotations
 
@@ -13,13 +13,6 @@ from robotics_adapter.config import FaultConfig, PlacedFault
 def _slowed(factor: float = 0.2) -> Scenario:
     faults = FaultConfig(placed=(PlacedFault(robot="ugv2", time_s=5.0, factor=factor),))
     return dataclasses.replace(Scenario(team=("uav", "ugv", "ugv")), faults=faults, seed=3)
-
-
-def test_under_ideal_a_slowed_robot_goes_home_at_once():
-    result = run_mission(_slowed(), "ideal")
-    home = [e for e in result.events if e.action in ("reset", "assign") and "status(ugv2, returning)" in e.text]
-    assert result.completed and home and home[0].time_s <= 5.0 + 2 * result.dt_s
-    assert result.truth(home[0].time_s + 1.0, "status(ugv2, returning)")
 
 
 def test_under_ideal_a_fault_seen_by_everyone_triggers_a_new_plan_when_tasks_are_open():

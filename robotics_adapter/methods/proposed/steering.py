@@ -61,8 +61,6 @@ def wanted_status(ctrl: EpistemicController, time_s: float, m: Mind, group: Grou
     if ctrl.info.all_tasks_done(len(m.done)):  # every task there is is done: nothing left to look for
         return Status.RETURNING
     if len(group) == len(ctrl.minds):  # everyone here
-        if 0 < m.factor < 1:  # the team sees a degraded robot: it leaves the search to the others
-            return Status.RETURNING
         unfinished = frontier_cells(ctrl, m, view).any() or bool(m.open_tasks())
         if not unfinished:
             return Status.RETURNING

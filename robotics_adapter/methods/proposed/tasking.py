@@ -133,7 +133,7 @@ def allocate(ctrl: EpistemicController, time_s: float, minds: list[Mind], group:
     for m in minds:
         m.plan = kept[m.name] + list(steps.get(m.name, ()))
         m.arrived_at = None
-        if not m.plan and 0 < m.factor < 1:
+        if not m.plan and 0 < m.factor < 1 and local:
             m.plan = [ReturnToBase()]  # a degraded robot with no work leaves the search to the others
     if local:
         note_away(ctrl, time_s, minds, group)
