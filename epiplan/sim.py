@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from robotics_adapter.results import MissionResult
     from robotics_adapter.simulator import Simulator
 
-__all__ = ["register", "run_command", "parse_question", "parse_truth_question", "check_questions",
+__all__ = ["register", "run_command", "parse_question", "question", "parse_truth_question", "check_questions",
            "why_not_completed"]
 
 
@@ -82,6 +82,8 @@ def register(subparsers: Any) -> None:
     run.add_argument("--seed", type=int, help="random seed (default: the scenario's)")
     run.add_argument("--team", help="comma-separated robot types, e.g. uav,ugv,ugv")
     run.add_argument("--faults", type=int, choices=(0, 1, 2), help="number of faults (default: the scenario's)")
+    run.add_argument("--tasks-known", type=int, metavar="N",
+                     help="the team knows there are N tasks: once it knows N done it goes home")
     run.add_argument("--global-comms", action="store_true", help="everyone hears everyone (the ideal setting)")
     run.add_argument("--gif", type=Path, metavar="OUT", help="write an animation (.gif, or .mp4 with ffmpeg)")
     run.add_argument("--png", type=Path, metavar="OUT", help="write a still picture of the mission at its end (or "
@@ -115,6 +117,11 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         scenario = scenario.with_seed(args.seed)
     if args.faults is not None:
         scenario = dataclasses.replace(scenario, faults=dataclasses.replace(scenario.faults, count=args.faults))
+    if args.tasks_known is not None:
+        try:
+            scenario = dataclasses.replace(scenario, tasks_known=args.tasks_known)
+        except ConfigError as exc:
+            raise ConfigError(str(exc).replace("key 'tasks_known'", "--tasks-known")) from None
     if args.global_comms:
         scenario = dataclasses.replace(scenario, comms=dataclasses.replace(scenario.comms, global_=True))
     if args.knowledge is not None:
@@ -147,12 +154,22 @@ def parse_question(text: str, names: tuple[str, ...]) -> tuple[str, float, Formu
     >>> parse_question("uav1@4.5: K[uav1] present(tau1)", ("uav1", "ugv1"))[:2]
     ('uav1', 4.5)
     """
-    from del_core.parsing import parse
-
     head, sep, formula_text = text.partition(":")
     robot, at, time_text = head.partition("@")
     if not sep or not at:
         raise ConfigError(f"--ask: expected ROBOT@TIME: FORMULA, got {text!r}")
+    return question(robot, time_text, formula_text, names)
+
+
+def question(robot: str, time_text: str, formula_text: str, names: tuple[str, ...]) -> tuple[str, float, Formula]:
+    """The parts of an ``--ask`` question, read and checked as :func:`parse_question` does (the web
+    explorer's questions come in parts).
+
+    >>> question("ugv2", "10.6", "B[ugv2] track(ugv2, 1)", ("uav1", "ugv2"))[:2]
+    ('ugv2', 10.6)
+    """
+    from del_core.parsing import parse
+
     robot = robot.strip()
     if robot not in names:
         raise ConfigError(f"--ask: unknown robot {robot!r} (the team is {', '.join(names)})")
@@ -201,10 +218,15 @@ def why_not_completed(result: MissionResult) -> str:
 
     Robots stopped by a fault (speed 0) are not expected home.
     """
+    from robotics_adapter.results import COVERED
+
     undone = [t.name or "undiscovered" for t in result.tasks if t.completed_at_s is None]
     away = [r.name for r in result.robots
             if not r.at_base and not (r.faults and r.faults[-1].speed_factor <= 0)]
     reasons = [f"time limit {result.time_limit_s:g} s reached"]
+    covered = max((c for _, c in result.coverage), default=0.0)
+    if covered < COVERED:
+        reasons.append(f"map {covered:.0%} covered (a mission covers {COVERED:.0%} unless tasks_known is set)")
     if undone:
         reasons.append(f"tasks not done: {', '.join(undone)}")
     if away:
