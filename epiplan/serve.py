@@ -7,6 +7,7 @@ so in one line and exits 2.
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from del_core.errors import ConfigError
 from epiplan.exitcodes import EXIT_OK
@@ -14,7 +15,7 @@ from epiplan.exitcodes import EXIT_OK
 __all__ = ["register", "serve_command"]
 
 
-def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+def register(subparsers: Any) -> None:
     """Add ``epiplan serve`` to the command line."""
     p = subparsers.add_parser("serve", help="the web explorer of models and missions (needs epiplan[web])",
                               description="Serve the Models page (/) and the Mission page (/missions) and their "

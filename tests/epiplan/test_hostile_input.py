@@ -110,12 +110,14 @@ def test_ctrl_c_during_a_mission_ends_it_with_one_line_and_status_130():
     import signal
     import subprocess
     import sys
-    import time
 
-    process = subprocess.Popen([sys.executable, "-m", "epiplan", "sim", "run", "--seed", "1", "--no-progress"],
+    process = subprocess.Popen([sys.executable, "-m", "epiplan", "sim", "run", "-v", "--no-progress", "--seed", "11",
+                                "--team", "uav,uav,uav,ugv,ugv,ugv,ugv,ugv"],  # several seconds of work
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(2.0)  # imports done, the mission under way
+    assert process.stderr is not None
+    first = process.stderr.readline()  # the first logged event: the mission is under way
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=30)
-    assert process.returncode == 130, err
-    assert err.strip().splitlines() == ["epiplan sim: interrupted"]
+    assert first and process.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "epiplan sim: interrupted"
+    assert "Traceback" not in err

@@ -105,13 +105,13 @@ def test_sim_run_writes_a_still_picture_and_an_animation_with_particles(tmp_path
 
     png, gif = tmp_path / "at.png", tmp_path / "m.gif"
     assert main(["sim", "run", str(ONE_TASK), "--no-progress", "--png", str(png), "--at", "10.6", "--robot", "uav1",
-                 "--gif", str(gif), "--frame-every", "30"]) == 0
+                 "--gif", str(gif), "--frame-every", "10"]) == 0
     out = capsys.readouterr().out
     assert f"wrote {png} (t = 10.8 s)" in out  # the first step after 10.6 s: uav1 has ruled out ugv2's p1
     with Image.open(png) as image:
         assert image.format == "PNG" and image.size == (990, 660)
     with Image.open(gif) as image:
-        assert image.n_frames == 6 and image.size == (720, 480)  # every 30 s of 114 s, and the end
+        assert image.n_frames == 8 and image.size == (720, 480)  # every 10 s of 53.4 s, the end, the still's step
 
 
 @pytest.mark.parametrize(("extra", "message"), [
