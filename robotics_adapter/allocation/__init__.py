@@ -9,10 +9,12 @@ allocation (ga): cost 22, feasible
   ugv1  makespan 11: task door (arrive 9, start 9, end 11)
 """
 
+from robotics_adapter.allocation.choice import Allocator, Solver, plan
 from robotics_adapter.allocation.exact import allocate_auto, solve_exact
 from robotics_adapter.allocation.genetic import GAConfig, allocate, as_generator
 from robotics_adapter.allocation.instances import random_problem
 from robotics_adapter.allocation.objective import evaluate
+from robotics_adapter.allocation.paper_ga import PAPER_GA, allocate_paper_ga
 from robotics_adapter.allocation.problem import (
     AllocationProblem,
     Gossip,
@@ -38,6 +40,11 @@ __all__ = [
     "euclidean_travel_time",
     "allocate",
     "allocate_auto",
+    "allocate_paper_ga",
+    "PAPER_GA",
+    "Allocator",
+    "Solver",
+    "plan",
     "GAConfig",
     "as_generator",
     "solve_exact",
