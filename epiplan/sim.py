@@ -1,7 +1,7 @@
 """The ``epiplan sim`` sub-commands.
 
-``epiplan sim run [SCENARIO.toml] [--method proposed] [--seed N] [--team uav,ugv,ugv] [--ask "uav1@42: F"]
-[--gif OUT.gif] [--json OUT.json]`` runs one mission (the paper's defaults without a scenario file),
+``epiplan sim run [SCENARIO.toml] [--method proposed] [--allocator auto|paper-ga] [--seed N] [--team uav,ugv,ugv]
+[--ask "uav1@42: F"] [--gif OUT.gif] [--json OUT.json]`` runs one mission (the paper's defaults without a scenario file),
 prints a summary and one ``true``/``false`` line per question, and exits 0 when the mission completed,
 1 when it did not; bad input (a scenario key, an unknown robot or a bad formula in ``--ask``, a time
 outside the mission) exits 2 with a one-line message.
@@ -73,6 +73,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     run.add_argument("--truth", action="append", default=[], metavar="TIME: FORMULA",
                      help="ask whether a formula without modalities is true in the world at TIME s "
                           "(repeatable), e.g. '37: done(tau1)'")
+    run.add_argument("--allocator", metavar="NAME",
+                     help="which allocator the robots run: auto (exact enumeration when small, else the GA with local "
+                          "search) or paper-ga (the paper's plain GA) (default: the scenario's, auto)")
     run.add_argument("--knowledge", choices=("sound", "paper"),
                      help="how robots' K reads: sound (default: true knowledge, what was heard is belief) "
                           "or paper (the paper's KD45 reading)")
@@ -111,6 +114,10 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         scenario = dataclasses.replace(scenario, comms=dataclasses.replace(scenario.comms, global_=True))
     if args.knowledge is not None:
         scenario = scenario.with_knowledge(args.knowledge)
+    if args.allocator is not None:
+        from robotics_adapter.allocation import Allocator
+
+        scenario = scenario.with_allocator(Allocator.parse(args.allocator, "--allocator"))
     return scenario
 
 

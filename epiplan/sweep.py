@@ -1,7 +1,8 @@
 """``epiplan sweep``: run the comparison of methods, resumably, and ``epiplan sweep report DIR``.
 
     epiplan sweep [--teams 2,3,5,8] [--worlds 15] [--faults 0,1,2] [--methods ideal,proposed,flock]
-                  [--seed N] [--scenario BASE.toml] [--jobs N | --dask ADDRESS] [--retry-failed] --out DIR
+                  [--seed N] [--scenario BASE.toml] [--allocator auto|paper-ga] [--jobs N | --dask ADDRESS]
+                  [--retry-failed] --out DIR
     epiplan sweep report DIR
 
 Exit status 0, 2 on bad input (or DIR held by another sweep, or a record that cannot be written), 130 on
@@ -42,6 +43,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     sweep.add_argument("--methods", default="ideal,proposed,flock", help="methods (default ideal,proposed,flock)")
     sweep.add_argument("--seed", type=int, default=0, help="the sweep's seed (default 0)")
     sweep.add_argument("--scenario", type=Path, help="base scenario TOML (default: the paper's values)")
+    sweep.add_argument("--allocator", metavar="NAME",
+                       help="which allocator the robots run: auto (exact enumeration when small, else the GA with local "
+                            "search) or paper-ga (the paper's plain GA) (default: the scenario's, auto)")
     sweep.add_argument("--jobs", type=int, help="worker processes (default: the CPU count)")
     sweep.add_argument("--dask", metavar="ADDRESS", help="run on the dask.distributed scheduler at ADDRESS")
     sweep.add_argument("--out", type=Path, help="the sweep directory (resumed if it exists)")
@@ -81,6 +85,10 @@ def sweep_command(args: argparse.Namespace) -> int:
     base = load_scenario(args.scenario) if args.scenario else Scenario(time_limit_s=SWEEP_TIME_LIMIT_S)
     base = dataclasses.replace(base, world=dataclasses.replace(base.world, obstacles=(), starts_m=()),
                                tasks=dataclasses.replace(base.tasks, placed=()))
+    if args.allocator is not None:
+        from robotics_adapter.allocation import Allocator
+
+        base = base.with_allocator(Allocator.parse(args.allocator, "--allocator"))
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
     spec = SweepSpec(teams=args.teams, worlds=args.worlds, faults=args.faults, methods=methods, seed=args.seed,
                      base=base)

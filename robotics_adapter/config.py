@@ -16,6 +16,7 @@ cell_m, height_m, obstacle_radius_m, obstacles, obstacles_max, obstacles_min, st
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 import tomllib
 import typing
@@ -26,6 +27,7 @@ from typing import Any
 
 from del_core.documents import NestingError, loads_bounded
 from del_core.errors import ConfigError
+from robotics_adapter.allocation.choice import Allocator
 
 __all__ = [
     "MAX_GRID_CELLS",
@@ -359,7 +361,8 @@ def robot_names(team: tuple[str, ...] | list[str]) -> tuple[str, ...]:
 
 @dataclass(frozen=True, slots=True)
 class Scenario:
-    """A whole mission: world, team (names of robot types), sensors, comms, tasks, faults, clock, seed."""
+    """A whole mission: world, team (names of robot types), sensors, comms, tasks, faults, clock, seed, and
+    the allocator the robots run (``allocator = "auto"`` or ``"paper-ga"``)."""
 
     name: str = "paper-default"
     seed: int = 0
@@ -375,6 +378,7 @@ class Scenario:
     faults: FaultConfig = field(default_factory=FaultConfig)
     motion: MotionConfig = field(default_factory=MotionConfig)
     epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
+    allocator: Allocator = Allocator.AUTO
 
     def __post_init__(self) -> None:
         self.validate()
@@ -445,6 +449,10 @@ class Scenario:
     def with_seed(self, seed: int) -> Scenario:
         """A copy with another seed."""
         return dataclasses.replace(self, seed=int(seed))
+
+    def with_allocator(self, allocator: Allocator) -> Scenario:
+        """A copy whose robots allocate with ``allocator``."""
+        return dataclasses.replace(self, allocator=allocator)
 
     def with_knowledge(self, knowledge: str) -> Scenario:
         """A copy whose robots read knowledge as ``"sound"`` or ``"paper"`` (``epistemic.knowledge``)."""
@@ -538,6 +546,11 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
     args = typing.get_args(hint)
     if dataclasses.is_dataclass(hint):
         return _build(typing.cast(type, hint), value, where)  # is_dataclass narrows to class-or-instance
+    if isinstance(hint, type) and issubclass(hint, enum.Enum):
+        choices = [member.value for member in hint]
+        if value not in choices:
+            raise ConfigError(f"key {where!r}: expected one of {', '.join(map(repr, choices))}, got {value!r}")
+        return hint(value)
     if hint is bool:
         if not isinstance(value, bool):
             raise ConfigError(f"key {where!r}: expected true or false, got {value!r}")

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from robotics_adapter.allocation.choice import Allocator, Solver
 from robotics_adapter.config import EpistemicConfig, RobotType
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.mapping import OccupancyGrid
@@ -98,6 +99,7 @@ class MissionInfo:
     epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
     motion: Any = None
     mapping: Any = None
+    allocator: Allocator = Allocator.AUTO
 
 
 Group = Mapping[int, RobotView]
@@ -167,6 +169,10 @@ class Controller(ABC):
     def log(self) -> MissionLog | None:
         """The epistemic story of the mission so far (None: this controller keeps no beliefs)."""
         return None
+
+    def plans_by_solver(self) -> Mapping[Solver, int]:
+        """How many plans each allocation solver has made so far (empty: this controller allocates nothing)."""
+        return {}
 
     def overlay(self) -> Overlay | None:
         """What to draw on top of the next frame (None: nothing)."""

@@ -23,6 +23,7 @@ from typing import Any
 
 from del_core.errors import ConfigError
 from del_core.parsing import as_formula
+from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.controller import BeliefTimeline, Event
 from robotics_adapter.epistemic.readings import History
 from robotics_adapter.epistemic.truth import TruthRecord, truth_at
@@ -94,6 +95,7 @@ class MissionResult:
     connected_fraction: float = 1.0  # share of steps on which the communication graph was connected
     fault_plan: tuple[FaultPlan, ...] = ()
     events: tuple[Event, ...] = ()
+    plans_by_solver: Mapping[Solver, int] = field(default_factory=dict)  # plans made by each allocation solver
     beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
     truth_record: TruthRecord | None = field(default=None, compare=False, repr=False)
 
@@ -187,6 +189,7 @@ class MissionResult:
             ],
             "coverage": [[_ms(t), round(c, 4)] for t, c in self.coverage],
             "wall_time_s": None if reproducible else round(self.wall_time_s, 3),
+            "plans_by_solver": {s.value: n for s, n in sorted(self.plans_by_solver.items(), key=lambda x: x[0].value)},
         }
 
     def to_json(self, reproducible: bool = False) -> str:

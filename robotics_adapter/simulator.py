@@ -28,13 +28,14 @@ from __future__ import annotations
 import logging
 import time
 import typing
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
 
 from del_core.errors import ConfigError
+from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.comms import comm_adjacency, components, edges
 from robotics_adapter.config import Scenario, robot_names
 from robotics_adapter.control import step_dynamics
@@ -178,7 +179,8 @@ class Simulator:
                                 starts=self.world.starts.copy(), dt_s=sc.dt_s, task_radius_m=sc.tasks.radius_m,
                                 lidar_range_m=sc.sensing.lidar_range_m,
                                 comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m,
-                                names=self.names, epistemic=sc.epistemic, motion=sc.motion, mapping=sc.mapping)
+                                names=self.names, epistemic=sc.epistemic, motion=sc.motion, mapping=sc.mapping,
+                                allocator=sc.allocator)
         self._sense()
         self._perceive_tasks()
         self._communicate()
@@ -409,7 +411,8 @@ class Simulator:
                 progress(self.time_s)
             if outcome.terminated or outcome.truncated:
                 break
-        return self.result(controller.name, wall_time_s=time.perf_counter() - start, log=controller.log())
+        return self.result(controller.name, wall_time_s=time.perf_counter() - start, log=controller.log(),
+                           plans=controller.plans_by_solver())
 
     def decisions(self, controller: Controller, views: Sequence[RobotView]) -> list[Command]:
         """Ask ``controller`` once per connected component, with that component's views only."""
@@ -424,9 +427,9 @@ class Simulator:
                 commands[m] = answer[m]
         return [c if c is not None else Command() for c in commands]
 
-    def result(self, controller: str = "", wall_time_s: float = 0.0, log: MissionLog | None = None
-               ) -> MissionResult:
-        """The results record of the mission so far."""
+    def result(self, controller: str = "", wall_time_s: float = 0.0, log: MissionLog | None = None,
+               plans: Mapping[Solver, int] | None = None) -> MissionResult:
+        """The results record of the mission so far; ``plans``: how many plans each solver made."""
         sc = self.scenario
         at_base = self.at_base()
         tasks = tuple(
@@ -452,6 +455,7 @@ class Simulator:
             events=tuple(log.events) if log is not None else (),
             beliefs=log.beliefs if log is not None else None,
             truth_record=log.truth if log is not None else None,
+            plans_by_solver={s: n for s, n in (plans or {}).items() if n},
         )
 
 

@@ -9,7 +9,7 @@ allocation (ga): cost 22, feasible
   ugv1  makespan 11: task door (arrive 9, start 9, end 11)
 """
 
-from robotics_adapter.allocation.choice import Allocator, Solver, plan
+from robotics_adapter.allocation.choice import Allocator, Planner, Solver, plan
 from robotics_adapter.allocation.exact import allocate_auto, solve_exact
 from robotics_adapter.allocation.genetic import GAConfig, allocate, as_generator
 from robotics_adapter.allocation.instances import random_problem
@@ -45,6 +45,7 @@ __all__ = [
     "Allocator",
     "Solver",
     "plan",
+    "Planner",
     "GAConfig",
     "as_generator",
     "solve_exact",

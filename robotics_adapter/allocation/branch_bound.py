@@ -18,6 +18,10 @@ has worked still has to get back from somewhere. Nodes whose bound reaches the b
 searched depth first, the lowest bound first, ``chunk`` nodes at a time (one numpy pass per chunk).
 States reached twice (same tasks done, same robots told, same places, times and work) are searched once.
 
+Precedence (``Task.after``): a task event is possible once the tasks it comes after are done, at the
+latest of its crew's arrivals and their ends (their end times are part of the state). The bound ignores
+precedence, which only delays, so it stays a lower bound.
+
 >>> from robotics_adapter.allocation.problem import AllocationProblem, Robot, Task
 >>> p = AllocationProblem(
 ...     [Robot("a", ["ground"], position=(0, 0)), Robot("b", ["ground"], particles=[(10, 0)])],
@@ -105,10 +109,12 @@ class _Nodes:
     last: np.ndarray  # (K,) time of the last event
     history: np.ndarray  # (K, D) the events taken, -1 after the last
     bound: np.ndarray  # (K,) lower bound of every leaf below
+    ends: np.ndarray  # (K, m) when each task done ended (0 for the others)
 
     def take(self, index: np.ndarray) -> _Nodes:
         return _Nodes(self.done[index], self.told[index], self.loc[index], self.clock[index],
-                      self.worked[index], self.last[index], self.history[index], self.bound[index])
+                      self.worked[index], self.last[index], self.history[index], self.bound[index],
+                      self.ends[index])
 
     def __len__(self) -> int:
         return len(self.done)
@@ -151,6 +157,11 @@ class _Search:
         self.crew_robot = np.where(real, crews, 0)
         self.crew_cell = self.crew_robot * m + self.ev.task_of[:, None]  # ... and its (robot, task) cell
         self.crew_work = self.duration[self.ev.task_of] * real.sum(axis=1)  # every member stays to the end
+        task_event = self.ev.target < 0
+        self.event_after = np.zeros((len(self.ev.column), m), dtype=bool)  # (E, m): the tasks it waits for
+        self.event_after[task_event] = c.after[self.ev.column[task_event]]
+        self.event_waits = np.array([sum(1 << int(s) for s in np.flatnonzero(row)) for row in self.event_after],
+                                    dtype=np.int64)
 
     def root(self) -> _Nodes:
         c = self.c
@@ -158,7 +169,8 @@ class _Search:
         nodes = _Nodes(np.zeros(1, dtype=np.int64), np.array([told], dtype=np.int64),
                        np.arange(c.n, dtype=np.int64)[None], c.free_at[None].astype(float).copy(),
                        np.zeros((1, c.n), dtype=bool), np.zeros(1),
-                       np.full((1, c.m + int((~c.connected).sum())), -1, dtype=np.int64), np.zeros(1))
+                       np.full((1, c.m + int((~c.connected).sum())), -1, dtype=np.int64), np.zeros(1),
+                       np.zeros((1, c.m)))
         nodes.bound = self.bounds(nodes)
         return nodes
 
@@ -221,12 +233,16 @@ class _Search:
         crew_loc = loc[:, ev.crew]  # (K, E, W)
         arrive = clock[:, ev.crew] + self.travel[ev.crew[None], crew_loc, ev.column[None, :, None]]
         when = arrive.max(axis=2)  # (K, E)
+        if c.ordered:  # not before the tasks it waits for end
+            when = np.maximum(when, np.where(self.event_after[None], s.ends[:, None, :], -np.inf).max(axis=2))
         is_task = ev.target < 0
         bit = np.where(is_task, np.left_shift(1, np.where(is_task, ev.column, 0)), 0)
         target_bit = np.where(is_task, 0, np.left_shift(1, np.maximum(ev.target, 0)))
         fresh = np.where(is_task[None], (s.done[:, None] & bit[None]) == 0, (s.told[:, None] & target_bit[None]) == 0)
         ready = (s.told[:, None] & ev.crew_bits[None]) == ev.crew_bits[None]
         ok = fresh & ready & ((when >= s.last[:, None] - _EPS) if ordered else True)
+        if c.ordered:
+            ok &= (s.done[:, None] & self.event_waits[None]) == self.event_waits[None]
         k, e = np.nonzero(ok)
         child = s.take(k)
         t = when[k, e]
@@ -239,6 +255,10 @@ class _Search:
             child.clock[rows, r] = end[rows]
             child.loc[rows, r] = n + ev.column[e[rows]]
             child.worked[rows, r] = True
+        if c.ordered:
+            child.ends = child.ends.copy()
+            tasks = np.flatnonzero(is_task[e])
+            child.ends[tasks, ev.column[e[tasks]]] = end[tasks]
         gossip = np.flatnonzero(~is_task[e])
         j = ev.target[e[gossip]]
         child.clock[gossip, j] = np.maximum(c.free_at[j], t[gossip])
@@ -300,8 +320,8 @@ class _Search:
 
 
 def _first_of_each_state(s: _Nodes) -> np.ndarray:
-    """The indices (ascending) of one node per state (same tasks done, robots told, places, times, work
-    and last event).
+    """The indices (ascending) of one node per state (same tasks done, robots told, places, times, work,
+    last event and, with precedence, ends of the tasks done).
 
     Rows are sorted by a 64-bit hash of the state and a row is dropped only when it equals the row
     before it, so a collision of hashes can keep a duplicate but never drops a distinct state.
@@ -309,7 +329,8 @@ def _first_of_each_state(s: _Nodes) -> np.ndarray:
     if len(s) < 2:
         return np.arange(len(s))
     key = np.concatenate([s.done[:, None], s.told[:, None], s.loc, np.round(s.clock * 1e6).astype(np.int64),
-                          s.worked.astype(np.int64), np.round(s.last * 1e6).astype(np.int64)[:, None]], axis=1)
+                          s.worked.astype(np.int64), np.round(s.last * 1e6).astype(np.int64)[:, None]]
+                         + ([np.round(s.ends * 1e6).astype(np.int64)] if s.ends.any() else []), axis=1)
     weights = np.random.default_rng(0).integers(1, 2**62, size=key.shape[1], dtype=np.int64) | 1
     with np.errstate(over="ignore"):
         order = np.argsort((key * weights).sum(axis=1), kind="stable")

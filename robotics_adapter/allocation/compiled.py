@@ -60,6 +60,13 @@ class Compiled:
     needs: tuple[tuple[tuple[int, int], ...], ...]  # per task: (capability index, count) pairs
     capability_sets: tuple[frozenset[int], ...]  # per robot: its capability indices
     gossip_of: tuple[tuple[int, ...], ...]  # per robot: its gossip columns, in particle order
+    after: np.ndarray  # (m, m) bool: task t comes after task s (``after[t, s]``)
+    predecessors: tuple[tuple[int, ...], ...]  # per task: the tasks it comes after
+
+    @property
+    def ordered(self) -> bool:
+        """Whether some task must wait for another (the problem has precedence)."""
+        return bool(self.after.any())
 
     def column_step(self, column: int) -> Step:
         """The plan step a column stands for."""
@@ -133,6 +140,9 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
     travel = tt[:, : n + n_columns, n + entry] + search[:, None, :]
     to_base = tt[:, : n + n_columns, base_pt]
 
+    after = np.zeros((m, m), dtype=bool)
+    for t, task in enumerate(tasks):
+        after[t, [problem.task_index(b) for b in task.after]] = True
     useful = [
         [c for c in range(m) if capabilities[i][requires[c] > 0].any()]
         + [c for c in range(m, n_columns) if target[c] != i]
@@ -164,6 +174,8 @@ def compile_problem(problem: AllocationProblem) -> Compiled:
         needs=tuple(tuple((int(k), int(v)) for k, v in enumerate(row) if v > 0) for row in requires),
         capability_sets=tuple(frozenset(int(k) for k in np.flatnonzero(row)) for row in capabilities),
         gossip_of=tuple(tuple(int(c) for c in np.flatnonzero(target == j)) for j in range(n)),
+        after=after,
+        predecessors=tuple(tuple(int(s) for s in np.flatnonzero(row)) for row in after),
     )
 
 

@@ -7,7 +7,8 @@ column loops on itself, the depot's own loop is "idle"). Times are integers in `
   the robot leaves its known position at ``free_at``, or -- disconnected -- the particle of the gossip
   step that informs it, when that step arrives there (and not before ``free_at``);
 * a task starts once every robot assigned to it has arrived (``start[t] >= arrive[i, t]``) and ends
-  ``duration`` later; a gossip step ends when it arrives;
+  ``duration`` later, and not before the tasks it comes after end (``start[t] >= start[s] + duration[s]``);
+  a gossip step ends when it arrives;
 * each task's capabilities are covered; a disconnected robot is gossiped at most once, and exactly once
   when it has steps of its own;
 * a robot's makespan is its last end (plus the way back to base when the problem asks for it), 0 idle;
@@ -123,6 +124,8 @@ def solve_cpsat(
         for i in range(n):
             if (i, t) in visit:
                 model.add(start[t] >= arrive[i, t]).only_enforce_if(visit[i, t])
+        for s in c.predecessors[t]:
+            model.add(start[t] >= start[s] + duration[s])
 
     def end(i: int, x: int):  # type: ignore[no-untyped-def]
         return start[x] + duration[x] if x < m else arrive[i, x]

@@ -6,12 +6,14 @@ finishes its last step (0 for a robot with nothing to do) plus ``penalty`` per v
 Timing rules. A robot starts at its ``free_at`` from its known position; a disconnected robot starts when
 it is gossiped (not before its ``free_at``) from the particle where it is met. A robot's next step starts
 when its previous one ends. A task starts when the last of its assigned robots arrives; every assigned
-robot stays until it ends. A gossip step travels through the target's particles ``0, 1, ..., b`` and ends on
-arrival at particle ``b``. ``ReturnToBase`` travels to the base.
+robot stays until it ends; a task that comes after others (``Task.after``) starts no earlier than the
+last of them ends, its crew waiting at its place. A gossip step travels through the target's particles
+``0, 1, ..., b`` and ends on arrival at particle ``b``. ``ReturnToBase`` travels to the base.
 
 Violations (each adds ``penalty``): a robot-capability a task lacks (counting every required capability an
 assigned robot has, as in the paper's integer program); a step that can never start (its robot is never
-informed, or robots wait for one another in a cycle); a robot gossiped again after its first gossip step
+informed, robots wait for one another in a cycle, or a task waits for one that is never done or that
+comes later in the same robot's order); a robot gossiped again after its first gossip step
 (the first in robot order, then plan order, is the one that informs it).
 
 >>> from robotics_adapter.allocation.problem import AllocationProblem, PerformTask, Robot, Task
@@ -55,7 +57,8 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     """Schedule genes ``(P, n, T)`` (each row: distinct columns in order, then ``-1``) with return flags ``(P, n)``.
 
     The schedule is built in rounds: each round every robot whose next step can start (its robot informed;
-    for a task, every assigned robot has reached it in its own order) resolves it. Steps left when no
+    for a task, every assigned robot has reached it in its own order and the tasks it comes after are
+    done) resolves it. Steps left when no
     round makes progress can never start. ``detail`` also records every step's arrival and start (else
     those arrays are ``nan``). Individuals and robots are flattened to one axis for speed.
     """
@@ -102,13 +105,19 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     loc = robot.copy()
     arrival_at = np.full(size * t if detail else 0, np.nan)
     start_at = np.full(size * t if detail else 0, np.nan)
+    ordered = c.ordered
+    task_end = np.full((pop, m), np.inf)  # when each task ended (inf: not yet); read only with precedence
     while True:
         cur = flat[row_start + ptr]
         active = (cur >= 0) & informed
         on_task = active & (cur < m)
         key = np.where(on_task, not_at_task - m + cur, not_at_task)
         present = np.bincount(key, minlength=keys)
-        r = np.flatnonzero(active & (~on_task | (present[key] == need[key])))
+        ready = active & (~on_task | (present[key] == need[key]))
+        if ordered:  # a task whose predecessors are not all done waits
+            waiting = (c.after[None] & np.isinf(task_end)[:, None, :]).any(axis=2)  # (P, m)
+            ready &= ~on_task | ~waiting[member, np.where(on_task, cur, 0)]
+        r = np.flatnonzero(ready)
         if not r.size:
             break
         col, rkey = cur[r], key[r]
@@ -116,6 +125,11 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
         latest = np.full(keys, -np.inf)
         np.maximum.at(latest, rkey, arrive)
         start = np.where(col < m, latest[rkey], arrive)
+        if ordered:
+            on = col < m
+            before = np.where(c.after[None], task_end[:, None, :], -np.inf).max(axis=2)  # (P, m) last end
+            start = np.where(on, np.maximum(start, before[member[r], np.where(on, col, 0)]), start)
+            task_end[member[r[on]], col[on]] = start[on] + c.duration[col[on]]
         if detail:
             done = r * t + ptr[r]
             arrival_at[done], start_at[done] = arrive, start

@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from del_core.errors import ConfigError
+from robotics_adapter.allocation.precedence import find_cycle
 
 __all__ = [
     "Point",
@@ -137,24 +138,30 @@ class Robot:
 
 @dataclass(frozen=True, slots=True)
 class Task:
-    """A discovered task: where, how many robots of each capability, and how long it lasts.
+    """A discovered task: where, how many robots of each capability, how long it lasts, and which tasks
+    must be done before it starts.
 
     ``requires`` maps a capability to a count. As in the paper's integer program, an assigned robot counts
-    towards every required capability it has.
+    towards every required capability it has. ``after`` names tasks of the same problem (the paper's
+    "complex tasks" with precedence relations): this task starts no earlier than they all end.
 
     Examples
     --------
     >>> Task("lift", (2, 3), {"ground": 2}, duration=5).requires
     (('ground', 2),)
+    >>> Task("lift", (2, 3), {"ground": 2}, after=["open", "open"]).after
+    ('open',)
     """
 
     id: str
     position: Point
     requires: tuple[tuple[str, int], ...]
     duration: float = 0.0
+    after: tuple[str, ...] = ()
 
     def __init__(
-        self, id: str, position: Sequence[float], requires: Mapping[str, int], *, duration: float = 0.0
+        self, id: str, position: Sequence[float], requires: Mapping[str, int], *, duration: float = 0.0,
+        after: Iterable[str] = (),
     ) -> None:
         if not isinstance(id, str) or not id:
             raise ConfigError(f"task id must be a non-empty string, got {id!r}")
@@ -169,10 +176,16 @@ class Task:
         duration = _number(duration, f"task {id!r}: duration")
         if not duration >= 0:
             raise ConfigError(f"task {id!r}: duration must be a non-negative time, got {duration!r}")
+        before = tuple(dict.fromkeys(after)) if not isinstance(after, str) else (after,)
+        if not all(isinstance(b, str) and b for b in before):
+            raise ConfigError(f"task {id!r}: after must name tasks, got {after!r}")
+        if id in before:
+            raise ConfigError(f"task {id!r}: a task cannot come after itself")
         object.__setattr__(self, "id", id)
         object.__setattr__(self, "position", _point(position, f"task {id!r}"))
         object.__setattr__(self, "requires", needs)
         object.__setattr__(self, "duration", float(duration))
+        object.__setattr__(self, "after", before)
 
 
 @dataclass(frozen=True, slots=True)
@@ -279,6 +292,13 @@ class AllocationProblem:
         task_index = {t.id: i for i, t in enumerate(tasks_t)}
         if len(robot_index) != len(robots_t) or len(task_index) != len(tasks_t):
             raise ConfigError("robot ids and task ids must be unique")
+        for task in tasks_t:
+            unknown = [b for b in task.after if b not in task_index]
+            if unknown:
+                raise ConfigError(f"task {task.id!r}: after names unknown task {unknown[0]!r}")
+        cycle = find_cycle({t.id: t.after for t in tasks_t})
+        if cycle:
+            raise ConfigError(f"tasks wait for one another in a cycle: {' after '.join(cycle)}")
         connected = [r.id for r in robots_t if r.connected]
         if not connected:
             raise ConfigError("at least one robot (the allocator) must be connected")

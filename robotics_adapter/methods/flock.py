@@ -16,8 +16,8 @@ pair within 10 m, which the ring and the task visits do not always keep, and the
 that robots "travel within a 10 m communication range of each other", which connectedness already
 gives for relaying.)
 
-Tasks are allocated by the same allocator as the other methods (``allocate_auto``: exact when tiny,
-else the GA), on the true team (everyone is connected, so there are no particles), whenever the set of
+Tasks are allocated by the same allocator as the other methods (the scenario's ``allocator``: by default
+``allocate_auto``, exact when tiny, else the GA), on the true team (everyone is connected, so there are no particles), whenever the set of
 open tasks changes; the flock visits them in the order of the plan's start times.
 """
 
@@ -28,7 +28,7 @@ from collections.abc import Mapping
 import networkx as nx
 import numpy as np
 
-from robotics_adapter.allocation import AllocationProblem, PerformTask, Robot, Task, allocate_auto
+from robotics_adapter.allocation import AllocationProblem, PerformTask, Planner, Robot, Solver, Task
 from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
@@ -59,6 +59,7 @@ class FlockController(Controller):
         n = len(info.team)
         self.info = info
         self.capabilities = [info.robot_types[t].capabilities for t in info.team]
+        self.planner = Planner(info.allocator)
         angles = 2 * np.pi * np.arange(n) / max(n, 1)
         self.offsets = self.spacing_m * np.stack([np.cos(angles), np.sin(angles)], axis=1)
         self.order: list[str] = []          # open tasks in the plan's order of start times
@@ -174,6 +175,9 @@ class FlockController(Controller):
                 return Command(velocity=(float(velocity[0]), float(velocity[1])))
         return Command()
 
+    def plans_by_solver(self) -> Mapping[Solver, int]:
+        return self.planner.counts
+
     def _plan(self, time_s: float, group: Group, movable: list[int], open_tasks: Mapping) -> None:
         self.planned = frozenset(open_tasks)
         self.order, self.crews = [], {}
@@ -187,7 +191,7 @@ class FlockController(Controller):
         blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
         problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
                                     allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))
-        plan = allocate_auto(problem, seed=int(round(time_s * 1000)))
+        plan = self.planner(problem, seed=int(round(time_s * 1000)))
         start: dict[str, float] = {}
         for robot_plan in plan.plans:
             k = self.info.names.index(robot_plan.robot)

@@ -18,6 +18,7 @@ import numpy as np
 from scipy import stats
 
 from del_core.atomic import atomic_path, atomic_write_text
+from robotics_adapter.sweep.solvers import solver_table
 from robotics_adapter.sweep.store import read_records
 
 __all__ = ["report", "PAPER_TABLE_I", "summarise"]
@@ -119,6 +120,7 @@ def report(out: Path, *, picture: bool = True) -> str:
     for method in methods:
         lines.append(f"| {method} | " + " | ".join(
             f"{cells[(method, f)]['mean_work']:.1f}" if (method, f) in cells else "-" for f in faults) + " |")
+    lines += solver_table(records)
     failures = [(m, f, e) for (m, f), c in sorted(cells.items()) for e in c["failed"]]
     if failures:
         lines += ["", f"Missions not completed ({len(failures)}):", ""]

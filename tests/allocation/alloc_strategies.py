@@ -95,6 +95,7 @@ def reference(problem: AllocationProblem, plans: dict[str, list]) -> tuple[float
     where = {rid: team[rid].position for rid in team}
     done = dict.fromkeys(team, 0)
     last = dict.fromkeys(team, 0.0)
+    ended: dict[str, float] = {}  # task -> when it ended
     progress = True
     while progress:
         progress = False
@@ -119,8 +120,11 @@ def reference(problem: AllocationProblem, plans: dict[str, list]) -> tuple[float
                 continue
             task = tasks[step.task]
             crew = [q for q in team if step in body[q]]
-            if all(known[q] and done[q] < len(body[q]) and body[q][done[q]] == step for q in crew):
-                begin = max(now[q] + _travel(problem, team[q], where[q], task.position) for q in crew)
+            waited = all(s in ended for s in task.after)
+            if waited and all(known[q] and done[q] < len(body[q]) and body[q][done[q]] == step for q in crew):
+                begin = max([now[q] + _travel(problem, team[q], where[q], task.position) for q in crew]
+                            + [ended[s] for s in task.after])
+                ended[task.id] = begin + task.duration
                 for q in crew:
                     now[q] = last[q] = begin + task.duration
                     where[q] = task.position
@@ -136,3 +140,12 @@ def reference(problem: AllocationProblem, plans: dict[str, list]) -> tuple[float
             violations += goes_home[rid] and not finished
             total += last[rid]
     return total + problem.penalty * violations, violations
+
+
+@st.composite
+def with_precedence(draw: st.DrawFn, problem: AllocationProblem) -> AllocationProblem:
+    """``problem`` with random precedence: each task may come after some of the tasks listed before it."""
+    tasks = [Task(t.id, t.position, dict(t.requires), duration=t.duration,
+                  after=[s.id for s in problem.tasks[:k] if draw(st.booleans())])
+             for k, t in enumerate(problem.tasks)]
+    return AllocationProblem(problem.robots, tasks, base=problem.base, return_to_base=problem.return_to_base)

@@ -51,7 +51,7 @@ def test_the_choice_names_its_solver():
     assert plan(big, Allocator.AUTO, seed=0)[1] is Solver.GA
 
 
-def test_unknown_allocator_is_one_line_naming_the_key():
-    with pytest.raises(ConfigError, match=r"^key 'allocator': unknown allocator 'best' \(choose one of: auto, "
+def test_unknown_allocator_is_one_line_naming_the_option():
+    with pytest.raises(ConfigError, match=r"^--allocator: unknown allocator 'best' \(choose one of: auto, "
                                           r"paper-ga\)$"):
-        Allocator.parse("best")
+        Allocator.parse("best", "--allocator")

@@ -7,6 +7,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from robotics_adapter.allocation import Planner, Solver
 from robotics_adapter.controller import Command, Controller, Event, Group, MissionInfo, MissionLog, Overlay
 from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
 from robotics_adapter.epistemic.readings import MissionKnowledge
@@ -48,6 +49,7 @@ class EpistemicController(Controller):
         self.weights = np.array([info.robot_types[t].coverage_weight for t in info.team], dtype=float)
         self.top_speeds = np.array([info.robot_types[t].speed_mps for t in info.team], dtype=float)
         self.capabilities = [frozenset(info.robot_types[t].capabilities) for t in info.team]
+        self.planner = Planner(info.allocator)
         # the last global snapshot; before the first, the briefing (every start and top speed, an unknown
         # map, no plan), so a team that starts out of each other's range has a common belief too
         self._snapshot: tuple[float, np.ndarray, np.ndarray, np.ndarray, list[list[PlanLeg]]] = (
@@ -60,6 +62,9 @@ class EpistemicController(Controller):
 
     def log(self) -> MissionLog:
         return MissionLog(events=self.events, beliefs=self.knowledge.history, truth=self.truth)
+
+    def plans_by_solver(self) -> Mapping[Solver, int]:
+        return self.planner.counts
 
     def overlay(self) -> Overlay:
         epoch = next((m.epoch for m in self.minds if m.epoch is not None), None)

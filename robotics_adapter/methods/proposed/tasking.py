@@ -13,7 +13,6 @@ from robotics_adapter.allocation import (
     ReturnToBase,
     Robot,
     Task,
-    allocate_auto,
 )
 from robotics_adapter.controller import Group, KnownTask, RobotView
 from robotics_adapter.epistemic.atoms import Status, done, present
@@ -119,7 +118,7 @@ def allocate(ctrl: EpistemicController, time_s: float, minds: list[Mind], group:
         blocked = inflate(view.map.occupied, ctrl.info.motion.inflation_m / ctrl.info.grid.cell_m)
         problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(ctrl.info.grid, blocked),
                                     allocator=robots[0].id, base=tuple(float(x) for x in ctrl.info.base_xy))
-        plan = allocate_auto(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
+        plan = ctrl.planner(problem, seed=int(round(time_s * 1000)) * 31 + leader.index)
         steps = without_idle_gossip(plan.steps())
         text = plan_text(plan, first, steps) + (f"; {text}" if text else "")
         # only the members hear the plan: each is now promised to its tasks and released from the others
