@@ -28,6 +28,7 @@ from typing import Any
 from del_core.documents import NestingError, loads_bounded
 from del_core.errors import ConfigError
 from robotics_adapter.allocation.choice import Allocator
+from robotics_adapter.allocation.precedence import find_cycle
 
 __all__ = [
     "MAX_GRID_CELLS",
@@ -210,11 +211,22 @@ class CommsConfig:
 
 @dataclass(frozen=True, slots=True)
 class PlacedTask:
-    """A task fixed in the scenario file (scripted missions): where, what it needs, how long."""
+    """A task fixed in the scenario file (scripted missions): where, what it needs, how long, and the
+    placed tasks that must be done before it (``after = ["tau1"]``: ``tau<k>`` is the k-th placed task,
+    whatever order the team discovers them in)."""
 
     position: tuple[float, float]
     requires: Mapping[str, int]
     duration_s: float = 3.0
+    after: tuple[str, ...] = ()
+
+    def predecessors(self) -> tuple[int, ...]:
+        """The indices in ``tasks.placed`` of the tasks named in ``after`` (validated names).
+
+        >>> PlacedTask((1.0, 2.0), {"ground": 1}, after=("tau1", "tau3")).predecessors()
+        (0, 2)
+        """
+        return tuple(int(name[3:]) - 1 for name in self.after)
 
 
 @dataclass(frozen=True, slots=True)
@@ -426,7 +438,8 @@ class Scenario:
                               f"(lidar_range_m / (cell_m * sample_step_cells)) exceed {MAX_RAY_SAMPLES}")
 
     def _validate_placed_tasks(self) -> None:
-        """Every placed task needs known capabilities, and the team can staff it all at once."""
+        """Every placed task needs known capabilities, the team can staff it all at once, and ``after``
+        names other placed tasks (``tau1`` ... ``tau<N>``) without a cycle."""
         from robotics_adapter.tasks import can_staff  # robotics_adapter.tasks imports this module
 
         known = {c for kind in self.robot_types.values() for c in kind.capabilities}
@@ -441,6 +454,18 @@ class Scenario:
                 wanted = ", ".join(f"{cap}={n}" for cap, n in sorted(task.requires.items()))
                 raise ConfigError(f"key {where!r}: the team ({', '.join(self.team)}) cannot staff "
                                   f"{{{wanted}}} at once")
+        names = [f"tau{k + 1}" for k in range(len(self.tasks.placed))]
+        for k, task in enumerate(self.tasks.placed):
+            where = f"tasks.placed[{k}].after"
+            for name in task.after:
+                if name not in names:
+                    raise ConfigError(f"key {where!r}: unknown task {name!r} (the placed tasks are "
+                                      f"tau1 to tau{len(names)}, in the order listed)")
+                if name == names[k]:
+                    raise ConfigError(f"key {where!r}: {name} cannot come after itself")
+        cycle = find_cycle({names[k]: t.after for k, t in enumerate(self.tasks.placed)})
+        if cycle:
+            raise ConfigError(f"key 'tasks.placed': tasks wait for one another in a cycle: {' after '.join(cycle)}")
 
     def with_team(self, team: tuple[str, ...]) -> Scenario:
         """A copy with another team (validated)."""

@@ -31,8 +31,9 @@ __all__ = ["KnownTask", "Sighting", "RobotView", "Command", "MissionInfo", "Cont
 
 @dataclass(frozen=True, slots=True)
 class KnownTask:
-    """A task as a robot knows it: where, what it needs, how long, when first seen, whether done, and its
-    name in formulas (``tau1``, ``tau2``, ... in the order the team first discovered the tasks)."""
+    """A task as a robot knows it: where, what it needs, how long, when first seen, whether done, its
+    name in formulas (``tau1``, ``tau2``, ... in the order the team first discovered the tasks), and the
+    ids of the tasks that must be done before it."""
 
     id: int
     position: tuple[float, float]
@@ -41,6 +42,7 @@ class KnownTask:
     discovered_at_s: float
     completed: bool = False
     name: str = ""
+    after: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)

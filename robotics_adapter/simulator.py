@@ -25,6 +25,7 @@ controller by method name).
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 import typing
@@ -290,7 +291,7 @@ class Simulator:
                     self.task_names[k] = f"tau{sum(n is not None for n in self.task_names) + 1}"
                     log.info("t=%.1fs %s discovered %s", self.time_s, self.names[r], self._task_label(k))
                 self.knowledge[r].tasks[task.id] = KnownTask(task.id, task.position, task.requires, task.duration_s,
-                                                             self.time_s, done, self.task_names[k] or "")
+                                                             self.time_s, done, self.task_names[k] or "", task.after)
             elif done and not known.completed:
                 self.knowledge[r].tasks[task.id] = _completed(known)
         self.timings["sensing"] += time.perf_counter() - t0
@@ -470,7 +471,7 @@ def _xy(p: np.ndarray) -> tuple[float, float]:
 
 
 def _completed(task: KnownTask) -> KnownTask:
-    return KnownTask(task.id, task.position, task.requires, task.duration_s, task.discovered_at_s, True, task.name)
+    return dataclasses.replace(task, completed=True)
 
 
 def _merge_knowledge(group: list[_Knowledge]) -> None:

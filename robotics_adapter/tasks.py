@@ -1,7 +1,8 @@
 """Tasks (position, required capabilities as counts, duration) and faults (a speed cut at a time).
 
 A task is done once robots able to fill every required slot stay *simultaneously* within its radius
-``r_c`` for its whole duration; leaving resets the clock.
+``r_c`` for its whole duration; leaving resets the clock. A task that comes after others (``after``)
+makes no progress until they are all done.
 
 >>> can_staff({"ground": 2}, [{"ground"}, {"aerial"}])
 False
@@ -23,12 +24,14 @@ __all__ = ["MissionTask", "Fault", "TaskTracker", "can_staff", "staffed_slots", 
 
 @dataclass(frozen=True, slots=True)
 class MissionTask:
-    """A stationary task ``(x, y, R, delta)``; ``requires`` maps capability to robot count."""
+    """A stationary task ``(x, y, R, delta)``; ``requires`` maps capability to robot count; ``after``: the
+    ids of the tasks that must be done before it."""
 
     id: int
     position: tuple[float, float]
     requires: Mapping[str, int]
     duration_s: float
+    after: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,9 +101,12 @@ class TaskTracker:
             return []
         near = np.hypot(*(positions[None, :, :] - self._xy[:, None, :]).transpose(2, 0, 1)) <= self.radius_m
         done: list[int] = []
+        ended = [c is not None for c in self.completed_at]  # before this step: a successor starts after it
         for k, task in enumerate(self.tasks):
-            if self.completed_at[k] is not None:
+            if ended[k]:
                 continue
+            if not all(ended[s] for s in task.after):
+                continue  # its predecessors are not all done: nothing can start it yet
             present = [capabilities[int(r)] for r in np.flatnonzero(near[k])]
             if present and can_staff(task.requires, present):
                 self.progress_s[k] += dt

@@ -101,8 +101,8 @@ def _place_tasks(scenario: Scenario, grid: GridSpec, occupied: np.ndarray, base:
                  rng: np.random.Generator) -> tuple[MissionTask, ...]:
     cfg = scenario.tasks
     if cfg.placed:
-        placed = tuple(MissionTask(k, (float(t.position[0]), float(t.position[1])), dict(t.requires), t.duration_s)
-                       for k, t in enumerate(cfg.placed))
+        placed = tuple(MissionTask(k, (float(t.position[0]), float(t.position[1])), dict(t.requires), t.duration_s,
+                                   t.predecessors()) for k, t in enumerate(cfg.placed))
         for k, task in enumerate(placed):
             if not grid.inside(np.asarray(task.position)) or occupied[grid.to_cell(np.asarray(task.position))]:
                 raise ConfigError(f"key 'tasks.placed[{k}].position': outside the world or inside an obstacle")

@@ -28,13 +28,14 @@ from collections.abc import Mapping
 import networkx as nx
 import numpy as np
 
-from robotics_adapter.allocation import AllocationProblem, PerformTask, Planner, Robot, Solver, Task
+from robotics_adapter.allocation import AllocationProblem, PerformTask, Planner, Robot, Solver
 from robotics_adapter.comms import comm_adjacency, components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.travel import GridTravelTimes
 from robotics_adapter.geometry import segment_clear
 from robotics_adapter.navigation import NAV_UNREACHABLE, retire_goal
+from robotics_adapter.plannable import plannable
 from robotics_adapter.planning import inflate
 
 __all__ = ["FlockController"]
@@ -187,7 +188,9 @@ class FlockController(Controller):
         robots = [Robot(self.info.names[k], self.capabilities[k],
                         speed=float(group[k].speed_mps * group[k].speed_factor),
                         position=(float(group[k].position[0]), float(group[k].position[1]))) for k in movable]
-        tasks = [Task(t.name, t.position, dict(t.requires), duration=t.duration_s) for t in open_tasks.values()]
+        tasks = plannable(list(open_tasks.values()), view.tasks.values())
+        if not tasks:
+            return
         blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)
         problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(self.info.grid, blocked),
                                     allocator=robots[0].id, base=tuple(float(x) for x in self.info.base_xy))

@@ -12,7 +12,6 @@ from robotics_adapter.allocation import (
     PerformTask,
     ReturnToBase,
     Robot,
-    Task,
 )
 from robotics_adapter.controller import Group, KnownTask, RobotView
 from robotics_adapter.epistemic.atoms import Status, done, present
@@ -26,6 +25,7 @@ from robotics_adapter.methods.proposed.plans import (
     without_idle_gossip,
 )
 from robotics_adapter.methods.proposed.steering import believed_gone
+from robotics_adapter.plannable import plannable
 from robotics_adapter.planning import inflate
 from robotics_adapter.tasks import can_staff
 
@@ -113,8 +113,9 @@ def allocate(ctrl: EpistemicController, time_s: float, minds: list[Mind], group:
     open_tasks = [t for t in leader.open_tasks() if t.name not in held]
     steps: dict[str, tuple[Any, ...]] = {}
     text = "keep: " + ", ".join(sorted(held)) if held else ""
+    tasks = plannable(open_tasks, leader.tasks.values())
+    open_tasks = [t for t in open_tasks if any(x.id == t.name for x in tasks)]
     if open_tasks:
-        tasks = [Task(t.name, t.position, dict(t.requires), duration=t.duration_s) for t in open_tasks]
         blocked = inflate(view.map.occupied, ctrl.info.motion.inflation_m / ctrl.info.grid.cell_m)
         problem = AllocationProblem(robots, tasks, travel_time=GridTravelTimes(ctrl.info.grid, blocked),
                                     allocator=robots[0].id, base=tuple(float(x) for x in ctrl.info.base_xy))
