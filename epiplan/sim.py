@@ -1,10 +1,10 @@
 """The ``epiplan sim`` sub-commands.
 
-``epiplan sim run [SCENARIO.toml] [--method proposed] [--allocator auto|paper-ga] [--seed N] [--team uav,ugv,ugv]
-[--ask "uav1@42: F"] [--gif OUT.gif] [--json OUT.json]`` runs one mission (the paper's defaults without a scenario file),
-prints a summary and one ``true``/``false`` line per question, and exits 0 when the mission completed,
-1 when it did not; bad input (a scenario key, an unknown robot or a bad formula in ``--ask``, a time
-outside the mission) exits 2 with a one-line message.
+``epiplan sim run [SCENARIO.toml] [--method proposed] [--allocator auto|paper-ga] [--seed N] [--team
+uav,ugv,ugv] [--ask "uav1@42: F"] [--gif OUT.gif] [--json OUT.json]`` runs one mission (the paper's defaults
+without a scenario file), prints a summary and one ``true``/``false`` line per question, and exits 0 when
+the mission completed, 1 when it did not; bad input (a scenario key, an unknown robot or a bad formula in
+``--ask``, a time outside the mission) exits 2 with a one-line message.
 
 Registering the command imports nothing of the robots: the handler imports the simulator when it runs,
 and the method names are read from :data:`robotics_adapter.methods.METHODS` only when argparse asks

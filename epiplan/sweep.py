@@ -44,8 +44,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     sweep.add_argument("--seed", type=int, default=0, help="the sweep's seed (default 0)")
     sweep.add_argument("--scenario", type=Path, help="base scenario TOML (default: the paper's values)")
     sweep.add_argument("--allocator", metavar="NAME",
-                       help="which allocator the robots run: auto (exact enumeration when small, else the GA with local "
-                            "search) or paper-ga (the paper's plain GA) (default: the scenario's, auto)")
+                       help="which allocator the robots run: auto (exact enumeration when small, else the GA "
+                            "with local search) or paper-ga (the paper's plain GA) (default: the scenario's, auto)")
     sweep.add_argument("--jobs", type=int, help="worker processes (default: the CPU count)")
     sweep.add_argument("--dask", metavar="ADDRESS", help="run on the dask.distributed scheduler at ADDRESS")
     sweep.add_argument("--out", type=Path, help="the sweep directory (resumed if it exists)")

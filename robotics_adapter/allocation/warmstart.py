@@ -1,12 +1,12 @@
 """Algorithm 1 of the paper (feasible solution generation): the GA's warm start.
 
 Starting from the connected set ``v_r = v0``, each pass walks the unassigned tasks; a task the informed
-robots can cover, and whose predecessors (``Task.after``) are all assigned already, is assigned (always once every robot is informed, otherwise when ``rand() > threshold``) to
-robots drawn uniformly from ``v_r`` for each required capability. Then every informed robot that got no
-task this pass gossips a distinct, uniformly drawn uninformed robot at a uniformly drawn particle, and the
-gossiped robots join ``v_r``. Steps are appended, so each robot's plan follows one global order of the
-passes: no robot ever waits for another in a cycle, every gossip precedes the target's own steps, and
-every task comes after the tasks it must wait for.
+robots can cover, and whose predecessors (``Task.after``) are all assigned already, is assigned (always once
+every robot is informed, otherwise when ``rand() > threshold``) to robots drawn uniformly from ``v_r`` for
+each required capability. Then every informed robot that got no task this pass gossips a distinct, uniformly
+drawn uninformed robot at a uniformly drawn particle, and the gossiped robots join ``v_r``. Steps are
+appended, so each robot's plan follows one global order of the passes: no robot ever waits for another in a
+cycle, every gossip precedes the target's own steps, and every task comes after the tasks it must wait for.
 When the team has every required capability the result is feasible; otherwise the impossible tasks stay
 unassigned.
 

@@ -16,9 +16,10 @@ pair within 10 m, which the ring and the task visits do not always keep, and the
 that robots "travel within a 10 m communication range of each other", which connectedness already
 gives for relaying.)
 
-Tasks are allocated by the same allocator as the other methods (the scenario's ``allocator``: by default
-``allocate_auto``, exact when tiny, else the GA), on the true team (everyone is connected, so there are no particles), whenever the set of
-open tasks changes; the flock visits them in the order of the plan's start times.
+Tasks are allocated by the same allocator as the other methods (the scenario's ``allocator``: by
+default ``allocate_auto``, exact when tiny, else the GA), on the true team (everyone is connected, so
+there are no particles), whenever the set of open tasks changes; the flock visits them in the order of
+the plan's start times.
 """
 
 from __future__ import annotations

@@ -24,7 +24,8 @@ One step for a connected group S:
   ``min{b : f_b <= f}``; at zero speed it is ``failed``. ``track(i, b)`` is true while it explores by
   particle b within the perception margin of it, and its group sees each change (``assign``).
 * **Allocation**: the group's lowest-index member runs the scenario's allocator (by default
-  :func:`~robotics_adapter.allocation.allocate_auto`; ``paper-ga``: the paper's plain GA) on what it believes: members at their positions, disconnected teammates as their remaining particles, in
+  :func:`~robotics_adapter.allocation.allocate_auto`; ``paper-ga``: the paper's plain GA) on what it
+  believes: members at their positions, disconnected teammates as their remaining particles, in
   order, travel times from shortest paths on its own map. Every member follows the announced plan
   (gossip: intercept the sought robot's particles in order; task: go there and stay until done).
 * **Otherwise** a disconnected robot tracks its empathy particle, which follows the common belief.
