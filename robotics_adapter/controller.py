@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from robotics_adapter.allocation.choice import Allocator, Solver
 from robotics_adapter.config import EpistemicConfig, RobotType
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.mapping import OccupancyGrid
@@ -30,8 +31,9 @@ __all__ = ["KnownTask", "Sighting", "RobotView", "Command", "MissionInfo", "Cont
 
 @dataclass(frozen=True, slots=True)
 class KnownTask:
-    """A task as a robot knows it: where, what it needs, how long, when first seen, whether done, and its
-    name in formulas (``tau1``, ``tau2``, ... in the order the team first discovered the tasks)."""
+    """A task as a robot knows it: where, what it needs, how long, when first seen, whether done, its
+    name in formulas (``tau1``, ``tau2``, ... in the order the team first discovered the tasks), and the
+    ids of the tasks that must be done before it."""
 
     id: int
     position: tuple[float, float]
@@ -40,6 +42,7 @@ class KnownTask:
     discovered_at_s: float
     completed: bool = False
     name: str = ""
+    after: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,6 +101,7 @@ class MissionInfo:
     epistemic: EpistemicConfig = field(default_factory=EpistemicConfig)
     motion: Any = None
     mapping: Any = None
+    allocator: Allocator = Allocator.AUTO
     tasks_known: int | None = None  # how many tasks there are, when known before deployment
 
     def all_tasks_done(self, done: int) -> bool:
@@ -195,6 +199,10 @@ class Controller(ABC):
     def log(self) -> MissionLog | None:
         """The epistemic story of the mission so far (None: this controller keeps no beliefs)."""
         return None
+
+    def plans_by_solver(self) -> Mapping[Solver, int]:
+        """How many plans each allocation solver has made so far (empty: this controller allocates nothing)."""
+        return {}
 
     def overlay(self) -> Overlay | None:
         """What to draw on top of the next frame (None: nothing)."""

@@ -24,6 +24,7 @@ from typing import Any
 
 from del_core.errors import ConfigError
 from del_core.parsing import as_formula
+from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.controller import BeliefTimeline, Event
 from robotics_adapter.epistemic.readings import History
 from robotics_adapter.epistemic.truth import TruthRecord, truth_at
@@ -101,6 +102,7 @@ class MissionResult:
     coverage_bound_s: float | None = None
     """The physical floor of the map's cover: the true free area over the team's swath rate, the sum over
     robots of 2 x LiDAR range x top speed (no team can cover the world faster)."""
+    plans_by_solver: Mapping[Solver, int] = field(default_factory=dict)  # plans made by each allocation solver
     beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
     truth_record: TruthRecord | None = field(default=None, compare=False, repr=False)
 
@@ -237,6 +239,7 @@ class MissionResult:
                       "home_s": _ms(self.mission_time_s) if self.completed else None,
                       "coverage_bound_s": _ms(self.coverage_bound_s)},
             "wall_time_s": None if reproducible else round(self.wall_time_s, 3),
+            "plans_by_solver": {s.value: n for s, n in sorted(self.plans_by_solver.items(), key=lambda x: x[0].value)},
         }
 
     def to_json(self, reproducible: bool = False) -> str:

@@ -25,16 +25,18 @@ controller by method name).
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 import typing
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
 
 from del_core.errors import ConfigError
+from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.comms import comm_adjacency, components, edges
 from robotics_adapter.config import Scenario, robot_names
 from robotics_adapter.control import step_dynamics
@@ -184,7 +186,7 @@ class Simulator:
                                 lidar_range_m=sc.sensing.lidar_range_m,
                                 comms_range_m=float("inf") if sc.comms.global_ else sc.comms.range_m,
                                 names=self.names, epistemic=sc.epistemic, motion=sc.motion, mapping=sc.mapping,
-                                tasks_known=sc.tasks_known)
+                                tasks_known=sc.tasks_known, allocator=sc.allocator)
         self._sense()
         self._perceive_tasks()
         self._communicate()
@@ -295,7 +297,7 @@ class Simulator:
                     self.task_names[k] = f"tau{sum(n is not None for n in self.task_names) + 1}"
                     log.info("t=%.1fs %s discovered %s", self.time_s, self.names[r], self._task_label(k))
                 self.knowledge[r].tasks[task.id] = KnownTask(task.id, task.position, task.requires, task.duration_s,
-                                                             self.time_s, done, self.task_names[k] or "")
+                                                             self.time_s, done, self.task_names[k] or "", task.after)
             elif done and not known.completed:
                 self.knowledge[r].tasks[task.id] = _completed(known)
         self.timings["sensing"] += time.perf_counter() - t0
@@ -430,7 +432,8 @@ class Simulator:
                 progress(self.time_s)
             if outcome.terminated or outcome.truncated:
                 break
-        return self.result(controller.name, wall_time_s=time.perf_counter() - start, log=controller.log())
+        return self.result(controller.name, wall_time_s=time.perf_counter() - start, log=controller.log(),
+                           plans=controller.plans_by_solver())
 
     def decisions(self, controller: Controller, views: Sequence[RobotView]) -> list[Command]:
         """Ask ``controller`` once per connected component, with that component's views only."""
@@ -445,9 +448,9 @@ class Simulator:
                 commands[m] = answer[m]
         return [c if c is not None else Command() for c in commands]
 
-    def result(self, controller: str = "", wall_time_s: float = 0.0, log: MissionLog | None = None
-               ) -> MissionResult:
-        """The results record of the mission so far."""
+    def result(self, controller: str = "", wall_time_s: float = 0.0, log: MissionLog | None = None,
+               plans: Mapping[Solver, int] | None = None) -> MissionResult:
+        """The results record of the mission so far; ``plans``: how many plans each solver made."""
         sc = self.scenario
         at_base = self.at_base()
         tasks = tuple(
@@ -474,6 +477,7 @@ class Simulator:
             coverage_bound_s=self.coverage_bound_s(),
             beliefs=log.beliefs if log is not None else None,
             truth_record=log.truth if log is not None else None,
+            plans_by_solver={s: n for s, n in (plans or {}).items() if n},
         )
 
 
@@ -488,7 +492,7 @@ def _xy(p: np.ndarray) -> tuple[float, float]:
 
 
 def _completed(task: KnownTask) -> KnownTask:
-    return KnownTask(task.id, task.position, task.requires, task.duration_s, task.discovered_at_s, True, task.name)
+    return dataclasses.replace(task, completed=True)
 
 
 def _merge_knowledge(group: list[_Knowledge]) -> None:

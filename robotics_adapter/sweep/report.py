@@ -20,6 +20,7 @@ from scipy import stats
 
 from del_core.atomic import atomic_path, atomic_write_text
 from robotics_adapter.results import COVERED
+from robotics_adapter.sweep.solvers import solver_table
 from robotics_adapter.sweep.store import read_records
 
 __all__ = ["report", "PAPER_TABLE_I", "summarise"]
@@ -145,6 +146,7 @@ def report(out: Path, *, picture: bool = True) -> str:
     lines += _table("Mean work time over the mean coverage bound (free area / sum of 2 x LiDAR range x top "
                     "speed; the bound in s in brackets):", cells, methods, faults,
                     lambda c: f"{c['mean'] / c['mean_bound']:.2f} ({c['mean_bound']:.1f})" if c["work"] else "-")
+    lines += solver_table(records)
     failures = [(m, f, e) for (m, f), c in sorted(cells.items()) for e in c["failed"]]
     if failures:
         lines += ["", f"Missions not completed ({len(failures)}):", ""]
