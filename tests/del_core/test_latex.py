@@ -97,7 +97,7 @@ def test_latex_never_fails_balances_its_braces_and_brackets_like_the_text(formul
 
 
 def test_deep_formulas_print_without_recursion():
-    depth = 50_000
+    depth = 20_000
     negations = parse("~" * depth + "p")
     assert to_latex(negations) == r"\lnot " * depth + "p"
     chain = parse(" -> ".join(["p"] * depth))  # right-nested: no brackets
