@@ -15,6 +15,7 @@ and the agents that observe it. No window is ever opened and no global matplotli
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -29,7 +30,7 @@ if TYPE_CHECKING:
     from matplotlib.text import Text
 
 __all__ = ["Decision", "Diagram", "FALSE", "TRUE", "diagram_to_dot", "draw_diagram", "render_diagram",
-           "diagram_svg"]
+           "diagram_svg", "write_picture"]
 
 FALSE = -1  # the index of the terminal 0 in Decision.low / Decision.high and in Diagram.roots
 TRUE = -2  # ... and of the terminal 1
@@ -246,16 +247,21 @@ def diagram_svg(diagram: Diagram) -> str:
 
 def render_diagram(diagram: Diagram, path: str | Path) -> Path:
     """Draw the diagram to ``path``: ``.png``, ``.svg`` (matplotlib) or ``.dot`` (Graphviz text)."""
-    path = Path(path)
+    return write_picture(Path(path), lambda: diagram_to_dot(diagram), lambda: draw_diagram(diagram), "epiplan-bdd")
+
+
+def write_picture(path: Path, dot: Callable[[], str], draw: Callable[[], Figure], salt: str) -> Path:
+    """Write a picture whole: ``.dot`` as the text ``dot()`` gives, ``.png``/``.svg`` as the figure ``draw()``
+    gives (byte-stable: SVG ids salted with ``salt``, no dates or software stamps)."""
     suffix = path.suffix.lower()
     if suffix == ".dot":
-        atomic_write_text(path, diagram_to_dot(diagram))
+        atomic_write_text(path, dot())
         return path
     if suffix not in (".png", ".svg"):
         raise ModelError(f"cannot render to {suffix or 'a file without suffix'!r}: use .png, .svg or .dot")
     import matplotlib
 
-    fig = draw_diagram(diagram)
-    with matplotlib.rc_context({"svg.hashsalt": "epiplan-bdd"}), atomic_path(path) as temporary:
+    fig = draw()
+    with matplotlib.rc_context({"svg.hashsalt": salt}), atomic_path(path) as temporary:
         fig.savefig(temporary, dpi=_DPI, metadata={"Software": None} if suffix == ".png" else {"Date": None})
     return path

@@ -23,8 +23,8 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from del_core.atomic import atomic_path, atomic_write_text
 from del_core.checking import evaluate
+from del_core.diagrams import write_picture
 from del_core.errors import ModelError
 from del_core.events import ActionStructure
 from del_core.kripke import KripkeStructure
@@ -539,18 +539,8 @@ def draw_picture(picture: Picture, *, seed: int = 0) -> Figure:
 
 
 def _save(picture: Picture, path: Path, seed: int) -> Path:
-    suffix = path.suffix.lower()
-    if suffix == ".dot":
-        atomic_write_text(path, picture_to_dot(picture))
-        return path
-    if suffix not in (".png", ".svg"):
-        raise ModelError(f"cannot render to {suffix or 'a file without suffix'!r}: use .png, .svg or .dot")
-    import matplotlib
-
-    fig = draw_picture(picture, seed=seed)
-    with matplotlib.rc_context({"svg.hashsalt": f"epiplan-{seed}"}), atomic_path(path) as temporary:
-        fig.savefig(temporary, dpi=_DPI, metadata={"Software": None} if suffix == ".png" else {"Date": None})
-    return path
+    return write_picture(path, lambda: picture_to_dot(picture), lambda: draw_picture(picture, seed=seed),
+                         f"epiplan-{seed}")
 
 
 def render_model(model: KripkeStructure, path: str | Path, *, seed: int = 0,
