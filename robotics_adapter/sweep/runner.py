@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import socket
 import sys
 import time
 import traceback
@@ -57,10 +58,29 @@ def _dask_client(address: str) -> Any:
         from dask.distributed import Client
     except ImportError:
         raise ConfigError('--dask needs dask.distributed: pip install "epiplan[dask]"') from None
+    _refuse_closed_port(address)
     try:
         return Client(address, timeout="10s")
     except OSError as exc:
         raise ConfigError(f"--dask: cannot reach the scheduler at {address!r} ({exc})") from None
+
+
+def _refuse_closed_port(address: str) -> None:
+    """A ``tcp://host:port`` that refuses a connection, said at once (dask would retry for its whole timeout).
+
+    >>> _refuse_closed_port("tcp://127.0.0.1:9")
+    Traceback (most recent call last):
+    del_core.errors.ConfigError: --dask: cannot reach the scheduler at 'tcp://127.0.0.1:9' (connection refused)
+    """
+    host, _, port = address.removeprefix("tcp://").rpartition(":")
+    if not address.startswith("tcp://") or not port.isdigit():
+        return  # another protocol or no port: dask's own connect says what is wrong
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=2.0).close()
+    except ConnectionRefusedError:
+        raise ConfigError(f"--dask: cannot reach the scheduler at {address!r} (connection refused)") from None
+    except OSError:
+        return  # unreachable or slow to answer: dask tries for its timeout and reports it
 
 
 def _dask(client: Any, base: Scenario, seed: int, keys: list[MissionKey]) -> Generator[dict[str, Any], None, None]:

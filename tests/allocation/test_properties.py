@@ -23,19 +23,15 @@ def test_evaluate_agrees_with_the_reference_on_arbitrary_plans(data):
 
 
 @given(problems(), seeds)
-def test_allocation_is_feasible_when_possible_and_scored_right(problem, seed):
+def test_allocation_is_feasible_when_possible_scored_right_and_the_same_for_a_seed(problem, seed):
     a = allocate(problem, seed=seed)
+    assert allocate(problem, seed=seed).to_json() == a.to_json()  # (nan-safe)
     cost, violations = reference(problem, a.steps())
     assert a.cost == pytest.approx(cost) and a.violations == violations
     assert a.feasible == (not problem.infeasibility_reasons())
     assert bool(a.reasons) == (not a.feasible)
     assert a.cost <= a.warm_start_cost
     assert sum(a.makespans.values()) == pytest.approx(a.cost - problem.penalty * a.violations)
-
-
-@given(problems(), seeds)
-def test_same_seed_same_allocation(problem, seed):
-    assert allocate(problem, seed=seed).to_json() == allocate(problem, seed=seed).to_json()  # nan-safe
 
 
 @given(problems(feasible=True), seeds)

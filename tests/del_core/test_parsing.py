@@ -198,29 +198,76 @@ def test_deep_and_long_input_never_recurses(text):
 
 # -- text generated from the grammar itself ------------------------------------------------------------
 
+_OPERATOR_WORDS = {"_KNOWS": "K", "_BELIEVES": "B", "_POSSIBLE": "M", "_BELIEVES_POSSIBLE": "Bd",
+                   "_KNOWS_WHETHER": "Kw", "_EVERYBODY": "E", "_COMMON": "C", "_DISTRIBUTED": "D",
+                   "_COMMON_BELIEF": "CB", "_SAFE_BELIEF": "SB"}
+_SENTENCE_TOKENS = 150  # past this many tokens every open symbol takes its shortest expansion
+
+
 def _grammar_text_strategy():
-    from hypothesis.extra.lark import from_lark
+    """Sentences drawn from the grammar's own rules (every rule of ``formula.lark`` can be chosen): each
+    symbol expands by one of its rules that fits the depth left, tokens drawn from their patterns, with
+    spaces and comments between them. (Hypothesis's ``from_lark`` draws the same sentences, but aborts
+    about 99 draws in 100 on this grammar's depth, which made the test take half a minute.)"""
+    import math
+
     from lark import Lark
 
     from del_core.parsing import grammar_text
 
-    operators = {"_KNOWS": "K", "_BELIEVES": "B", "_POSSIBLE": "M", "_BELIEVES_POSSIBLE": "Bd",
-                 "_KNOWS_WHETHER": "Kw", "_EVERYBODY": "E", "_COMMON": "C", "_DISTRIBUTED": "D",
-                 "_COMMON_BELIEF": "CB"}
-    # Words get spaces around them (the generator concatenates tokens), comments end with a newline.
-    explicit = {name: st.just(word + " ") for name, word in operators.items()}
-    explicit |= {
+    grammar = Lark(grammar_text(), parser="lalr", start="start")
+    rules: dict[str, list[tuple]] = {}
+    for rule in grammar.rules:
+        rules.setdefault(rule.origin.name, []).append(tuple(rule.expansion))
+    height = dict.fromkeys(rules, math.inf)  # the least depth a symbol's expansion needs
+    changed = True
+    while changed:
+        changed = False
+        for name, expansions in rules.items():
+            for expansion in expansions:
+                need = 1 + max((height[x.name] for x in expansion if not x.is_term), default=0)
+                if need < height[name]:
+                    height[name], changed = need, True
+
+    def need(expansion: tuple) -> float:
+        return 1 + max((height[x.name] for x in expansion if not x.is_term), default=0)
+
+    # words get spaces around them (tokens are concatenated); patterns with a look-ahead are given
+    tokens = {name: st.just(word + " ") for name, word in _OPERATOR_WORDS.items()} | {
         "NAME": st.sampled_from([" p ", " q ", " a ", " b ", " K ", " C ", " ugv1 ", " andy ", " x_2 "]),
         "KNOWS_SUB": st.just(" K_a "), "BELIEVES_SUB": st.just(" B_b "),
         "_TRUE": st.sampled_from([" true ", "⊤"]), "_FALSE": st.sampled_from([" false ", "⊥"]),
         "_NOT": st.sampled_from(["~", " not ", "¬"]), "_AND": st.sampled_from(["&", " and ", "∧"]),
-        "_OR": st.sampled_from(["|", " or ", "∨"]), "COMMENT": st.just("# note\n"), "WHITESPACE": st.just(" "),
+        "_OR": st.sampled_from(["|", " or ", "∨"]),
     }
-    return from_lark(Lark(grammar_text(), parser="lalr", start="start"), explicit=explicit)
+    for terminal in grammar.terminals:
+        if terminal.name not in tokens:
+            pattern = terminal.pattern
+            tokens[terminal.name] = st.just(pattern.value) if pattern.type == "str" else \
+                st.from_regex(pattern.to_regexp(), fullmatch=True)
+    between = st.sampled_from(["", " ", "\n", "# note\n"])
+
+    @st.composite
+    def sentences(draw):
+        out: list[str] = []
+        todo = [(grammar.rules[0].origin, 16)]
+        while todo:
+            symbol, depth = todo.pop()
+            if symbol.is_term:
+                out += [draw(tokens[symbol.name]), draw(between)]
+                continue
+            fits = [e for e in rules[symbol.name] if need(e) <= depth]
+            if len(out) > 2 * _SENTENCE_TOKENS:
+                least = min(need(e) for e in fits)
+                fits = [e for e in fits if need(e) == least]
+            expansion = draw(st.sampled_from(fits))
+            todo += [(x, depth - 1) for x in reversed(expansion)]
+        return "".join(out)
+
+    return sentences()
 
 
-@settings(max_examples=8, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow,
-                                             HealthCheck.data_too_large])  # from_lark is slow to draw
+@settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(st.deferred(_grammar_text_strategy))
 def test_every_sentence_of_the_grammar_parses_and_round_trips(text):
     f = parse(text)

@@ -83,7 +83,7 @@ def test_verbose_check_logs_what_was_loaded_and_how_long_it_took(caplog):
 
 def test_a_formula_longer_than_the_argument_limit_is_read_from_a_file(tmp_path, capsys):
     path = tmp_path / "long.txt"
-    path.write_text("~" * 140_000 + "p\n", encoding="utf-8")  # over Linux's 131,072-byte argument
+    path.write_text("# " + "x" * 140_000 + "\n~~p\n", encoding="utf-8")  # over Linux's 131,072-byte argument
     assert main(["parse", "-f", str(path), "--json"]) == 0
     assert '"modal_depth": 0' in capsys.readouterr().out
     assert main(["check", str(MODEL), "-f", str(path)]) in (0, 1)

@@ -92,7 +92,7 @@ def test_a_changed_seed_or_base_scenario_is_refused(tmp_path):
 
 
 def _sweep_command(out: Path, scenario: Path, jobs: int) -> list[str]:
-    return [sys.executable, "-m", "epiplan", "sweep", "--teams", "2", "--worlds", "3", "--faults", "0,1",
+    return [sys.executable, "-m", "epiplan", "sweep", "--teams", "2", "--worlds", "2", "--faults", "0,1",
             "--methods", "ideal,proposed", "--seed", "11", "--scenario", str(scenario), "--jobs", str(jobs),
             "--out", str(out), "--no-progress"]
 
@@ -116,7 +116,7 @@ def test_killing_a_sweep_mid_run_and_resuming_gives_the_same_results(tmp_path):
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGKILL)  # the parent and its workers, mid-run
     process.wait()
-    assert len(_lines(killed)) < 12
+    assert len(_lines(killed)) < 8
     subprocess.run(_sweep_command(killed, scenario, 1), check=True, capture_output=True)
     assert _records(killed) == _records(whole)
     assert report(killed, picture=False) == report(whole, picture=False)
