@@ -3,18 +3,27 @@
 The slowest robot that can still move leads; it drives (A* and potential fields, as every method) to
 the flock's goal: the task the plan does first, else the nearest frontier cell of the shared map
 (weighted Voronoi utility with a single generator), else home. The others follow it, each to a fixed
-place on a ring of ``spacing_m`` around it (moved in steps of ``spacing_m``, so that they re-plan
+place on a ring of ``spacing`` around it (moved in steps of ``spacing``, so that they re-plan
 less often), or to the task itself when the plan sends them there. So the team moves at the leader's
 pace: a follower is faster and catches up. Whenever the graph of members closer than ``comms range -
-slack_m`` is not connected, the leader stops and the others, whose places on the ring are around it,
+slack`` is not connected, the leader stops and the others, whose places on the ring are around it,
 close in (after ``regroup_s`` the leader drives to the farthest member itself: one may be walled
-in), until every member is within ``comms range - slack_m - 1`` of some other. On top of that rule a
+in), until every member is within ``comms range - slack - hysteresis`` of some other. The three lengths
+are fractions of the communication range (``spacing``, ``slack``, ``hysteresis``: 0.15, 0.3 and 0.1 of
+it, so 1.5 m, 3 m and 1 m at the paper's 10 m, and under global communication; the lab's 0.5 m range has
+a 0.075 m ring). On top of that rule a
 guard (:meth:`FlockController._keep_connected`) keeps the communication graph *connected* on every
 step by construction: it overrules, for the ends of every spanning-tree link that one step could
 break, the commands with straight steps that cannot lengthen the link. (Complete would need every
 pair within 10 m, which the ring and the task visits do not always keep, and the paper asks only
 that robots "travel within a 10 m communication range of each other", which connectedness already
 gives for relaying.)
+
+A robot slowed below ``leave_below`` of its speed (the paper's 20 % particle; a stopped one too) leaves the
+flock: it drives home on its own and the flock goes on at the pace of the others, without it in the
+guard, the ring or the plans (a robot at 60 % keeps up: the flock slows to its pace). It rejoins when it
+is in range of the flock and the flock cannot staff an open task without it (then the team is home:
+the flock had nothing else left to do).
 
 Tasks are allocated by the same allocator as the other methods (the scenario's ``allocator``: by
 default ``allocate_auto``, exact when tiny, else the GA), on the true team (everyone is connected, so
@@ -38,9 +47,11 @@ from robotics_adapter.geometry import segment_clear
 from robotics_adapter.navigation import NAV_UNREACHABLE, retire_goal
 from robotics_adapter.plannable import plannable
 from robotics_adapter.planning import inflate
+from robotics_adapter.tasks import can_staff
 
 __all__ = ["FlockController"]
 
+PAPER_RANGE_M = 10.0  # the communication range the flock's lengths are scaled from when it is global
 _GUARD_EPS_M = 0.05  # (the guard keeps tree links this far inside the range: motion noise bends a straight step)
 _GUARD_COS_MARGIN = 0.05  # (and asks a little more than the least cosine, for the same reason)
 
@@ -50,10 +61,10 @@ class FlockController(Controller):
 
     name = "flock"
 
-    def __init__(self, spacing_m: float = 1.5, slack_m: float = 3.0, reassign_s: float = 2.0,
-                 regroup_s: float = 5.0) -> None:
-        self.spacing_m = spacing_m
-        self.slack_m = slack_m
+    def __init__(self, spacing: float = 0.15, slack: float = 0.3, hysteresis: float = 0.1, reassign_s: float = 2.0,
+                 regroup_s: float = 5.0, leave_below: float = 0.5) -> None:
+        self.spacing, self.slack, self.hysteresis = spacing, slack, hysteresis
+        self.leave_below = leave_below
         self.reassign_s = reassign_s
         self.regroup_s = regroup_s
 
@@ -63,10 +74,13 @@ class FlockController(Controller):
         self.capabilities = [info.robot_types[t].capabilities for t in info.team]
         self.planner = Planner(info.allocator)
         angles = 2 * np.pi * np.arange(n) / max(n, 1)
+        scale = info.comms_range_m if np.isfinite(info.comms_range_m) else PAPER_RANGE_M
+        self.spacing_m, self.slack_m, self.hysteresis_m = (scale * self.spacing, scale * self.slack,
+                                                           scale * self.hysteresis)
         self.offsets = self.spacing_m * np.stack([np.cos(angles), np.sin(angles)], axis=1)
         self.order: list[str] = []          # open tasks in the plan's order of start times
         self.crews: dict[str, set[int]] = {}
-        self.planned: frozenset[str] = frozenset()
+        self.planned: tuple[frozenset[str], frozenset[int]] = (frozenset(), frozenset())
         self.goal: np.ndarray | None = None
         self.goal_time = -np.inf
         self.anchor: np.ndarray | None = None  # the leader's position the followers' ring is around
@@ -77,13 +91,36 @@ class FlockController(Controller):
         self.follow_leader_until: dict[int, float] = {}  # per follower whose ring place was unreachable
 
     def decide(self, time_s: float, group: Group) -> Mapping[int, Command]:
+        flock = self._members(group)
+        commands: dict[int, Command] = {k: Command() if group[k].speed_factor <= 0 else _goal(group[k].home)
+                                        for k in group if k not in flock}  # those who left: home, or stopped
+        if not flock:
+            return commands
+        flock_group = {k: group[k] for k in flock}
+        commands.update(self._lead(time_s, flock_group))
+        return commands
+
+    def _members(self, group: Group) -> list[int]:
+        """Who flocks: the movable robots, less those slowed below ``leave_below``, unless the flock
+        cannot staff an open task without them."""
         movable = [k for k in sorted(group) if group[k].speed_factor > 0]
-        if not movable:
-            return {k: Command() for k in group}
+        fast = [k for k in movable if group[k].speed_factor >= self.leave_below]
+        if len(fast) == len(movable):
+            return movable
+        open_tasks = [t for k in movable for t in group[k].tasks.values() if not t.completed and t.name]
+        if not fast or any(not can_staff(dict(t.requires), [self.capabilities[k] for k in fast])
+                           and can_staff(dict(t.requires), [self.capabilities[k] for k in movable])
+                           for t in open_tasks):
+            return movable if fast or len(group) == len(self.info.team) else []
+        return fast
+
+    def _lead(self, time_s: float, group: Group) -> dict[int, Command]:
+        """The flock's commands: the leader to the goal, the others on the ring (see the module docstring)."""
+        movable = sorted(group)
         leader = min(movable, key=lambda k: (group[k].speed_mps * group[k].speed_factor, k))
         view = group[leader]
         open_tasks = {t.name: t for t in view.tasks.values() if not t.completed and t.name}
-        if frozenset(open_tasks) != self.planned:
+        if (frozenset(open_tasks), frozenset(movable)) != self.planned:
             self._plan(time_s, group, movable, open_tasks)
         task = next((open_tasks[t] for t in self.order if t in open_tasks), None)
         done = sum(t.completed for t in view.tasks.values())
@@ -96,8 +133,8 @@ class FlockController(Controller):
         reach = self.info.comms_range_m - self.slack_m
         if not self.tight and len(components(comm_adjacency(positions, reach))) > 1:
             self.tight, self.tight_since = True, time_s
-        elif self.tight and len(components(comm_adjacency(positions, reach - 1.0))) == 1:
-            self.tight = False  # (1 m of hysteresis: no flicker at the edge)
+        elif self.tight and len(components(comm_adjacency(positions, reach - self.hysteresis_m))) == 1:
+            self.tight = False  # (hysteresis: no flicker at the edge)
         tight = self.tight
         straggler = max((group[k].position for k in members),
                         key=lambda p: float(np.hypot(*(p - view.position))))  # the leader fetches it if need be
@@ -106,9 +143,7 @@ class FlockController(Controller):
         commands: dict[int, Command] = {}
         for k in group:
             member = group[k]
-            if member.speed_factor <= 0:
-                commands[k] = Command()
-            elif k == leader:
+            if k == leader:
                 commands[k] = _goal(target) if not tight else (
                     Command() if time_s - self.tight_since < self.regroup_s else _goal(straggler))
             elif task is not None and k in self.crews.get(task.name, set()) and not tight:
@@ -182,7 +217,7 @@ class FlockController(Controller):
         return self.planner.counts
 
     def _plan(self, time_s: float, group: Group, movable: list[int], open_tasks: Mapping) -> None:
-        self.planned = frozenset(open_tasks)
+        self.planned = (frozenset(open_tasks), frozenset(movable))
         self.order, self.crews = [], {}
         if not open_tasks:
             return

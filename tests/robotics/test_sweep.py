@@ -41,11 +41,13 @@ def small_base() -> Scenario:
 @settings(max_examples=4, deadline=None)
 @given(st.integers(0, 10_000), st.sampled_from([2, 3]), st.sampled_from([0, 1]))
 def test_ideal_and_flock_keep_the_team_connected_on_every_step(seed, size, faults):
-    """Ideal: by construction. Flock: by its guard on the spanning tree's links."""
+    """Ideal: by construction. Flock: by its guard on the spanning tree's links (a robot slowed below half
+    its speed leaves the flock: then the others stay connected, see test_flock_faults.py)."""
     scenario = sweep_scenario(small_base(), seed, MissionKey(size, 0, faults, "flock"))
     ideal, flock = run_mission(scenario, "ideal"), run_mission(scenario, "flock")
     assert ideal.connected_fraction == 1.0 and ideal.completed
-    assert flock.connected_fraction == 1.0 and flock.completed
+    left = any(f.factor < 0.5 for f in flock.fault_plan)
+    assert (left or flock.connected_fraction == 1.0) and flock.completed
 
 
 def test_every_method_meets_the_same_world_team_and_faults():
