@@ -39,7 +39,7 @@ import logging
 import os
 import sys
 import weakref
-from collections.abc import Callable, Container, Iterable, Iterator
+from collections.abc import Callable, Container, Iterable, Iterator, Mapping
 from typing import Any, TypeVar
 
 from del_core.symbolic.errors import SymbolicError
@@ -276,6 +276,20 @@ class Manager:
             values[u] = combine(u, values[low], values[high])
             stack.pop()
         return values[root]
+
+    def copy_from(self, source: Manager, u: Node, names: Mapping[str, str]) -> Node:
+        """The function ``u`` of ``source``'s diagrams built in this manager, each variable ``x`` of its
+        support renamed to ``names[x]`` (one ``ite`` per node, iterative: any depth).
+
+        >>> a, b = Manager(), Manager()
+        >>> x, y = a.new_variables(2)
+        >>> z, w = b.new_variables(2)
+        >>> b.copy_from(a, a.var(x) & ~a.var(y), {x: w, y: z}) == (b.var(w) & ~b.var(z))
+        True
+        """
+        ite = self.bdd.ite
+        return source.fold(u, self.false, self.true,
+                           lambda node, low, high: ite(self.var(names[node.var]), high, low))
 
     def cofactors(self, u: Node) -> tuple[Node, Node]:
         """``(u with its top variable false, ... true)`` for a non-constant ``u``. Both backends use

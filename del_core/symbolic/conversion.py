@@ -28,7 +28,7 @@ from del_core import syntax as s
 from del_core.models import KripkeModel, partition_from_blocks
 from del_core.symbolic.errors import NonS5ActionError
 
-__all__ = ["explicit_model", "structure_data", "StructureData", "world_name"]
+__all__ = ["explicit_model", "structure_data", "StructureData", "world_name", "world_states"]
 
 
 def world_name(state: frozenset[str] | set[str], order: dict[str, int] | None = None) -> str:
@@ -151,6 +151,16 @@ def structure_data(model: KripkeModel) -> StructureData:
             vocabulary.append(atom)
             columns.append((labels >> k & 1).astype(bool))
         observed[agent] = bits
+    rows = _distinct_rows(vocabulary, columns, taken, n)
+    designated = model.designated_indices
+    state = rows[int(designated[0])] if designated.size == 1 else None
+    return StructureData(vocabulary, rows, observed, state)
+
+
+def _distinct_rows(vocabulary: list[s.Atom], columns: list[np.ndarray], taken: set[s.Atom], n: int
+                   ) -> list[list[s.Atom]]:
+    """Each world's true atoms, after adding fresh atoms ``_world(k)`` (to ``vocabulary`` and
+    ``columns``) that number, in binary, the worlds no column tells apart."""
     full = np.stack(columns, axis=1) if columns else np.zeros((n, 0), dtype=bool)
     _, group, multiplicity = np.unique(full, axis=0, return_inverse=True, return_counts=True)
     group = group.reshape(-1)
@@ -164,10 +174,24 @@ def structure_data(model: KripkeModel) -> StructureData:
             vocabulary.append(_fresh("_world", (k,), taken))
             columns.append((rank >> k & 1).astype(bool))
         full = np.stack(columns, axis=1)
-    rows = [[a for a, v in zip(vocabulary, row, strict=True) if v] for row in full.tolist()]
-    designated = model.designated_indices
-    state = rows[int(designated[0])] if designated.size == 1 else None
-    return StructureData(vocabulary, rows, observed, state)
+    return [[a for a, v in zip(vocabulary, row, strict=True) if v] for row in full.tolist()]
+
+
+def world_states(model: KripkeModel) -> tuple[list[s.Atom], list[list[s.Atom]]]:
+    """A state per world of any model: the vocabulary is the model's atoms (sorted) and, where the
+    valuation gives two worlds the same atoms, fresh atoms ``_world(k)`` numbering them (SMCDEL's
+    translation of Kripke models to belief structures does the same); the true atoms of each world.
+
+    >>> from del_core.models import ModelBuilder
+    >>> m = ModelBuilder(["a"]).world("u", "p").world("v", "p").world("w").edges("a", []).build()
+    >>> vocabulary, rows = world_states(m)
+    >>> [str(a) for a in vocabulary], [[str(a) for a in row] for row in rows]
+    (['p', '_world(0)'], [['p'], ['p', '_world(0)'], []])
+    """
+    atoms = sorted(model.atoms, key=str)
+    vocabulary = list(atoms)
+    columns = [model.truth(a) for a in atoms]
+    return vocabulary, _distinct_rows(vocabulary, columns, set(atoms), model.size)
 
 
 def _constant_on_blocks(column: np.ndarray, labels: np.ndarray) -> bool:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from del_core.errors import ActionError, ModelError
 
 __all__ = ["SymbolicError", "VocabularyError", "LawError", "UnsupportedOperatorError", "NonS5ActionError",
-           "StateError", "StructureSizeError"]
+           "StateError", "StructureSizeError", "PlausibilityError"]
 
 
 class SymbolicError(ModelError):
@@ -42,3 +42,8 @@ class StateError(SymbolicError):
 
 class StructureSizeError(SymbolicError):
     """A structure too large to turn into an explicit model."""
+
+
+class PlausibilityError(SymbolicError):
+    """Plausibility ranks (of a model, or of an action for an agent without a belief relation): belief
+    structures have accessibility and belief relations, not plausibility orders."""

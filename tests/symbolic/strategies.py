@@ -111,3 +111,45 @@ def action_sets(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, .
                                           draw(st.lists(st.sampled_from(agents), max_size=2, unique=True)),
                                           name="semi"),
     }
+
+
+# -- belief structures: K, KD45 and S5 models ------------------------------------------------------------
+
+@st.composite
+def kd45_relations(draw: st.DrawFn, size: int):
+    """A random KD45 relation: worlds fall into cells, each cell points to a non-empty subset of itself."""
+    from del_core.relations import EdgeRelation
+
+    cells = draw(st.lists(st.integers(0, size - 1), min_size=size, max_size=size))
+    targets = {}
+    for cell in set(cells):
+        members = [w for w in range(size) if cells[w] == cell]
+        chosen = draw(st.lists(st.sampled_from(members), min_size=1, max_size=len(members), unique=True))
+        targets[cell] = chosen
+    pairs = [(w, t) for w in range(size) for t in targets[cells[w]]]
+    return EdgeRelation.from_pairs(np.array([a for a, _ in pairs]), np.array([b for _, b in pairs]), size)
+
+
+@st.composite
+def belief_models(draw: st.DrawFn, *, kind: str | None = None, max_worlds: int = 6,
+                  agents: tuple[str, ...] = ("a", "b"), atoms: tuple[s.Atom, ...] = ATOMS[:3],
+                  beliefs: bool = True) -> KripkeModel:
+    """Random models whose relations are arbitrary (``"K"``), KD45 or S5 (``kind``; default: drawn), some
+    agents with a separate KD45 belief relation; duplicate valuations allowed, no plausibility ranks."""
+    from tests.strategies import relations as any_relation
+
+    kind = kind or draw(st.sampled_from(["K", "KD45", "S5"]))
+    n = draw(st.integers(1, max_worlds))
+    valuation = {a: np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)), dtype=bool) for a in atoms}
+
+    def relation():
+        if kind == "K":
+            return draw(any_relation(n, kind="edges"))
+        if kind == "KD45":
+            return draw(kd45_relations(n))
+        return draw(any_relation(n, kind="partition"))
+
+    knowledge = {a: relation() for a in agents}
+    belief = {a: draw(kd45_relations(n)) for a in agents if beliefs and draw(st.booleans())}
+    designated = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
+    return KripkeModel([f"w{i}" for i in range(n)], agents, valuation, knowledge, designated, None, belief)
