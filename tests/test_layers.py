@@ -217,6 +217,21 @@ def test_the_symbolic_layers(module, below):
     assert not _reaches(module) & {f"del_core.symbolic.{name}" for name in below}
 
 
+def test_the_double_vocabulary_sits_on_the_bdds_alone():
+    assert _reaches("symbolic.doubling") == {"del_core.symbolic.bdd", "del_core.symbolic.errors", "del_core.errors"}
+
+
+@pytest.mark.parametrize(("module", "above"), [
+    # the product takes the conditions' BDDs, the evaluator reads formulas and calls it, the facade sits
+    # on the evaluator, bisimulation on the facade
+    ("symbolic.belief_product", {"belief_translate", "belief", "bisimulation", "structure", "translate"}),
+    ("symbolic.belief_translate", {"belief", "bisimulation", "structure", "translate"}),
+    ("symbolic.belief", {"bisimulation"}),
+])
+def test_the_belief_structure_layers(module, above):
+    assert not _reaches(module) & {f"del_core.symbolic.{name}" for name in above}
+
+
 @pytest.mark.parametrize(("module", "allowed"), [
     ("smcdel.syntax", {"nodes"}),
     ("smcdel.detect", set()),

@@ -480,8 +480,9 @@ class BeliefStructure:
 
     # -- conversion -----------------------------------------------------------------------------------
     def to_model(self, *, max_states: int = 1 << 12) -> KripkeModel:
-        """The explicit model: a world per state (named by its true atoms, ``{}`` for none), each agent's
-        relation and belief relation as edges, the actual state designated (or every state).
+        """The explicit model: a world per state (named by its true atoms, ``{}`` for none; the valuation
+        has the :attr:`atoms`, not the auxiliary ones), each agent's relation and belief relation as
+        edges, the actual state designated (or every state).
 
         >>> bs = BeliefStructure(["p"], "true", {"a": "p_"}, state=[])
         >>> m = bs.to_model()
@@ -515,7 +516,7 @@ class BeliefStructure:
             return EdgeRelation.from_pairs(np.array(sources, dtype=np.int64), np.array(targets, dtype=np.int64),
                                            len(states))
 
-        valuation = {a: np.array([str(a) in state for state in states], dtype=bool) for a in p.vocabulary}
+        valuation = {a: np.array([str(a) in state for state in states], dtype=bool) for a in self.atoms}
         knowledge = {a: edges(r) for a, r in p.relations.items()}
         belief = {a: edges(r) for a, r in p.beliefs.items()}
         actual = self.state

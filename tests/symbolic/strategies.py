@@ -153,3 +153,31 @@ def belief_models(draw: st.DrawFn, *, kind: str | None = None, max_worlds: int =
     belief = {a: draw(kd45_relations(n)) for a in agents if beliefs and draw(st.booleans())}
     designated = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
     return KripkeModel([f"w{i}" for i in range(n)], agents, valuation, knowledge, designated, None, belief)
+
+
+@st.composite
+def any_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_events: int = 3,
+                name: str = "act") -> ActionModel:
+    """Random action models of any shape (arbitrary, KD45 or S5 event relations, some factual change,
+    no ranks), their conditions drawn from cached strategies."""
+    from tests.strategies import relations as any_relation
+
+    m = draw(st.integers(1, max_events))
+    events = [f"e{i}" for i in range(m)]
+    pre = {e: draw(formulas(atoms, agents, max_leaves=3)) for e in events}
+    post = {}
+    for e in events:
+        changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
+        post[e] = {a: draw(boolean_formulas(atoms, max_leaves=2)) for a in changed}
+    shape = draw(st.sampled_from(["edges", "KD45", "partition"]))
+
+    def relation():
+        return draw(kd45_relations(m)) if shape == "KD45" else draw(any_relation(m, kind=shape))
+
+    relations = {a: relation() for a in agents}
+    others = None
+    if len(agents) > 1 and draw(st.booleans()):
+        del relations[agents[-1]]
+        others = relation()
+    designated = draw(st.lists(st.sampled_from(events), min_size=1, max_size=m, unique=True))
+    return ActionModel(events, pre, relations, designated, post, None, others, name=name)
