@@ -111,3 +111,73 @@ def action_sets(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, .
                                           draw(st.lists(st.sampled_from(agents), max_size=2, unique=True)),
                                           name="semi"),
     }
+
+
+# -- belief structures: K, KD45 and S5 models ------------------------------------------------------------
+
+@st.composite
+def kd45_relations(draw: st.DrawFn, size: int):
+    """A random KD45 relation: worlds fall into cells, each cell points to a non-empty subset of itself."""
+    from del_core.relations import EdgeRelation
+
+    cells = draw(st.lists(st.integers(0, size - 1), min_size=size, max_size=size))
+    targets = {}
+    for cell in set(cells):
+        members = [w for w in range(size) if cells[w] == cell]
+        chosen = draw(st.lists(st.sampled_from(members), min_size=1, max_size=len(members), unique=True))
+        targets[cell] = chosen
+    pairs = [(w, t) for w in range(size) for t in targets[cells[w]]]
+    return EdgeRelation.from_pairs(np.array([a for a, _ in pairs]), np.array([b for _, b in pairs]), size)
+
+
+@st.composite
+def belief_models(draw: st.DrawFn, *, kind: str | None = None, max_worlds: int = 6,
+                  agents: tuple[str, ...] = ("a", "b"), atoms: tuple[s.Atom, ...] = ATOMS[:3],
+                  beliefs: bool = True) -> KripkeModel:
+    """Random models whose relations are arbitrary (``"K"``), KD45 or S5 (``kind``; default: drawn), some
+    agents with a separate KD45 belief relation; duplicate valuations allowed, no plausibility ranks."""
+    from tests.strategies import relations as any_relation
+
+    kind = kind or draw(st.sampled_from(["K", "KD45", "S5"]))
+    n = draw(st.integers(1, max_worlds))
+    valuation = {a: np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)), dtype=bool) for a in atoms}
+
+    def relation():
+        if kind == "K":
+            return draw(any_relation(n, kind="edges"))
+        if kind == "KD45":
+            return draw(kd45_relations(n))
+        return draw(any_relation(n, kind="partition"))
+
+    knowledge = {a: relation() for a in agents}
+    belief = {a: draw(kd45_relations(n)) for a in agents if beliefs and draw(st.booleans())}
+    designated = draw(st.lists(st.integers(0, n - 1), min_size=1, max_size=n, unique=True))
+    return KripkeModel([f"w{i}" for i in range(n)], agents, valuation, knowledge, designated, None, belief)
+
+
+@st.composite
+def any_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_events: int = 3,
+                name: str = "act") -> ActionModel:
+    """Random action models of any shape (arbitrary, KD45 or S5 event relations, some factual change,
+    no ranks), their conditions drawn from cached strategies."""
+    from tests.strategies import relations as any_relation
+
+    m = draw(st.integers(1, max_events))
+    events = [f"e{i}" for i in range(m)]
+    pre = {e: draw(formulas(atoms, agents, max_leaves=3)) for e in events}
+    post = {}
+    for e in events:
+        changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
+        post[e] = {a: draw(boolean_formulas(atoms, max_leaves=2)) for a in changed}
+    shape = draw(st.sampled_from(["edges", "KD45", "partition"]))
+
+    def relation():
+        return draw(kd45_relations(m)) if shape == "KD45" else draw(any_relation(m, kind=shape))
+
+    relations = {a: relation() for a in agents}
+    others = None
+    if len(agents) > 1 and draw(st.booleans()):
+        del relations[agents[-1]]
+        others = relation()
+    designated = draw(st.lists(st.sampled_from(events), min_size=1, max_size=m, unique=True))
+    return ActionModel(events, pre, relations, designated, post, None, others, name=name)
