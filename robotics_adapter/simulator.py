@@ -203,9 +203,9 @@ class Simulator:
         dt = sc.dt_s
         while self._fault_seen < len(self.faults) and self.faults[self._fault_seen].time_s <= self.time_s + 1e-9:
             fault = self.faults[self._fault_seen]
-            self.speed_factor[fault.robot] = fault.speed_factor
+            self.speed_factor[fault.robot] = min(self.speed_factor[fault.robot], fault.speed_factor)
             log.info("t=%.1fs fault: %s now at %.0f%% speed", self.time_s, self.names[fault.robot],
-                     100 * fault.speed_factor)
+                     100 * self.speed_factor[fault.robot])
             self._fault_seen += 1
         self._move(commands, dt)
         self.steps += 1

@@ -119,16 +119,16 @@ class TaskTracker:
 
 
 def draw_faults(config: FaultConfig, n_robots: int, rng: np.random.Generator) -> tuple[Fault, ...]:
-    """``config.count`` faults on distinct robots at uniform times in ``config.window_s``.
+    """``config.count`` faults on any robots (the paper's "any robot at any time": one robot may fail
+    twice, and then runs at the lower factor) at uniform times in ``config.window_s``.
 
-    >>> cfg = FaultConfig(count=2)
-    >>> faults = draw_faults(cfg, 3, np.random.default_rng(1))
-    >>> len({f.robot for f in faults}), all(5 <= f.time_s <= 60 for f in faults)
-    (2, True)
+    >>> faults = draw_faults(FaultConfig(count=2), 3, np.random.default_rng(1))
+    >>> [(f.robot, f.speed_factor) for f in faults], all(5 <= f.time_s <= 60 for f in faults)
+    ([(1, 0.2), (1, 0.2)], True)
     """
     if config.placed:
         raise ValueError("placed faults name robots: use placed_faults(config, names)")
-    robots = rng.choice(n_robots, size=config.count, replace=False)
+    robots = rng.integers(n_robots, size=config.count)
     times = rng.uniform(*config.window_s, size=config.count)
     factors = rng.choice(np.asarray(config.speed_factors, dtype=float), size=config.count)
     faults = [Fault(int(r), round(float(s), 2), float(f)) for r, s, f in zip(robots, times, factors, strict=True)]

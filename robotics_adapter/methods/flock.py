@@ -225,7 +225,9 @@ class FlockController(Controller):
         robots = [Robot(self.info.names[k], self.capabilities[k],
                         speed=float(group[k].speed_mps * group[k].speed_factor),
                         position=(float(group[k].position[0]), float(group[k].position[1]))) for k in movable]
-        tasks = plannable(list(open_tasks.values()), view.tasks.values())
+        crew = [self.capabilities[k] for k in movable]  # (a task these robots cannot staff is left alone:
+        staffable = [t for t in open_tasks.values() if can_staff(dict(t.requires), crew)]  # waiting never ends)
+        tasks = plannable(staffable, view.tasks.values())
         if not tasks:
             return
         blocked = inflate(view.map.occupied, self.info.motion.inflation_m / self.info.grid.cell_m)

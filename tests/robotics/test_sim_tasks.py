@@ -50,12 +50,13 @@ def test_task_needs_the_team_together_for_the_whole_duration():
     assert tracker.all_done
 
 
-def test_faults_are_seeded_distinct_and_inside_the_window():
+def test_faults_are_seeded_on_any_robot_and_inside_the_window():
     cfg = FaultConfig(count=2, speed_factors=(0.6, 0.2, 0.0), window_s=(5.0, 40.0))
     a = draw_faults(cfg, 4, np.random.default_rng(7))
     assert a == draw_faults(cfg, 4, np.random.default_rng(7))
-    assert len({f.robot for f in a}) == 2
     assert all(5.0 <= f.time_s <= 40.0 and f.speed_factor in (0.6, 0.2, 0.0) for f in a)
+    plans = [draw_faults(cfg, 3, np.random.default_rng(seed)) for seed in range(40)]
+    assert {len({f.robot for f in plan}) for plan in plans} == {1, 2}  # the paper's "any robot": twice too
     assert draw_faults(FaultConfig(count=0), 3, np.random.default_rng(0)) == ()
 
 
@@ -78,6 +79,16 @@ def test_a_fault_cuts_the_speed_from_its_time_on():
     assert moves[:4] == [1.0] * 4  # 2 m/s for 0.5 s, until t = 2 s
     assert moves[4:] == [0.2] * 4  # then 20 %
     assert sim.result().robots[0].faults[0].speed_factor == 0.2
+
+
+def test_a_second_fault_on_the_same_robot_never_speeds_it_up():
+    sim = Simulator(_open_world())
+    sim.faults = (Fault(robot=0, time_s=0.5, speed_factor=0.2), Fault(robot=0, time_s=1.0, speed_factor=0.6))
+    xs = [sim.positions[0, 0]]
+    for _ in range(4):
+        sim.step([Command(goal=(19.0, 10.0))])
+        xs.append(sim.positions[0, 0])
+    assert np.round(np.diff(xs), 6).tolist() == [1.0, 0.2, 0.2, 0.2]  # on its third particle's speed from 0.5 s
 
 
 def test_a_stopped_robot_stays_put_and_the_mission_cannot_complete():
