@@ -75,7 +75,7 @@ def _guard(position: np.ndarray, v: np.ndarray, occupied: np.ndarray, grid: Grid
         for c, s in _TURN_COS_SIN:
             u = scale * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
             end = position + u * dt
-            if grid.inside(end) and segment_clear(occupied, grid, position, end):
+            if grid.contains(end) and segment_clear(occupied, grid, position, end):
                 return u
     return np.zeros(2)
 
@@ -102,6 +102,6 @@ def step_dynamics(position: np.ndarray, u: np.ndarray, dt: float, speed_limit: f
     if norm > speed_limit:
         v = v * (speed_limit / norm)
     end = position + v * dt
-    if not grid.inside(end) or not segment_clear(true_occupied, grid, position, end):
+    if not grid.contains(end) or not segment_clear(true_occupied, grid, position, end):
         return np.asarray(position, dtype=float).copy()
     return end

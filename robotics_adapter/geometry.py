@@ -73,6 +73,15 @@ class GridSpec:
         w, h = self.size_m
         return (xy[..., 0] >= 0) & (xy[..., 0] < w) & (xy[..., 1] >= 0) & (xy[..., 1] < h)
 
+    def contains(self, xy: np.ndarray | tuple[float, float]) -> bool:
+        """Whether one point lies inside the grid's area (:meth:`inside` for a single point, without numpy).
+
+        >>> GridSpec(2, 2, 1.0).contains((1.5, 0.0)), GridSpec(2, 2, 1.0).contains((2.0, 1.0))
+        (True, False)
+        """
+        x, y = float(xy[0]), float(xy[1])
+        return 0 <= x < self.cols * self.cell_m and 0 <= y < self.rows * self.cell_m
+
 
 def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, b: np.ndarray, step_cells: float = 0.25) -> bool:
     """Whether the segment from ``a`` to ``b`` (metres) crosses no blocked cell.
@@ -89,11 +98,25 @@ def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, b: np.ndar
     """
     ax, ay = float(a[0]), float(a[1])
     dx, dy = float(b[0]) - ax, float(b[1]) - ay
-    n = max(int(math.ceil(math.hypot(dx, dy) / (grid.cell_m * step_cells))), 1)
-    s = np.arange(n + 1) * (1.0 / n)
-    cols = np.minimum(np.maximum(((ax + s * dx) / grid.cell_m).astype(np.intp), 0), grid.cols - 1)
-    rows = np.minimum(np.maximum(((ay + s * dy) / grid.cell_m).astype(np.intp), 0), grid.rows - 1)
+    cell = grid.cell_m
+    n = max(int(math.ceil(math.hypot(dx, dy) / (cell * step_cells))), 1)
+    inv = 1.0 / n
+    if n <= _SHORT_SAMPLES:  # a robot's step or a guard's try: a loop stops at the first blocked sample
+        last_col, last_row = grid.cols - 1, grid.rows - 1  # (the same doubles, truncated as astype does)
+        for k in range(n + 1):
+            t = k * inv
+            col = min(max(int((ax + t * dx) / cell), 0), last_col)
+            if blocked[min(max(int((ay + t * dy) / cell), 0), last_row), col]:
+                return False
+        return True
+    s = np.arange(n + 1) * inv
+    cols = np.minimum(np.maximum(((ax + s * dx) / cell).astype(np.intp), 0), grid.cols - 1)
+    rows = np.minimum(np.maximum(((ay + s * dy) / cell).astype(np.intp), 0), grid.rows - 1)
     return not bool(blocked[rows, cols].any())
+
+
+_SHORT_SAMPLES = 24
+"""Segments of at most this many samples are walked in Python (faster than numpy's set-up for them)."""
 
 
 @functools.lru_cache(maxsize=16)

@@ -136,6 +136,7 @@ class Simulator:
         self.frame_every_s = frame_every_s
         self._frame_at = sorted(frame_at_s, reverse=True)  # pending, the next one last
         self.hooks: list[Callable[[float, Group], None]] = []
+        self._step_views: list[RobotView] | None = None  # the views of this step, if the hooks needed them
         self.overlay: Callable[[], Overlay | None] = lambda: None
         self.reset()
 
@@ -227,7 +228,7 @@ class Simulator:
             self.done_at = self.time_s
         truncated = not terminated and self.time_s >= sc.time_limit_s - 1e-9
         self._maybe_frame(force=terminated or truncated)
-        return StepResult(self.views(), terminated, truncated)
+        return StepResult(self._step_views or self.views(), terminated, truncated)
 
     def _move(self, commands: Sequence[Command], dt: float) -> None:
         grid = self.world.grid
@@ -322,8 +323,9 @@ class Simulator:
         t2 = time.perf_counter()
         self.timings["comms"] += t1 - t0
         self.timings["mapping"] += t2 - t1
+        self._step_views = None
         if self.hooks:
-            views = self.views()
+            views = self._step_views = self.views()  # (nothing they show changes before the step ends)
             for members in self.components:
                 if len(members) > 1:
                     group = MappingProxyType({m: views[m] for m in members})

@@ -135,7 +135,7 @@ class CommonEpoch:
             v = nav.velocity(self.c[j], self.map, float(self.speeds[j]), dt)
             step = v * dt
             new = self.c[j] + step
-            if not grid.inside(new):
+            if not grid.contains(new):
                 continue
             length = float(np.hypot(*step))
             if length > 0:

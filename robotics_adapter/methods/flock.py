@@ -206,7 +206,7 @@ class FlockController(Controller):
             if any(float(move @ unit) < least for unit, least in ends):
                 continue
             end = robot.position + move * reach
-            if self.info.grid.inside(end) and segment_clear(robot.map.occupied, self.info.grid, robot.position, end):
+            if self.info.grid.contains(end) and segment_clear(robot.map.occupied, self.info.grid, robot.position, end):
                 if angle:
                     self.slide_side[k] = float(np.sign(angle))
                 velocity = move * speed

@@ -137,3 +137,24 @@ def test_navigator_leaves_a_cell_sealed_only_by_its_four_neighbours():
     nav = Navigator(grid, MotionConfig())
     nav.set_goal(grid.center((2, 2)))
     assert nav.plan(grid.center(start), walled.view(0)) == NAV_UNREACHABLE
+
+
+def _sampled_clear(blocked, grid, a, b, step_cells=0.25):
+    """segment_clear by its definition: every sample, end points included, as one numpy pass."""
+    n = max(int(math.ceil(math.hypot(b[0] - a[0], b[1] - a[1]) / (grid.cell_m * step_cells))), 1)
+    s = np.arange(n + 1) * (1.0 / n)
+    cols = np.minimum(np.maximum(((a[0] + s * (b[0] - a[0])) / grid.cell_m).astype(np.intp), 0), grid.cols - 1)
+    rows = np.minimum(np.maximum(((a[1] + s * (b[1] - a[1])) / grid.cell_m).astype(np.intp), 0), grid.rows - 1)
+    return not blocked[rows, cols].any()
+
+
+def test_short_and_long_segments_are_sampled_alike():
+    """Short segments are walked in Python, long ones in numpy: the same samples, the same answer (also
+    for end points outside the grid, which are clipped)."""
+    rng = np.random.default_rng(5)
+    grid = GridSpec(40, 60, 0.5)
+    blocked = rng.random(grid.shape) < 0.15
+    for _ in range(3000):
+        a = rng.uniform(-1.0, 31.0, 2)
+        b = a + rng.normal(0.0, rng.choice([0.3, 1.5, 6.0]), 2)
+        assert segment_clear(blocked, grid, a, b) == _sampled_clear(blocked, grid, a, b)
