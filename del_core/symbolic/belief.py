@@ -6,9 +6,11 @@ of a knowledge structure (the assignments to V satisfying the law theta) and, fo
 relation ``R_i(x, x')`` over V and its primed copy V' (:mod:`del_core.symbolic.doubling`): so K, KD45
 or any other relations, not only the partitions that observed atoms give. An agent may also have a
 separate belief relation (what ``B``, ``Bd`` and ``CB`` follow, as an explicit belief relation does
-on a Kripke model); without one, ``B`` follows ``R_i`` like ``K``. Formulas are translated by
-:mod:`del_core.symbolic.belief_translate`; action models of any shape are products on BDDs
-(:mod:`del_core.symbolic.belief_product`).
+on a Kripke model); without one, ``B`` follows ``R_i`` like ``K``. An agent may instead have a
+plausibility order (:mod:`del_core.symbolic.plausibility`: its ranks as one BDD per rank), read by
+``B``, ``B{c}``, ``SB`` and changed by upgrades as on an explicit plausibility model. Formulas are
+translated by :mod:`del_core.symbolic.belief_translate`; action models of any shape are products on
+BDDs (:mod:`del_core.symbolic.belief_product`).
 
 Relation formulas write the target state's atoms with :func:`primed` (``p_`` for ``p``):
 
@@ -28,11 +30,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from del_core import syntax as s
-from del_core.errors import ActionError, FormulaSyntaxError
+from del_core.errors import ActionError, FormulaSyntaxError, UnknownAgentError
 from del_core.events import ActionStructure
 from del_core.models import KripkeModel
 from del_core.parsing import as_formula, parse_atom
-from del_core.relations import EdgeRelation, Relation
+from del_core.relations import BlockRelation, EdgeRelation, Relation
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief_translate import BeliefContext, BeliefEvaluator
 from del_core.symbolic.conversion import world_name, world_states
@@ -45,6 +47,7 @@ from del_core.symbolic.errors import (
     SymbolicError,
     VocabularyError,
 )
+from del_core.symbolic.plausibility import Order, from_ranks, rank_of
 from del_core.symbolic.structure import Extension, KnowledgeStructure
 
 __all__ = ["BeliefStructure", "BeliefParts", "primed"]
@@ -80,7 +83,9 @@ def _atom(value: object, where: str) -> s.Atom:
 class BeliefParts:
     """A belief structure as BDDs: its manager and double frame, the vocabulary (in variable order) with
     each atom's variable, the atoms added by constructions (``_world``, event and copy atoms, which
-    bisimulation ignores), the law, each agent's relation and belief relation, and the actual state."""
+    bisimulation ignores), the law, each agent's relation and belief relation, the actual state, each
+    ranked agent's plausibility order (levels, most plausible first) and the agents whose relation is
+    known to be an equivalence (the ones an upgrade can reorder)."""
 
     frame: DoubleFrame
     vocabulary: tuple[s.Atom, ...]
@@ -90,6 +95,8 @@ class BeliefParts:
     beliefs: dict[str, Node] = field(default_factory=dict)
     auxiliary: frozenset[s.Atom] = frozenset()
     state: frozenset[s.Atom] | None = None
+    orders: dict[str, Order] = field(default_factory=dict)
+    partitions: frozenset[str] = frozenset()
 
     @property
     def manager(self) -> Manager:
@@ -132,16 +139,7 @@ class BeliefStructure:
         root = BeliefContext(parts.frame, parts.manager.true, {}, {})
 
         def boolean(formula: s.Formula | str, where: str, allowed: Mapping[s.Atom, str]) -> Node:
-            try:
-                f = as_formula(formula)
-            except FormulaSyntaxError as exc:
-                raise LawError(f"{where}: {exc}") from None
-            for node in s.walk(f):
-                if not isinstance(node, _BOOLEAN):
-                    raise LawError(f"{where} must be a boolean formula, but it has the modality {node}")
-                if isinstance(node, s.Atom) and node not in allowed:
-                    raise VocabularyError(f"{where}: atom {str(node)!r} is not in the vocabulary")
-            return evaluator.truth(f, root)
+            return evaluator.truth(_boolean(formula, where, allowed), root)
 
         both = {**parts.atoms, **targets}
         law_bdd = boolean(law, "the law", parts.atoms)
@@ -157,7 +155,8 @@ class BeliefStructure:
 
     def _set(self, parts: BeliefParts) -> None:
         self._parts = parts
-        self._root = BeliefContext(parts.frame, parts.law, parts.relations, parts.beliefs)
+        self._root = BeliefContext(parts.frame, parts.law, parts.relations, parts.beliefs, parts.orders,
+                                   parts.partitions)
         self._evaluator = BeliefEvaluator(parts.manager, parts.atoms, parts.relations)
 
     @classmethod
@@ -172,10 +171,13 @@ class BeliefStructure:
                     relations: Mapping[str, Iterable[tuple[int, int]]], *,
                     beliefs: Mapping[str, Iterable[tuple[int, int]]] | None = None,
                     state: Iterable[s.Atom | str] | None = None, auxiliary: Iterable[s.Atom | str] = (),
+                    plausibility: Mapping[str, Sequence[int]] | None = None, partitions: Iterable[str] = (),
                     backend: str | None = None) -> BeliefStructure:
         """The structure whose states are exactly ``states`` (each the set of its true atoms) and whose
         relations are the listed pairs of state indices; the law and relations are built as BDDs
         directly. ``auxiliary`` atoms (say, ``_world(k)`` numbering worlds) are ignored by bisimulation.
+        ``plausibility`` gives agents a rank per state (lower is more plausible; not with a belief
+        relation), ``partitions`` names the agents whose pairs form an equivalence (upgrades need it).
 
         >>> bs = BeliefStructure.from_states(["p"], [["p"], []], {"a": [(0, 1), (1, 1)]}, state=["p"])
         >>> bs.holds("p & B[a] ~p & K[a] K[a] ~p"), len(bs)
@@ -213,28 +215,55 @@ class BeliefStructure:
             return result
 
         hidden = frozenset(_atom(a, "auxiliary") for a in auxiliary)
+        state_bdds = [m.cube(cube) for cube in cubes]
+        orders = {}
+        for agent, ranks in (plausibility or {}).items():
+            if agent not in relations or agent in (beliefs or {}):
+                raise PlausibilityError(f"plausibility: agent {agent!r} needs a relation and no belief relation")
+            if len(ranks) != len(cubes):
+                raise StateError(f"plausibility of {agent!r}: {len(ranks)} ranks for {len(cubes)} states")
+            orders[agent] = from_ranks(m, state_bdds, ranks)
         bs = cls.from_parts(replace(parts, law=law, auxiliary=hidden,
                                     relations={a: relation(p, a) for a, p in relations.items()},
-                                    beliefs={a: relation(p, a) for a, p in (beliefs or {}).items()}))
+                                    beliefs={a: relation(p, a) for a, p in (beliefs or {}).items()},
+                                    orders=orders, partitions=frozenset(partitions) & set(relations)))
         if state is not None:
             bs._parts = replace(bs._parts, state=bs._as_state(state))
         return bs
 
     @classmethod
-    def from_knowledge(cls, ks: KnowledgeStructure, *, backend: str | None = None) -> BeliefStructure:
+    def from_knowledge(cls, ks: KnowledgeStructure, *, plausibility: Mapping[str, Sequence[s.Formula | str]] | None
+                       = None, backend: str | None = None) -> BeliefStructure:
         """The belief structure of a knowledge structure: the same vocabulary, law and state, and agent i's
         relation ``AND_(p in O_i) p <-> p'`` (it cannot tell apart states that agree on what it observes).
+        ``plausibility`` ranks states for some agents by boolean formulas, most plausible first: a state's
+        rank is the index of the first formula true there (the number of formulas if none is).
 
         >>> ks = KnowledgeStructure(["p", "q"], "p | q", {"a": ["p"]}, state=["p"])
         >>> BeliefStructure.from_knowledge(ks).holds("K[a] p & ~K[a] q & C[a] (p | q)")
         True
+        >>> soft = BeliefStructure.from_knowledge(ks, plausibility={"a": ["~q"]})
+        >>> soft.holds("B[a] ~q & ~K[a] ~q & [^^q] B[a] q")
+        True
         """
         parts = _empty_parts(ks.vocabulary, ks.agents, backend or ks.backend)
+        m = parts.manager
         source = {v: parts.atoms[a] for a, v in zip(ks.vocabulary, _variables(ks), strict=True)}
-        law = parts.manager.copy_from(ks.manager, ks.law, source)
+        law = m.copy_from(ks.manager, ks.law, source)
         relations = {agent: parts.frame.same(parts.atoms[a] for a in seen) for agent, seen in ks.observables.items()}
         state = None if ks.state is None else frozenset(parse_atom(a) for a in ks.state)
-        return cls.from_parts(replace(parts, law=law, relations=relations, state=state))
+        bs = cls.from_parts(replace(parts, law=law, relations=relations, state=state, partitions=frozenset(relations)))
+        orders = {}
+        for agent, levels in (plausibility or {}).items():
+            if agent not in relations:
+                raise UnknownAgentError(f"plausibility: unknown agent {agent!r} (agents: {', '.join(relations)})")
+            left, found = m.true, []
+            for k, formula in enumerate([*levels, s.TOP]):
+                truth = bs.truth(_boolean(formula, f"plausibility of {agent!r}, level {k}", parts.atoms))
+                found.append(left & truth)
+                left &= ~truth
+            orders[agent] = tuple(level for level in found if (level & law) != m.false)
+        return cls.from_parts(replace(bs.parts, orders=orders)) if orders else bs
 
     @classmethod
     def from_model(cls, model: KripkeModel, *, backend: str | None = None) -> BeliefStructure:
@@ -255,12 +284,15 @@ class BeliefStructure:
         """The belief structure of a model, and the state of each world (in world index order): a state
         per world, the model's atoms told apart by fresh ``_world(k)`` atoms where the valuation does not
         (:func:`~del_core.symbolic.conversion.world_states`), each agent's relation and explicit belief
-        relation as BDDs. The designated world, if there is exactly one, becomes the actual state.
-        Plausibility ranks are refused (:class:`~del_core.symbolic.errors.PlausibilityError`)."""
-        for agent in model.agents:
-            if model.plausibility(agent) is not None:
-                raise PlausibilityError(f"agent {agent!r} has plausibility ranks: a belief structure has relations, "
-                                        "not plausibility orders")
+        relation as BDDs, its plausibility ranks as an order. The designated world, if there is exactly
+        one, becomes the actual state.
+
+        >>> from del_core.models import ModelBuilder
+        >>> m = (ModelBuilder(["a"]).world("w", "p").world("v").partition("a", [["w", "v"]])
+        ...      .ranks("a", {"w": 1, "v": 0}).designate("w").build())
+        >>> BeliefStructure.from_model(m).holds("p & B[a] ~p & B[a]{p} p & [^p] B[a] p")
+        True
+        """
         vocabulary, rows = world_states(model)
 
         def pairs(relation: Relation) -> list[tuple[int, int]]:
@@ -270,9 +302,11 @@ class BeliefStructure:
         beliefs = {a: pairs(r) for a in model.agents if (r := model.explicit_belief(a)) is not None}
         designated = model.designated_indices
         state = rows[int(designated[0])] if designated.size == 1 else None
+        ranks = {a: ranked.tolist() for a in model.agents if (ranked := model.plausibility(a)) is not None}
+        cells = [a for a in model.agents if model.knowledge(a).is_partition()]
         bs = cls.from_states(vocabulary, rows, {a: pairs(model.knowledge(a)) for a in model.agents},
                              beliefs=beliefs, state=state, auxiliary=set(vocabulary) - set(model.atoms),
-                             backend=backend)
+                             plausibility=ranks, partitions=cells, backend=backend)
         return bs, [frozenset(str(a) for a in row) for row in rows]
 
     # -- views --------------------------------------------------------------------------------------
@@ -317,6 +351,10 @@ class BeliefStructure:
     def belief(self, agent: str) -> Node | None:
         """The agent's separate belief relation, or ``None`` (``B`` then follows :meth:`relation`)."""
         return self._parts.beliefs.get(agent)
+
+    def plausibility(self, agent: str) -> Order | None:
+        """The agent's plausibility order (a BDD per rank, most plausible first), or ``None``."""
+        return self._parts.orders.get(agent)
 
     def __len__(self) -> int:
         """The number of states."""
@@ -392,6 +430,16 @@ class BeliefStructure:
             return bool((self._parts.law & ~truth) == self.manager.false)
         return self.manager.value_at(truth, self._variables_of(chosen))
 
+    def holds_at(self, formula: s.Formula | str, states: Iterable[Iterable[s.Atom | str]],
+                 actions: Actions | None = None) -> list[bool]:
+        """Whether ``formula`` holds at each of ``states`` (each the set of its true atoms), from one BDD.
+
+        >>> BeliefStructure(["p"], "true", {"a": "p_"}).holds_at("B[a] p & ~p", [[], ["p"]])
+        [True, False]
+        """
+        truth = self.truth(formula, actions)
+        return [self.manager.value_at(truth, self._variables_of(self._as_state(state))) for state in states]
+
     def valid(self, formula: s.Formula | str, actions: Actions | None = None) -> bool:
         """Whether ``formula`` holds at every state."""
         return bool((self._parts.law & ~self.truth(formula, actions)) == self.manager.false)
@@ -416,7 +464,24 @@ class BeliefStructure:
             else None
         return BeliefStructure.from_parts(replace(
             p, law=law, relations={a: r & both for a, r in p.relations.items()},
-            beliefs={a: r & both for a, r in p.beliefs.items()}, state=state))
+            beliefs={a: r & both for a, r in p.beliefs.items()}, state=state,
+            orders={a: _on(self.manager, law, order) for a, order in p.orders.items()}))
+
+    def upgrade(self, formula: s.Formula | str, kind: str = "radical", actions: Actions | None = None
+                ) -> BeliefStructure:
+        """After every agent's plausibility is upgraded by ``formula`` (``kind``: ``"radical"``, ``[^^f]``,
+        or ``"conservative"``, ``[^f]``): the same states and relations, new orders
+        (:mod:`del_core.symbolic.plausibility`); belief relations give way to the orders. Every agent's
+        relation must be known to be an equivalence (:class:`~del_core.symbolic.errors.PlausibilityError`).
+
+        >>> bs = BeliefStructure.from_knowledge(KnowledgeStructure(["p"], "true", {"a": []}, state=[]))
+        >>> bs.upgrade("p").holds("~p & B[a] p & ~K[a] p"), bs.upgrade("p").plausibility("a") is not None
+        (True, True)
+        """
+        if kind not in ("radical", "conservative"):
+            raise PlausibilityError(f"an upgrade is 'radical' or 'conservative', got {kind!r}")
+        after = self._root.upgraded(kind, self.truth(formula, actions))
+        return BeliefStructure.from_parts(replace(self._parts, beliefs={}, orders=after.orders))
 
     def update(self, action: ActionStructure, actions: Actions | None = None) -> BeliefStructure:
         """The product ``F x A`` with an action model of any shape (:mod:`del_core.symbolic.belief_product`):
@@ -453,7 +518,7 @@ class BeliefStructure:
         state = None if p.state is None else self._state_after(action, evaluator, bits, was)
         return BeliefStructure.from_parts(BeliefParts(
             prod.frame, (*p.vocabulary, *added), atoms, prod.law, prod.relations, prod.beliefs,
-            p.auxiliary | frozenset(added), state))
+            p.auxiliary | frozenset(added), state, prod.orders, prod.partitions))
 
     def _state_after(self, action: ActionStructure, evaluator: BeliefEvaluator, bits: list[s.Atom],
                      was: list[tuple[s.Atom, s.Atom]]) -> frozenset[s.Atom] | None:
@@ -482,7 +547,7 @@ class BeliefStructure:
     def to_model(self, *, max_states: int = 1 << 12) -> KripkeModel:
         """The explicit model: a world per state (named by its true atoms, ``{}`` for none; the valuation
         has the :attr:`atoms`, not the auxiliary ones), each agent's relation and belief relation as
-        edges, the actual state designated (or every state).
+        edges (an equivalence as a partition), its order as ranks, the actual state designated (or every state).
 
         >>> bs = BeliefStructure(["p"], "true", {"a": "p_"}, state=[])
         >>> m = bs.to_model()
@@ -517,12 +582,40 @@ class BeliefStructure:
                                            len(states))
 
         valuation = {a: np.array([str(a) in state for state in states], dtype=bool) for a in self.atoms}
-        knowledge = {a: edges(r) for a, r in p.relations.items()}
+        knowledge: dict[str, Relation] = {a: edges(r) for a, r in p.relations.items()}
+        for agent in p.partitions:  # each cell labelled by its first state
+            found = knowledge[agent]
+            first = np.full(len(states), len(states), dtype=np.int64)
+            sources, targets = found.pairs()
+            np.minimum.at(first, sources, targets)
+            knowledge[agent] = BlockRelation(BlockRelation.compact(first))
         belief = {a: edges(r) for a, r in p.beliefs.items()}
+        variables = [self._variables_of(self._as_state(state)) for state in states]
+        ranks = {a: np.array([rank_of(m, order, v) for v in variables], dtype=np.int64)
+                 for a, order in p.orders.items()}
         actual = self.state
         designated = range(len(states)) if actual is None else [index[actual]]
         names = [world_name(state, order) for state in states]
-        return KripkeModel(names, list(p.relations), valuation, knowledge, designated, None, belief)
+        return KripkeModel(names, list(p.relations), valuation, knowledge, designated, ranks, belief)
+
+
+def _boolean(formula: s.Formula | str, where: str, allowed: Mapping[s.Atom, str]) -> s.Formula:
+    """``formula`` parsed, refused unless it is boolean over the ``allowed`` atoms."""
+    try:
+        f = as_formula(formula)
+    except FormulaSyntaxError as exc:
+        raise LawError(f"{where}: {exc}") from None
+    for node in s.walk(f):
+        if not isinstance(node, _BOOLEAN):
+            raise LawError(f"{where} must be a boolean formula, but it has the modality {node}")
+        if isinstance(node, s.Atom) and node not in allowed:
+            raise VocabularyError(f"{where}: atom {str(node)!r} is not in the vocabulary")
+    return f
+
+
+def _on(m: Manager, law: Node, order: Order) -> Order:
+    """The levels of ``order`` restricted to the law, empty ones dropped."""
+    return tuple(level & law for level in order if (level & law) != m.false)
 
 
 def _fresh(atom: s.Atom, taken: set[s.Atom]) -> s.Atom:

@@ -18,8 +18,9 @@ That is the product update ``M x A`` (:mod:`del_core.product`) pair for pair; ``
 ``forall E ((theta+ & designated) -> ||f||_(F x A))`` read on the old values by composing each changed
 atom with its new value and each copy with the atom. Belief relations are multiplied with the event
 relation restricted to the most plausible events (as :func:`del_core.product.full_product` does);
-event ranks for an agent without a belief relation would make plausibility ranks, which a belief
-structure does not have (:class:`~del_core.symbolic.errors.PlausibilityError`).
+an agent without one but with a plausibility order on the states or ranks on the events gets the
+action-priority order (:func:`~del_core.symbolic.plausibility.prioritised`: the event's rank first,
+then the old state's). An agent's relation stays an equivalence when its event relation is a partition.
 
 The BDDs of the pre- and postconditions come from the caller (the evaluator), so this module
 evaluates no formula.
@@ -34,7 +35,8 @@ from del_core.events import ActionStructure
 from del_core.relations import Relation
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.doubling import DoubleFrame
-from del_core.symbolic.errors import PlausibilityError, VocabularyError
+from del_core.symbolic.errors import VocabularyError
+from del_core.symbolic.plausibility import Order, prioritised
 
 __all__ = ["BeliefProduct", "event_bits", "belief_product"]
 
@@ -49,16 +51,19 @@ class BeliefProduct:
     events and the substitution reading new values as functions of old ones (for ``[A] f``); the
     changed atoms with the variable of each one's copy."""
 
-    __slots__ = ("frame", "law", "relations", "beliefs", "events", "event_law", "designated", "compose",
-                 "copies", "codes")
+    __slots__ = ("frame", "law", "relations", "beliefs", "orders", "partitions", "events", "event_law",
+                 "designated", "compose", "copies", "codes")
 
     def __init__(self, frame: DoubleFrame, law: Node, relations: dict[str, Node], beliefs: dict[str, Node],
-                 events: list[str], event_law: Node, designated: Node, compose: dict[str, Node],
-                 copies: list[tuple[s.Atom, str]], codes: list[Node]) -> None:
+                 orders: dict[str, Order], partitions: frozenset[str], events: list[str], event_law: Node,
+                 designated: Node, compose: dict[str, Node], copies: list[tuple[s.Atom, str]],
+                 codes: list[Node]) -> None:
         self.frame = frame
         self.law = law
         self.relations = relations
         self.beliefs = beliefs
+        self.orders = orders
+        self.partitions = partitions
         self.events = events
         self.event_law = event_law
         self.designated = designated
@@ -80,6 +85,14 @@ def _code(m: Manager, variables: Sequence[str], index: int) -> Node:
     return m.cube({v: bool(index >> k & 1) for k, v in enumerate(variables)})
 
 
+def _event_classes(m: Manager, codes: list[Node], ranks: list[int]) -> list[Node]:
+    """The events grouped by rank, most plausible first (each group the union of its events' codes)."""
+    classes: dict[int, Node] = {}
+    for code, rank in zip(codes, ranks, strict=True):
+        classes[rank] = classes.get(rank, m.false) | code
+    return [classes[r] for r in sorted(classes)]
+
+
 def _event_relation(m: Manager, relation: Relation, codes: list[Node], primed_codes: list[Node]) -> Node:
     result = m.false
     sources, targets = relation.pairs()
@@ -90,9 +103,11 @@ def _event_relation(m: Manager, relation: Relation, codes: list[Node], primed_co
 
 def belief_product(frame: DoubleFrame, atoms: Mapping[s.Atom, str], law: Node, relations: Mapping[str, Node],
                    beliefs: Mapping[str, Node], action: ActionStructure, pre: Sequence[Node],
-                   post: Mapping[s.Atom, Sequence[Node]]) -> BeliefProduct:
+                   post: Mapping[s.Atom, Sequence[Node]], orders: Mapping[str, Order] | None = None,
+                   partitions: frozenset[str] = frozenset()) -> BeliefProduct:
     """``F x A`` (see the module docstring). ``pre[e]`` is the BDD of event e's precondition and
-    ``post[p][e]`` the new value of p under e (p itself where e does not assign it)."""
+    ``post[p][e]`` the new value of p under e (p itself where e does not assign it); ``orders`` are the
+    agents' plausibility orders and ``partitions`` the agents whose relation is an equivalence."""
     m = frame.manager
     changed = sorted(post, key=str)
     for atom in changed:
@@ -130,17 +145,19 @@ def belief_product(frame: DoubleFrame, atoms: Mapping[s.Atom, str], law: Node, r
             made[key] = m.rename(world_relation, rename) & _event_relation(m, event_relation, codes, primed_codes)
         return made[key]
 
+    new_orders = {}
     for agent, relation in relations.items():
         event_relation = action.relation(agent)
         ranks = action.plausibility(agent)
         new_relations[agent] = times(relation, event_relation)
+        order = (orders or {}).get(agent)
         if agent in beliefs:
             most = event_relation if ranks is None else event_relation.most_plausible(ranks)
             new_beliefs[agent] = times(beliefs[agent], most)
-        elif ranks is not None:
-            raise PlausibilityError(f"action {action.name!r} ranks the events for {agent!r}, who has no belief "
-                                    "relation: the product would give it plausibility ranks, which a belief "
-                                    "structure does not have")
+        elif order is not None or ranks is not None:
+            classes = [m.true] if ranks is None else _event_classes(m, codes, ranks.tolist())
+            new_orders[agent] = prioritised(m, new_law, classes, order or (m.true,), rename)
+    kept = frozenset(a for a in partitions if a in relations and action.relation(a).is_partition())
     compose: dict[str, Node] = {}
     for atom, copy in zip(changed, copies, strict=True):
         compose[atoms[atom]] = new_values[atom]
@@ -148,5 +165,5 @@ def belief_product(frame: DoubleFrame, atoms: Mapping[s.Atom, str], law: Node, r
     designated = m.false
     for i in action.designated_indices.tolist():
         designated |= codes[i]
-    return BeliefProduct(new_frame, new_law, new_relations, new_beliefs, events, event_law, designated, compose,
-                         list(zip(changed, copies, strict=True)), codes)
+    return BeliefProduct(new_frame, new_law, new_relations, new_beliefs, new_orders, kept, events, event_law,
+                         designated, compose, list(zip(changed, copies, strict=True)), codes)

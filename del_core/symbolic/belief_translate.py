@@ -12,8 +12,15 @@ relation):
   ``X = AND_i box_i (f & X)`` from ``true``: the states whose every path of one or more group steps
   (the transitive closure of the union of the relations) stays on f-states, as SMCDEL computes it;
   the closure as a relation would need a third copy of the vocabulary;
-* ``B[i]{c} f`` and ``SB[i] f`` read as the explicit checker reads them without plausibility ranks:
-  ``K[i] (c -> f)`` and ``K[i] f``; belief upgrades are refused (they make ranks);
+* an agent with a plausibility order (:mod:`del_core.symbolic.plausibility`) believes along its most
+  plausible successors on the context's law: ``B[i] f``, ``Bd``, ``CB`` over that relation,
+  ``B[i]{c} f`` over the most plausible successors on ``theta & ||c||``, ``SB[i] f`` over the
+  successors at least as plausible as the state; without an order ``B[i]{c} f`` and ``SB[i] f`` read
+  as the explicit checker reads them without ranks: ``K[i] (c -> f)`` and ``K[i] f``;
+* ``[^^g] f`` and ``[^g] f`` evaluate f in the context whose every agent's order is upgraded by
+  ``||g||`` (an agent without an order starts with one level; belief relations give way to the
+  orders); every agent's relation must be known to be an equivalence, as the explicit upgrade needs
+  information cells;
 * ``[!g] f`` is ``||g|| -> ||f||`` in the context whose law is ``theta & ||g||`` (a relation is only
   followed to states of the law, so restricting the law restricts the relations);
 * ``[act] f``, ``<act> f``, ``[act:e] f``: the product with the action model
@@ -34,7 +41,8 @@ from del_core.events import ActionStructure
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief_product import BeliefProduct, belief_product
 from del_core.symbolic.doubling import DoubleFrame, box, diamond
-from del_core.symbolic.errors import UnsupportedOperatorError, VocabularyError
+from del_core.symbolic.errors import PlausibilityError, UnsupportedOperatorError, VocabularyError
+from del_core.symbolic.plausibility import Order, at_least_as_plausible, conservative, most_plausible, radical
 
 __all__ = ["BeliefContext", "BeliefEvaluator", "with_requirements"]
 
@@ -42,22 +50,51 @@ _KEYS = count(1)
 
 
 class BeliefContext:
-    """A belief structure in which sub-formulas are evaluated: its frame, law and relations."""
+    """A belief structure in which sub-formulas are evaluated: its frame, law, relations, belief
+    relations, plausibility orders, and the agents whose relation is known to be an equivalence."""
 
-    __slots__ = ("key", "frame", "law", "relations", "beliefs")
+    __slots__ = ("key", "frame", "law", "relations", "beliefs", "orders", "partitions", "_believed")
 
     def __init__(self, frame: DoubleFrame, law: Node, relations: Mapping[str, Node],
-                 beliefs: Mapping[str, Node]) -> None:
+                 beliefs: Mapping[str, Node], orders: Mapping[str, Order] | None = None,
+                 partitions: frozenset[str] = frozenset()) -> None:
         self.key = next(_KEYS)
         self.frame = frame
         self.law = law
         self.relations = dict(relations)
         self.beliefs = dict(beliefs)
+        self.orders = dict(orders or {})
+        self.partitions = partitions
+        self._believed: dict[str, Node] = {}
 
     def belief(self, agent: str) -> Node:
-        """The relation ``B[agent]`` follows."""
-        found = self.beliefs.get(agent)
-        return self.relations[agent] if found is None else found
+        """The relation ``B[agent]`` follows: the most plausible successors on the law (an agent with an
+        order), the belief relation, or the agent's relation."""
+        order = self.orders.get(agent)
+        if order is None:
+            found = self.beliefs.get(agent)
+            return self.relations[agent] if found is None else found
+        if agent not in self._believed:
+            m = self.frame.manager
+            self._believed[agent] = most_plausible(m, self.frame, self.relations[agent], self.law, order)
+        return self._believed[agent]
+
+    def restricted(self, law: Node) -> BeliefContext:
+        """This context with a smaller law (after an announcement)."""
+        return BeliefContext(self.frame, law, self.relations, self.beliefs, self.orders, self.partitions)
+
+    def upgraded(self, kind: str, psi: Node) -> BeliefContext:
+        """Every agent's order upgraded by ``psi`` (``kind``: ``"radical"`` or ``"conservative"``)."""
+        m = self.frame.manager
+        orders = {}
+        for agent, relation in self.relations.items():
+            if agent not in self.partitions:
+                raise PlausibilityError(f"cannot upgrade agent {agent!r}: its relation is not known to be an "
+                                        "equivalence, so it has no information cells")
+            order = self.orders.get(agent, (m.true,))
+            orders[agent] = radical(m, self.law, order, psi) if kind == "radical" else \
+                conservative(m, self.frame, relation, self.law, order, psi)
+        return BeliefContext(self.frame, self.law, self.relations, {}, orders, self.partitions)
 
 
 def with_requirements(actions: Mapping[str, ActionStructure] | None) -> dict[str, ActionStructure]:
@@ -84,20 +121,19 @@ class BeliefEvaluator:
         self.actions = with_requirements(actions)
         self.values: dict[tuple[int, s.Formula], Node] = {}
         self._announced: dict[tuple[int, s.Formula], BeliefContext] = {}
+        self._upgraded: dict[tuple[int, str, s.Formula], BeliefContext] = {}
+        self._safe: dict[tuple[int, str], Node] = {}
         self._products: dict[tuple[int, str], tuple[BeliefProduct, BeliefContext]] = {}
         self._distributed: dict[tuple[int, frozenset[str]], Node] = {}
 
     # -- checks ------------------------------------------------------------------------------------
     def check(self, formula: s.Formula, where: str = "formula") -> None:
-        """Refuse, before any work, an unknown agent, atom, action or event, or a belief upgrade."""
+        """Refuse, before any work, an unknown agent, atom, action or event."""
         formulas = [(formula, where)]
         formulas += [(f, f"action {name!r}") for name, a in self.actions.items() for f in a.formulas()]
         known = set(self.agents)
         for f, place in formulas:
             for node in s.walk(f):
-                if isinstance(node, s.Upgrade):
-                    raise UnsupportedOperatorError(f"{place}: belief upgrades make plausibility ranks, which a "
-                                                   f"belief structure does not have: {node}")
                 named = {node.agent} if isinstance(node, s.AgentOperator) else \
                     set(node.group) if isinstance(node, s.GroupOperator) else set()
                 unknown = sorted(named - known)
@@ -140,6 +176,10 @@ class BeliefEvaluator:
             if (ctx.key, node.announced) not in self.values:
                 return [(node.announced, ctx)]
             return [(node.operand, self._announcement(node.announced, ctx))]
+        if isinstance(node, s.Upgrade):
+            if (ctx.key, node.upgrade) not in self.values:
+                return [(node.upgrade, ctx)]
+            return [(node.operand, self._upgrade(node, ctx))]
         if isinstance(node, s.ActionBox | s.ActionDiamond):
             local = [(f, ctx) for f in self.actions[node.action].formulas()]
             if any((ctx.key, f) not in self.values for f, _ in local):
@@ -152,7 +192,14 @@ class BeliefEvaluator:
         sub = self._announced.get(key)
         if sub is None:
             law = ctx.law & self.values[(ctx.key, announced)]
-            sub = self._announced[key] = BeliefContext(ctx.frame, law, ctx.relations, ctx.beliefs)
+            sub = self._announced[key] = ctx.restricted(law)
+        return sub
+
+    def _upgrade(self, node: s.Upgrade, ctx: BeliefContext) -> BeliefContext:
+        key = (ctx.key, node.kind, node.upgrade)
+        sub = self._upgraded.get(key)
+        if sub is None:
+            sub = self._upgraded[key] = ctx.upgraded(node.kind, self.values[(ctx.key, node.upgrade)])
         return sub
 
     def product(self, name: str, ctx: BeliefContext) -> tuple[BeliefProduct, BeliefContext]:
@@ -163,8 +210,10 @@ class BeliefEvaluator:
         if found is None:
             action = self.actions[name]
             pre, post = self.conditions(action, ctx)
-            prod = belief_product(ctx.frame, self.atoms, ctx.law, ctx.relations, ctx.beliefs, action, pre, post)
-            found = self._products[key] = (prod, BeliefContext(prod.frame, prod.law, prod.relations, prod.beliefs))
+            prod = belief_product(ctx.frame, self.atoms, ctx.law, ctx.relations, ctx.beliefs, action, pre, post,
+                                  ctx.orders, ctx.partitions)
+            found = self._products[key] = (prod, BeliefContext(prod.frame, prod.law, prod.relations, prod.beliefs,
+                                                               prod.orders, prod.partitions))
         return found
 
     def conditions(self, action: ActionStructure, ctx: BeliefContext
@@ -191,6 +240,22 @@ class BeliefEvaluator:
             if following == current:
                 return current
             current = following
+
+    def _safe_relation(self, ctx: BeliefContext, agent: str) -> Node:
+        key = (ctx.key, agent)
+        found = self._safe.get(key)
+        if found is None:
+            found = self._safe[key] = at_least_as_plausible(self.manager, ctx.frame, ctx.relations[agent],
+                                                            ctx.orders[agent])
+        return found
+
+    def _conditional(self, ctx: BeliefContext, agent: str, condition: Node, truth: Node) -> Node:
+        order = ctx.orders.get(agent)
+        if order is None:  # without an order: K[a] (condition -> f)
+            return self._box(ctx, ctx.relations[agent], ~condition | truth)
+        law = ctx.law & condition
+        best = most_plausible(self.manager, ctx.frame, ctx.relations[agent], law, order)
+        return box(self.manager, ctx.frame, best, law, truth)
 
     def _intersection(self, ctx: BeliefContext, group: tuple[str, ...]) -> Node:
         key = (ctx.key, frozenset(group))
@@ -219,6 +284,8 @@ class BeliefEvaluator:
             return (~announced | after) if isinstance(node, s.Announce) else (announced & after)
         if isinstance(node, s.ActionBox | s.ActionDiamond):
             return self._act(node, ctx)
+        if isinstance(node, s.Upgrade):  # the same states: the operand's value there is the answer
+            return self.values[(self._upgrade(node, ctx).key, node.operand)]
         kids = [self.values[(ctx.key, child)] for child in node.children()]
         match node:
             case s.Atom():
@@ -245,10 +312,11 @@ class BeliefEvaluator:
                 return self._box(ctx, ctx.belief(a), kids[0])
             case s.BelievesPossible(agent=a):
                 return diamond(m, ctx.frame, ctx.belief(a), ctx.law, kids[0])
-            case s.ConditionalBelief(agent=a):  # without plausibility ranks: K[a] (condition -> f)
-                return self._box(ctx, ctx.relations[a], ~kids[0] | kids[1])
-            case s.SafeBelief(agent=a):  # without plausibility ranks: K[a] f
-                return self._box(ctx, ctx.relations[a], kids[0])
+            case s.ConditionalBelief(agent=a):
+                return self._conditional(ctx, a, kids[0], kids[1])
+            case s.SafeBelief(agent=a):  # without an order: K[a] f
+                relation = self._safe_relation(ctx, a) if a in ctx.orders else ctx.relations[a]
+                return self._box(ctx, relation, kids[0])
             case s.KnowsWhether(agent=a):
                 return self._box(ctx, ctx.relations[a], kids[0]) | self._box(ctx, ctx.relations[a], ~kids[0])
             case s.Everybody(group=g):

@@ -45,5 +45,5 @@ class StructureSizeError(SymbolicError):
 
 
 class PlausibilityError(SymbolicError):
-    """Plausibility ranks (of a model, or of an action for an agent without a belief relation): belief
-    structures have accessibility and belief relations, not plausibility orders."""
+    """A plausibility order that cannot be had: upgrading an agent whose relation is not known to be an
+    equivalence (it has no information cells), or ranks with a belief relation for one agent."""

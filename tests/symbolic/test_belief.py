@@ -192,15 +192,12 @@ def test_what_belief_structures_refuse():
     with pytest.raises(VocabularyError, match="primed name"):
         BeliefStructure(["p", "p_"], "true", {"a": "true"})
     bs = BeliefStructure(["p"], "true", {"a": "true"})
-    with pytest.raises(UnsupportedOperatorError, match="upgrades"):
+    with pytest.raises(PlausibilityError, match="not known to be an equivalence"):  # (a formula, not cells)
         bs.holds("[^^p] B[a] p")
     with pytest.raises(UnknownAgentError):
         bs.holds("K[b] p")
-    ranked = ModelBuilder(["a"]).world("w", "p").partition("a", [["w"]]).ranks("a", {"w": 0}).build()
-    with pytest.raises(PlausibilityError, match="ranks"):
-        BeliefStructure.from_model(ranked)
-    with pytest.raises(PlausibilityError, match="ranks the events"):
-        bs.update(private_upgrade("p", ["a"]))
+    with pytest.raises(UnsupportedOperatorError, match="safe belief"):
+        KnowledgeStructure(["p"], "true", {"a": []}).holds("SB[a] p")
 
 
 def test_composed_actions_and_factual_change():
