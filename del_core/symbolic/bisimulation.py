@@ -15,6 +15,10 @@ blocks, each with its atoms' values, and its relation ``Q(c, c') = exists x, x' 
 M(x', c'))``, where ``M(x, c)`` says that state x is in the block numbered c: two relational products,
 whatever the number of states.
 
+An agent with a plausibility order also splits by its relation "at least as plausible, within its
+cell" (:func:`~del_core.symbolic.plausibility.at_least_as_plausible`): Baltag and Smets' plausibility
+bisimulation, as :mod:`del_core.bisimulation` splits by it, which keeps conditional and safe belief.
+
 >>> from del_core.models import ModelBuilder
 >>> m = (ModelBuilder(["a"]).world("u", "p").world("v", "p").world("w")
 ...      .edges("a", [("u", "v"), ("v", "u"), ("w", "u")]).designate("w").build())
@@ -33,27 +37,40 @@ from del_core.models import KripkeModel
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief import BeliefParts, BeliefStructure
 from del_core.symbolic.doubling import DoubleFrame, preimage
+from del_core.symbolic.errors import PlausibilityError
+from del_core.symbolic.plausibility import at_least_as_plausible
 
 __all__ = ["bisimulation_blocks", "minimise", "bisimilar", "disjoint_union"]
 
 
 def _relations(parts: BeliefParts) -> list[Node]:
-    """Every relation a bisimulation respects: each agent's, and each separate belief relation."""
+    """Every relation a bisimulation respects: each agent's, each separate belief relation, and each
+    order's "at least as plausible" within the agent's cells."""
+    m, frame = parts.manager, parts.frame
     found: list[Node] = []
-    for relation in [*parts.relations.values(), *parts.beliefs.values()]:
+    ordered = []
+    for agent, order in parts.orders.items():
+        if agent not in parts.partitions:
+            raise PlausibilityError(f"bisimulation: agent {agent!r} has a plausibility order but its relation is not "
+                                    "known to be an equivalence")
+        ordered.append(at_least_as_plausible(m, frame, parts.relations[agent], order))
+    for relation in [*parts.relations.values(), *parts.beliefs.values(), *ordered]:
         if not any(relation == r for r in found):
             found.append(relation)
     return found
 
 
-def bisimulation_blocks(structure: BeliefStructure) -> list[Node]:
-    """The blocks of the coarsest bisimulation, as BDDs over the state variables (see the module docstring)."""
+def bisimulation_blocks(structure: BeliefStructure, *, by_rank: bool = False) -> list[Node]:
+    """The blocks of the coarsest bisimulation, as BDDs over the state variables (see the module docstring);
+    with ``by_rank``, of the coarsest one that also keeps each agent's rank (what a quotient carries)."""
     parts = structure.parts
     m, frame = parts.manager, parts.frame
     blocks = [parts.law] if parts.law != m.false else []
-    for atom in structure.atoms:
-        variable = m.var(parts.atoms[atom])
-        blocks = [half for block in blocks for half in (block & variable, block & ~variable) if half != m.false]
+    splits = [m.var(parts.atoms[atom]) for atom in structure.atoms]
+    if by_rank:
+        splits += [level for order in parts.orders.values() for level in order]
+    for split in splits:
+        blocks = [half for block in blocks for half in (block & split, block & ~split) if half != m.false]
     relations = _relations(parts)
     pending = list(blocks)
     while pending:
@@ -79,10 +96,11 @@ def _numbered(m: Manager, variables: list[str], index: int) -> Node:
 
 def minimise(structure: BeliefStructure) -> BeliefStructure:
     """The quotient of a structure by its coarsest bisimulation: the smallest bisimilar structure, a state
-    per block (see the module docstring), on the same manager. The actual state becomes its block."""
+    per block (see the module docstring), on the same manager, states of one block sharing their ranks.
+    The actual state becomes its block."""
     parts = structure.parts
     m, frame = parts.manager, parts.frame
-    blocks = bisimulation_blocks(structure)
+    blocks = bisimulation_blocks(structure, by_rank=True)
     visible = [parts.atoms[a] for a in structure.atoms]
     kept = DoubleFrame(m, [(x, frame.primed[x]) for x in visible])
     width = max(1, (len(blocks) - 1).bit_length())
@@ -104,6 +122,8 @@ def minimise(structure: BeliefStructure) -> BeliefStructure:
 
     relations = {agent: quotient(r) for agent, r in parts.relations.items()}
     beliefs = {agent: quotient(r) for agent, r in parts.beliefs.items()}
+    orders = {agent: tuple(m.and_exists(member, level, old) for level in order)
+              for agent, order in parts.orders.items()}
     code_atoms = _fresh_atoms("_block", width, set(parts.vocabulary))
     atoms = {a: parts.atoms[a] for a in structure.atoms}
     atoms.update(zip(code_atoms, codes, strict=True))
@@ -114,7 +134,8 @@ def minimise(structure: BeliefStructure) -> BeliefStructure:
         state = frozenset(a for a in parts.state if a not in parts.auxiliary) | \
             frozenset(a for j, a in enumerate(code_atoms) if k >> j & 1)
     return BeliefStructure.from_parts(BeliefParts(
-        new_frame, (*structure.atoms, *code_atoms), atoms, law, relations, beliefs, frozenset(code_atoms), state))
+        new_frame, (*structure.atoms, *code_atoms), atoms, law, relations, beliefs, frozenset(code_atoms), state,
+        orders, parts.partitions))
 
 
 def _fresh_atoms(name: str, count: int, taken: set[s.Atom]) -> list[s.Atom]:
@@ -133,7 +154,9 @@ def disjoint_union(first: BeliefStructure, second: BeliefStructure
     """Both structures side by side in a fresh manager: an auxiliary atom ``_side`` (false on the first's
     states, true on the second's), the atoms of both (an atom one side lacks is false there), each
     side's auxiliary atoms kept apart, and the relations of each side within it. An agent with a
-    belief relation on one side only believes along its relation on the other (as ``B`` reads it).
+    belief relation on one side only believes along its relation on the other (as ``B`` reads it); an
+    agent with an order on one side only finds the other side's states equally plausible (as its ``B``,
+    ``B{c}`` and ``SB`` read them without one).
     Also returns, for each side, where each of its atoms went (``_side`` is the union's first atom)."""
     if set(first.agents) != set(second.agents):
         raise ModelError("bisimulation compares structures with the same agents")
@@ -154,6 +177,12 @@ def disjoint_union(first: BeliefStructure, second: BeliefStructure
     relations = {agent: m.false for agent in first.agents}
     believing = {agent for bs in (first, second) for agent in bs.parts.beliefs}
     beliefs = {agent: m.false for agent in believing}
+    ranked = {agent for bs in (first, second) for agent in bs.parts.orders}
+    if ranked & believing:
+        raise PlausibilityError(f"bisimulation: agent {sorted(ranked & believing)[0]!r} has a plausibility order on "
+                                "one side and a belief relation on the other")
+    depth = max((len(bs.parts.orders.get(a, ())) for bs in (first, second) for a in ranked), default=0)
+    levels = {agent: [m.false] * depth for agent in ranked}
     for k, bs in enumerate((first, second)):
         parts = bs.parts
         target = {a: a for a in bs.atoms} | dict(zip(extra[k], renamed[k], strict=True))
@@ -172,10 +201,16 @@ def disjoint_union(first: BeliefStructure, second: BeliefStructure
                 found = parts.beliefs.get(agent)
                 beliefs[agent] |= both_sides & (relation if found is None else
                                                 m.copy_from(parts.manager, found, names))
+            if agent in ranked:  # level k of the union: level k of either side (no relation crosses sides)
+                order = parts.orders.get(agent, (parts.manager.true,))
+                for j, level in enumerate(order):
+                    levels[agent][j] |= on_side & m.copy_from(parts.manager, level, names)
     atoms = dict(var)
     auxiliary = frozenset([side, *renamed[0], *renamed[1]])
+    orders = {agent: tuple(level for level in found if level != m.false) for agent, found in levels.items()}
+    cells = first.parts.partitions & second.parts.partitions
     union = BeliefStructure.from_parts(BeliefParts(frame, tuple(vocabulary), atoms, law, relations, beliefs,
-                                                   auxiliary))
+                                                   auxiliary, None, orders, cells))
     return union, (targets[0], targets[1])
 
 

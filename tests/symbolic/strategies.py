@@ -157,9 +157,10 @@ def belief_models(draw: st.DrawFn, *, kind: str | None = None, max_worlds: int =
 
 @st.composite
 def any_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_events: int = 3,
-                name: str = "act") -> ActionModel:
-    """Random action models of any shape (arbitrary, KD45 or S5 event relations, some factual change,
-    no ranks), their conditions drawn from cached strategies."""
+                name: str = "act", shape: str | None = None, ranks: bool = False) -> ActionModel:
+    """Random action models of any shape (arbitrary, KD45 or S5 event relations, or the given ``shape``;
+    some factual change; with ``ranks``, some agents rank the events), their conditions drawn from
+    cached strategies."""
     from tests.strategies import relations as any_relation
 
     m = draw(st.integers(1, max_events))
@@ -169,7 +170,7 @@ def any_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, .
     for e in events:
         changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
         post[e] = {a: draw(boolean_formulas(atoms, max_leaves=2)) for a in changed}
-    shape = draw(st.sampled_from(["edges", "KD45", "partition"]))
+    shape = shape or draw(st.sampled_from(["edges", "KD45", "partition"]))
 
     def relation():
         return draw(kd45_relations(m)) if shape == "KD45" else draw(any_relation(m, kind=shape))
@@ -179,5 +180,9 @@ def any_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, .
     if len(agents) > 1 and draw(st.booleans()):
         del relations[agents[-1]]
         others = relation()
+    plausibility = {}
+    for agent in [*relations, *(["others"] if others is not None else [])]:
+        if ranks and draw(st.booleans()):
+            plausibility[agent] = np.array(draw(st.lists(st.integers(0, 2), min_size=m, max_size=m)), dtype=np.int64)
     designated = draw(st.lists(st.sampled_from(events), min_size=1, max_size=m, unique=True))
-    return ActionModel(events, pre, relations, designated, post, None, others, name=name)
+    return ActionModel(events, pre, relations, designated, post, plausibility, others, name=name)

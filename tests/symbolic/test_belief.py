@@ -17,7 +17,6 @@ from del_core import puzzles
 from del_core.actions import (
     compose,
     private_announcement,
-    private_upgrade,
     public_announcement,
     semi_private_announcement,
 )
