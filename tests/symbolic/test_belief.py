@@ -49,8 +49,7 @@ WITHOUT_PLAUSIBILITY = all_formulas(SMALL, AGENTS, max_leaves=8, plausibility=Fa
 
 
 def _values(bs: BeliefStructure, states: list[frozenset[str]], formula, actions=None) -> list[bool]:
-    truth = bs.truth(formula, actions)
-    return [bs.manager.value_at(truth, bs._variables_of(bs._as_state(state))) for state in states]
+    return bs.holds_at(formula, states, actions)
 
 
 @st.composite

@@ -94,6 +94,17 @@ def test_to_model_and_minimise_keep_the_plausibility_model_up_to_bisimulation(mo
     assert bisimilar(small, None, model, model.worlds[0])
 
 
+@given(CELLS, CELLS)
+def test_bisimilarity_of_plausibility_models_is_the_explicit_one(first, second):
+    def kind(model, agent):
+        return model.plausibility(agent) is None, model.explicit_belief(agent) is None
+
+    if any(kind(first, a) != kind(second, a) for a in AGENTS):  # the explicit engine compares like with like
+        return
+    expected = explicit_bisimilar(first, first.worlds[0], second, second.worlds[0])
+    assert bisimilar(BeliefStructure.from_model(first.designate([0])), None, second, second.worlds[0]) == expected
+
+
 def test_soft_beliefs_given_by_formulas_and_revised():
     ks = KnowledgeStructure(["m1", "m2"], "m1 | m2", {"c1": ["m2"], "c2": ["m1"]}, state=["m1", "m2"])
     bs = BeliefStructure.from_knowledge(ks, plausibility={"c1": ["~m1"], "c2": ["~m2"]})
