@@ -17,7 +17,6 @@ from del_core import puzzles
 from del_core.actions import (
     compose,
     private_announcement,
-    private_upgrade,
     public_announcement,
     semi_private_announcement,
 )
@@ -50,8 +49,7 @@ WITHOUT_PLAUSIBILITY = all_formulas(SMALL, AGENTS, max_leaves=8, plausibility=Fa
 
 
 def _values(bs: BeliefStructure, states: list[frozenset[str]], formula, actions=None) -> list[bool]:
-    truth = bs.truth(formula, actions)
-    return [bs.manager.value_at(truth, bs._variables_of(bs._as_state(state))) for state in states]
+    return bs.holds_at(formula, states, actions)
 
 
 @st.composite
@@ -192,15 +190,12 @@ def test_what_belief_structures_refuse():
     with pytest.raises(VocabularyError, match="primed name"):
         BeliefStructure(["p", "p_"], "true", {"a": "true"})
     bs = BeliefStructure(["p"], "true", {"a": "true"})
-    with pytest.raises(UnsupportedOperatorError, match="upgrades"):
+    with pytest.raises(PlausibilityError, match="not known to be an equivalence"):  # (a formula, not cells)
         bs.holds("[^^p] B[a] p")
     with pytest.raises(UnknownAgentError):
         bs.holds("K[b] p")
-    ranked = ModelBuilder(["a"]).world("w", "p").partition("a", [["w"]]).ranks("a", {"w": 0}).build()
-    with pytest.raises(PlausibilityError, match="ranks"):
-        BeliefStructure.from_model(ranked)
-    with pytest.raises(PlausibilityError, match="ranks the events"):
-        bs.update(private_upgrade("p", ["a"]))
+    with pytest.raises(UnsupportedOperatorError, match="safe belief"):
+        KnowledgeStructure(["p"], "true", {"a": []}).holds("SB[a] p")
 
 
 def test_composed_actions_and_factual_change():
