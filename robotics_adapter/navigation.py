@@ -202,6 +202,12 @@ def _samples(polyline: np.ndarray, step_m: float) -> np.ndarray:
     >>> _samples(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.5]]), 0.5).tolist()
     [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 0.5]]
     """
+    if len(polyline) == 2:  # a straight path (most plans): the same points without the bookkeeping
+        delta = polyline[1] - polyline[0]
+        steps = max(int(np.ceil(np.hypot(delta[0], delta[1]) / step_m)), 1)
+        t = np.arange(steps + 1) * (1.0 / steps)
+        t[steps] = 1.0
+        return polyline[0] + t[:, None] * delta
     starts, delta = polyline[:-1], np.diff(polyline, axis=0)
     n = np.maximum(np.ceil(np.hypot(delta[:, 0], delta[:, 1]) / step_m).astype(np.intp), 1)
     segment = np.repeat(np.arange(len(n)), n + 1)

@@ -175,10 +175,12 @@ class FlockController(Controller):
             return commands
         positions = {k: group[k].position for k in members}
         speeds = {k: group[k].speed_mps * max(group[k].speed_factor, 0.0) for k in members}
-        distance = {(i, j): float(np.hypot(*(positions[i] - positions[j]))) for i in members for j in members if i < j}
+        xy = np.array([positions[k] for k in members])
+        apart = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])  # (all pairs at once)
         dt, limit = self.info.dt_s, self.info.comms_range_m - _GUARD_EPS_M
-        if max(distance.values()) <= limit - 2 * max(speeds.values()) * dt:
+        if float(apart.max()) <= limit - 2 * max(speeds.values()) * dt:
             return commands  # (no link at all is long enough for one step to break it: the usual case)
+        distance = {(i, j): float(apart[a, b]) for a, i in enumerate(members) for b, j in enumerate(members) if i < j}
         tree = nx.minimum_spanning_tree(nx.Graph([(i, j, {"weight": d}) for (i, j), d in distance.items()]))
         links: dict[int, list[tuple[np.ndarray, float]]] = {}  # robot -> (unit vector to the other end, least cos)
         for i, j in tree.edges:

@@ -158,3 +158,16 @@ def test_short_and_long_segments_are_sampled_alike():
         a = rng.uniform(-1.0, 31.0, 2)
         b = a + rng.normal(0.0, rng.choice([0.3, 1.5, 6.0]), 2)
         assert segment_clear(blocked, grid, a, b) == _sampled_clear(blocked, grid, a, b)
+
+
+def test_a_straight_path_is_sampled_as_the_first_leg_of_a_longer_one():
+    """The two-point shortcut of the navigator's sampling gives the points the general code gives."""
+    from robotics_adapter.navigation import _samples
+
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        a, b, c = rng.uniform(0.0, 50.0, (3, 2))
+        if rng.random() < 0.1:
+            b = a.copy()  # a zero-length leg
+        straight = _samples(np.vstack([a, b]), 0.25)
+        assert np.array_equal(_samples(np.vstack([a, b, c]), 0.25)[: len(straight)], straight)
