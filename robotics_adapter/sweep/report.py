@@ -47,12 +47,13 @@ def summarise(records: list[dict[str, Any]]) -> dict[tuple[str, int], dict[str, 
     """Per (method, fault count): missions, completed share, the work time (every task done and the map
     covered, the table's metric) and the mission time (until everyone is home) of completed missions with
     their means and 95% CI, the coverage bound's mean, the failures' errors, and each completed mission's
-    work time by (team size, world) for pairing."""
+    work time by (team size, world) for pairing (``parts``: with the times its tasks were done and its map
+    covered)."""
     cells: dict[tuple[str, int], dict[str, Any]] = {}
     for record in records:
         key = record["key"]
         cell = cells.setdefault((key["method"], key["faults"]), {
-            "n": 0, "work": [], "home": [], "bound": [], "failed": [], "paired": {}})
+            "n": 0, "work": [], "home": [], "bound": [], "failed": [], "paired": {}, "parts": {}})
         cell["n"] += 1
         times = record.get("times") or {}
         if record.get("failed"):
@@ -66,6 +67,11 @@ def summarise(records: list[dict[str, Any]]) -> dict[tuple[str, int], dict[str, 
             cell["home"].append(record["mission_time_s"])
             cell["bound"].append(times["coverage_bound_s"])
             cell["paired"][(key["team_size"], key["world"])] = times["work_s"]
+            found = {tuple(t["position"]): t["discovered_at_s"] for t in record.get("tasks", ())}
+            last = max(record.get("tasks", ()), key=lambda t: t["completed_at_s"] or -1.0, default=None)
+            cell["parts"][(key["team_size"], key["world"])] = (
+                times["work_s"], times.get("tasks_done_s"), times.get("covered_s"),
+                tuple(last["position"]) if last else None, found)
     for cell in cells.values():
         cell["completed"] = len(cell["work"]) / cell["n"]
         cell["mean"], cell["ci"] = _mean(cell["work"]), _interval(cell["work"])
@@ -96,6 +102,34 @@ def _paired_row(cells: dict[tuple[str, int], dict[str, Any]], low: str, high: st
         both = sorted(set(a) & set(b))
         row.append(f"{sum(a[k] <= b[k] + 1e-9 for k in both)}/{len(both)}" if both else "-")
     return f"| {low} <= {high} | " + " | ".join(row) + " |"
+
+
+def _upsets(cells: dict[tuple[str, int], dict[str, Any]], low: str, high: str, faults: list[int]) -> list[str]:
+    """The paired missions where ``high`` (e.g. proposed) took less work time than ``low`` (ideal), each with
+    why: which of ``low``'s parts ended its work (its last task, or the map's cover) and how far it came
+    behind ``high``'s same part."""
+    rows = []
+    for f in faults:
+        a, b = (cells.get((m, f), {}).get("parts", {}) for m in (low, high))
+        for key in sorted(set(a) & set(b)):
+            (work_a, tasks_a, cover_a, last, found_a), (work_b, tasks_b, cover_b, _, found_b) = a[key], b[key]
+            if work_b < work_a - 1e-9:
+                late = "last task" if tasks_a is not None and tasks_a >= (cover_a or 0.0) else "map covered"
+                seen = f"{_part(found_a.get(last))} / {_part(found_b.get(last))}" if last else "-"
+                rows.append(f"| {f} | {key[0]} | {key[1]} | {work_a:.1f} | {work_b:.1f} | {late} | "
+                            f"{_part(tasks_a)} / {_part(tasks_b)} | {seen} | {_part(cover_a)} / {_part(cover_b)} |")
+    if not rows:
+        return []
+    late_tasks = sum("| last task |" in r for r in rows)
+    return ["", f"Missions where {high} took less work time than {low} ({len(rows)}; {low}'s work ended with its "
+            f"last task in {late_tasks}, with the map's cover in {len(rows) - late_tasks}; \"found\" is when that "
+            f"last task was discovered):", "",
+            f"| faults | robots | world | {low} s | {high} s | {low} ended by | tasks done s ({low} / {high}) | "
+            f"last task found s | map covered s ({low} / {high}) |", "|---|---|---|---|---|---|---|---|---|", *rows]
+
+
+def _part(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1f}"
 
 
 def _table(title: str, cells: dict[tuple[str, int], dict[str, Any]], methods: list[str], faults: list[int],
@@ -147,6 +181,8 @@ def report(out: Path, *, picture: bool = True) -> str:
                     "speed; the bound in s in brackets):", cells, methods, faults,
                     lambda c: f"{c['mean'] / c['mean_bound']:.2f} ({c['mean_bound']:.1f})" if c["work"] else "-")
     lines += solver_table(records)
+    if "ideal" in methods and "proposed" in methods:
+        lines += _upsets(cells, "ideal", "proposed", faults)
     failures = [(m, f, e) for (m, f), c in sorted(cells.items()) for e in c["failed"]]
     if failures:
         lines += ["", f"Missions not completed ({len(failures)}):", ""]

@@ -395,3 +395,20 @@ def test_ctrl_c_ends_the_sweep_at_once_with_one_line_and_status_130(tmp_path):
     assert process.returncode == 130
     assert err.splitlines() == ["epiplan sweep: interrupted: 1 of 2 done; rerun to resume"]
     assert not any(_alive(pid) for pid in workers) and len(_lines(out)) == 1
+
+
+def test_the_report_says_why_proposed_beat_ideal_in_a_pair():
+    from robotics_adapter.sweep.report import _upsets, summarise
+
+    def record(method, work, tasks, cover, found):
+        return {"key": {"team_size": 3, "world": 4, "faults": 0, "method": method}, "completed": True,
+                "mission_time_s": work + 10, "time_limit_s": 1500.0,
+                "times": {"work_s": work, "tasks_done_s": tasks, "covered_s": cover, "coverage_bound_s": 17.0},
+                "tasks": [{"position": [1.0, 2.0], "discovered_at_s": found, "completed_at_s": tasks}]}
+
+    cells = summarise([record("ideal", 47.2, 47.2, 35.0, 33.6), record("proposed", 37.2, 37.2, 35.0, 13.4)])
+    lines = _upsets(cells, "ideal", "proposed", [0])
+    assert "ended with its last task in 1, with the map's cover in 0" in lines[1]
+    assert lines[-1] == "| 0 | 3 | 4 | 47.2 | 37.2 | last task | 47.2 / 37.2 | 33.6 / 13.4 | 35.0 / 35.0 |"
+    assert _upsets(summarise([record("ideal", 30.0, 30.0, 30.0, 5.0), record("proposed", 37.2, 37.2, 35.0, 13.4)]),
+                   "ideal", "proposed", [0]) == []
