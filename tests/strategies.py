@@ -5,6 +5,7 @@ Everything is drawn from small fixed vocabularies so that random formulas and ra
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 from hypothesis import strategies as st
@@ -23,7 +24,8 @@ def groups(agents: tuple[str, ...] = AGENTS) -> st.SearchStrategy[tuple[str, ...
     return st.lists(st.sampled_from(agents), min_size=1, max_size=3).map(tuple)
 
 
-def formulas(
+@functools.cache  # (a strategy is a value: built once per choice of arguments, not at every draw of a
+def formulas(       # model's preconditions, where building and validating it took most of the test's time)
     atoms: tuple[s.Atom, ...] = ATOMS,
     agents: tuple[str, ...] = AGENTS,
     *,

@@ -20,9 +20,23 @@ ATOMS = (s.Atom("p"), s.Atom("q"), s.Atom("r"), s.Atom("s"), s.Atom("muddy", (1,
 ACTIONS = ("act", "pub", "semi")
 
 
-@functools.cache  # strategies are immutable: build each once
+SLOTS = tuple(s.Atom(f"slot{i}") for i in range(len(ATOMS)))
+"""Stand-ins the formula strategies are built over once; a draw renames them to a structure's atoms."""
+
+
+def _renamed(base: st.SearchStrategy[s.Formula], atoms: tuple[s.Atom, ...]) -> st.SearchStrategy[s.Formula]:
+    mapping: dict[s.Atom, s.Formula] = dict(zip(SLOTS, atoms, strict=False))
+    return base.map(lambda f: s.substitute(f, mapping))
+
+
 def boolean_formulas(atoms: tuple[s.Atom, ...], max_leaves: int = 6) -> st.SearchStrategy[s.Formula]:
-    leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
+    """Formulas of ``atoms``, constants and the boolean connectives."""
+    return _renamed(_boolean_formulas(len(atoms), max_leaves), tuple(atoms))
+
+
+@functools.cache  # (building and validating a recursive strategy costs far more than a draw: once per shape)
+def _boolean_formulas(k: int, max_leaves: int) -> st.SearchStrategy[s.Formula]:
+    leaves = st.one_of(st.sampled_from(SLOTS[:k]), st.just(s.TOP), st.just(s.BOTTOM))
 
     def extend(children: st.SearchStrategy[s.Formula]) -> st.SearchStrategy[s.Formula]:
         return st.one_of(children.map(s.Not), st.builds(s.And, children, children),
@@ -32,13 +46,13 @@ def boolean_formulas(atoms: tuple[s.Atom, ...], max_leaves: int = 6) -> st.Searc
     return st.recursive(leaves, extend, max_leaves=max_leaves)
 
 
-@functools.cache
 def formulas(atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_leaves: int = 8,
              actions: tuple[str, ...] = (), events: tuple[str, ...] = ()) -> st.SearchStrategy[s.Formula]:
     """Random formulas over every operator a knowledge structure supports (no plausibility, no
     upgrades; events named for the action ``act`` only)."""
-    return all_formulas(atoms, agents, max_leaves=max_leaves, actions=actions, events=events, evented=("act",),
-                        plausibility=False)
+    base = all_formulas(SLOTS[:len(atoms)], tuple(agents), max_leaves=max_leaves, actions=tuple(actions),
+                        events=tuple(events), evented=("act",), plausibility=False)
+    return _renamed(base, tuple(atoms))
 
 
 @st.composite
