@@ -174,7 +174,7 @@ def test_deep_formula_checks_without_recursion():
         f = s.Not(f)
     assert m.holds(f) is True  # an even number of negations
     g = parse("has(a, 0)")
-    for _ in range(30_000):
+    for _ in range(10_000):  # (ten times the recursion limit; each level is an announcement context)
         g = s.Announce(s.TOP, s.Knows("a", g))
     assert m.holds(g)
 

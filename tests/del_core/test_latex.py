@@ -97,13 +97,15 @@ def test_latex_never_fails_balances_its_braces_and_brackets_like_the_text(formul
 
 
 def test_deep_formulas_print_without_recursion():
-    depth = 20_000
-    negations = parse("~" * depth + "p")
-    assert to_latex(negations) == r"\lnot " * depth + "p"
-    chain = parse(" -> ".join(["p"] * depth))  # right-nested: no brackets
-    assert to_latex(chain) == r" \rightarrow ".join(["p"] * depth)
+    depth = 20_000  # (built from nodes: deep text is parse's test, tests/del_core/test_parsing.py)
+    negations: s.Formula = p
+    chain: s.Formula = p  # right-nested: no brackets
     left: s.Formula = p
     nested: s.Formula = p
+    for _ in range(depth - 1):
+        negations, chain = s.Not(negations), s.Implies(p, chain)
+    assert to_latex(s.Not(negations)) == r"\lnot " * depth + "p"
+    assert to_latex(chain) == r" \rightarrow ".join(["p"] * depth)
     for _ in range(depth):
         left = s.Implies(left, q)  # left-nested: a bracket per level
         nested = s.Knows("a", s.Upgrade("radical", q, nested))
