@@ -29,6 +29,7 @@ from del_core.syntax import *  # noqa: F403
 
 if TYPE_CHECKING:  # what the lazy names are, for type checkers
     from del_core import puzzles
+    from del_core.backend import EpistemicModel
     from del_core.checking import evaluate
     from del_core.files import load_model, model_from_dict, model_to_dict, save_model
     from del_core.models import KripkeModel, ModelBuilder
@@ -44,6 +45,7 @@ _LAZY, __getattr__, __dir__ = lazy_names(__name__, {
     "del_core.parsing": ("parse", "parse_atom", "as_formula"),
     "del_core.printing": ("to_text", "to_unicode", "to_latex"),
     "del_core.models": ("KripkeModel", "ModelBuilder"),
+    "del_core.backend": ("EpistemicModel",),
     "del_core.relations": ("Relation", "BlockRelation", "EdgeRelation", "FrameProperties"),
     "del_core.checking": ("evaluate",),
     "del_core.files": ("load_model", "save_model", "model_from_dict", "model_to_dict"),

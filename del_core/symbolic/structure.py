@@ -20,11 +20,12 @@ True
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Mapping
+from itertools import islice
 from typing import TYPE_CHECKING, Any
 
 from del_core import syntax as s
 from del_core.diagrams import Diagram, diagram_svg
-from del_core.errors import FormulaSyntaxError
+from del_core.errors import ActionError, FormulaSyntaxError
 from del_core.events import ActionStructure
 from del_core.parsing import as_formula, parse_atom
 from del_core.symbolic.bdd import Manager, Node
@@ -34,6 +35,7 @@ from del_core.symbolic.errors import LawError, StateError, StructureSizeError, S
 from del_core.symbolic.frames import Context, Frame
 from del_core.symbolic.laws import bdd_formula
 from del_core.symbolic.pointed import PointedEvaluation
+from del_core.symbolic.product import Product
 from del_core.symbolic.transformers import KnowledgeTransformer, as_transformer
 from del_core.symbolic.translate import Evaluator, check_formula, nodes
 
@@ -338,25 +340,32 @@ class KnowledgeStructure:
 
     def holds(self, formula: s.Formula | str, state: Iterable[s.Atom | str] | None = None,
               actions: Actions | None = None) -> bool:
-        """Whether ``formula`` holds at ``state`` (the set of true atoms; it must satisfy the law), or,
-        with ``state=None``, at every state of the law (validity).
+        """Whether ``formula`` holds at ``state`` (the set of true atoms; it must satisfy the law), by
+        default at the actual :attr:`state`, and with neither at every state of the law (validity), as
+        :meth:`BeliefStructure.holds <del_core.symbolic.belief.BeliefStructure.holds>` and
+        :meth:`KripkeModel.holds <del_core.models.KripkeModel.holds>` (the designated worlds) read it.
 
         At a state, the connectives and announcements are evaluated there and only the modal
         sub-formulas become BDDs (:mod:`del_core.symbolic.pointed`); validity needs the whole BDD.
 
         ``actions`` names the action models (or knowledge transformers) ``[name] f`` refers to.
+
+        >>> ks = KnowledgeStructure(["p"], "true", {"a": []}, state=["p"])
+        >>> ks.holds("p"), ks.holds("p", []), ks.valid("p")
+        (True, False, False)
         """
-        if state is None:
-            truth = self.truth(formula, actions)
-            return bool(self._manager.box(self._law, truth, frozenset()) == self._manager.true)
-        atoms = self._as_state(state)
+        if state is None and self._state is None:
+            return self.valid(formula, actions)
+        atoms = self._state if state is None else self._as_state(state)
+        assert atoms is not None
         f, evaluator, _ = self._prepare(formula, actions)
         root = evaluator.context(self._frame, self._law)
         return PointedEvaluation(evaluator, self._variables_of(atoms)).holds(f, root)
 
     def valid(self, formula: s.Formula | str, actions: Actions | None = None) -> bool:
         """Whether ``formula`` holds at every state."""
-        return self.holds(formula, None, actions)
+        truth = self.truth(formula, actions)
+        return bool(self._manager.box(self._law, truth, frozenset()) == self._manager.true)
 
     def satisfiable(self, formula: s.Formula | str, actions: Actions | None = None) -> bool:
         """Whether ``formula`` holds at some state."""
@@ -392,7 +401,16 @@ class KnowledgeStructure:
         the event atoms (``_ev(action, k)``; ``_ev(action, k, 1)``... if those are taken already) and
         the old values of changed atoms (``_was_p`` for ``p``) added to the vocabulary, at the bottom
         of the variable order. The product update of :func:`del_core.update.product_update` on the
-        explicit side (before keeping only what the designated events reach)."""
+        explicit side (before keeping only what the designated events reach). With an actual state, the
+        new one is the pair of it and the one designated event that can happen there (none if several
+        can; :class:`~del_core.errors.ActionError` if none can), as
+        :meth:`BeliefStructure.update <del_core.symbolic.belief.BeliefStructure.update>` finds it.
+
+        >>> from del_core.actions import announce_whether
+        >>> after = KnowledgeStructure(["p", "q"], "true", {"a": ["p"]}, state=["p"]).update(announce_whether("q"))
+        >>> sorted(after.state), after.holds("~q & K[a] ~q")
+        (['_ev(announce_whether, 0)', 'p'], True)
+        """
         t = as_transformer(action)
         taken = set(self._frame.atoms) | set(t.event_atoms)
         renamed: dict[s.Atom, s.Atom] = {}
@@ -430,7 +448,26 @@ class KnowledgeStructure:
             vocabulary.append(atom)
         # the structure's own frame: pool variables are now atoms, so the pool restarts above them
         frame = Frame(atoms, new_frame.variables, new_frame.observed, new_frame.pool)
-        return KnowledgeStructure._derived(self, prod.law, None, vocabulary=tuple(vocabulary), frame=frame)
+        state = None if self._state is None else self._state_after(t.name, prod, atoms, vocabulary)
+        return KnowledgeStructure._derived(self, prod.law, None, vocabulary=tuple(vocabulary), frame=frame,
+                                           state=state)
+
+    def _state_after(self, name: str, prod: Product, atoms: Mapping[s.Atom, str],
+                     vocabulary: list[s.Atom]) -> frozenset[s.Atom] | None:
+        """The actual state after the action ``name`` whose product is ``prod``: the one state of the
+        product law with the old state's values (the changed atoms' in their copies) and a designated
+        event; ``None`` if there are several."""
+        assert self._state is not None
+        old_value = dict(prod.copies)
+        fixed = {old_value.get(a, self._frame.atoms[a]): a in self._state for a in self._vocabulary}
+        here = prod.law & prod.designated & self._manager.cube(fixed)
+        found = list(islice(self._manager.assignments(here, [atoms[a] for a in vocabulary]), 2))
+        if not found:
+            raise ActionError(f"action {name!r} cannot happen: no designated event's precondition holds at the "
+                              "actual state")
+        if len(found) > 1:
+            return None
+        return frozenset(a for a in vocabulary if found[0][atoms[a]])
 
     # -- pictures -------------------------------------------------------------------------------------
     def diagram(self, formula: s.Formula | str | None = None, actions: Actions | None = None) -> Diagram:
