@@ -50,12 +50,15 @@ class Decision:
 @dataclass(frozen=True, slots=True)
 class Diagram:
     """Decision nodes, the named roots (``(name, node index or FALSE/TRUE)``), and for each level of the
-    variable order its atom and the agents that observe it; ``notes`` are shown under the picture."""
+    variable order its atom and the agents that observe it; ``notes`` are shown under the picture.
+    ``observers`` is false where agents observe no atoms (a belief structure's relations): the ruler
+    then names the atoms alone."""
 
     nodes: tuple[Decision, ...]
     roots: tuple[tuple[str, int], ...]
     levels: tuple[tuple[str, tuple[str, ...]], ...]
     notes: tuple[str, ...] = ()
+    observers: bool = True
 
     def __len__(self) -> int:
         """The number of decision nodes (the terminals not counted)."""
@@ -63,6 +66,8 @@ class Diagram:
 
     def ruler(self) -> list[str]:
         """One line per level: the atom and who observes it (``m1  (seen by c2, c3)``)."""
+        if not self.observers:
+            return [atom for atom, _ in self.levels]
         return [f"{atom}  (seen by {', '.join(agents)})" if agents else f"{atom}  (seen by nobody)"
                 for atom, agents in self.levels]
 

@@ -1,9 +1,12 @@
-"""``check``, ``show`` and ``render`` on knowledge-structure files and SMCDEL files.
+"""``check``, ``show`` and ``render`` on knowledge- and belief-structure files and SMCDEL files.
 
 The logic sub-commands (:mod:`epiplan.commands`) ask :func:`input_kind` what a file is and hand
 structures and SMCDEL files here; an SMCDEL file stands for the structure its ``VARS``, ``LAW`` and
-``OBS`` declare (``check`` alone answers its queries instead). Nothing heavy is imported until a
-handler runs: the BDDs on loading a structure, matplotlib on drawing one.
+``OBS`` declare (``check`` alone answers its queries instead). Knowledge and belief structures are
+checked and drawn by the same code: what it asks of them (``holds``, ``extension``, ``to_model``,
+``diagram``) both answer alike; only ``show`` says what is different (observed atoms, relations).
+Nothing heavy is imported until a handler runs: the BDDs on loading a structure, matplotlib on
+drawing one.
 """
 
 from __future__ import annotations
@@ -20,7 +23,8 @@ from epiplan.exitcodes import EXIT_FALSE, EXIT_OK
 
 if TYPE_CHECKING:
     from del_core.events import ActionStructure
-    from del_core.symbolic import KnowledgeStructure
+    from del_core.symbolic.belief import BeliefStructure
+    from del_core.symbolic.files import Structure
 
 __all__ = ["InputKind", "input_kind", "load_any_structure", "check_structure", "show_structure", "render_structure"]
 
@@ -43,15 +47,15 @@ def input_kind(path: str) -> InputKind:
     return "action" if "events" in data else "model"
 
 
-def load_any_structure(path: str, kind: InputKind) -> KnowledgeStructure:
-    """The knowledge structure of a structure file or an SMCDEL file."""
+def load_any_structure(path: str, kind: InputKind) -> Structure:
+    """The knowledge or belief structure of a structure file, or the knowledge structure of an SMCDEL file."""
     if kind == "smcdel":
         from del_core.smcdel.run import load_smcdel_structure
 
         return load_smcdel_structure(path)
-    from del_core.symbolic.files import load_structure
+    from del_core.symbolic.files import load_any_structure as load
 
-    return load_structure(path)
+    return load(path)
 
 
 def _state(text: str | None) -> list[str] | None:
@@ -101,7 +105,11 @@ def check_structure(args: argparse.Namespace, formula: str, actions: dict[str, A
 
 def show_structure(args: argparse.Namespace, kind: InputKind) -> int:
     """``epiplan show STRUCTURE|SMCDEL [--json]``: atoms, states, agents and what each observes, the law."""
+    from del_core.symbolic.belief import BeliefStructure
+
     ks = load_any_structure(args.model, kind)
+    if isinstance(ks, BeliefStructure):
+        return _show_belief(args, ks)
     law = ks.law_formula if ks.law_formula is not None else ks.formula_of(ks.law)
     info: dict[str, Any] = {
         "states": len(ks),
@@ -137,4 +145,40 @@ def render_structure(args: argparse.Namespace, kind: InputKind, actions: dict[st
     out = draw(ks, args.output, formula=args.formula, actions=actions, bdd=args.bdd, seed=args.seed)
     what = "the explicit model" if pictured_as_model(ks, args.bdd) else "the BDDs"
     print(f"wrote {out} ({what} of {len(ks)} states)")
+    return EXIT_OK
+
+
+def _show_belief(args: argparse.Namespace, bs: BeliefStructure) -> int:
+    """``show`` on a belief-structure file: atoms, states, the law, the state, each agent's relations as the
+    explicit model's frame properties (read on :meth:`~del_core.symbolic.BeliefStructure.to_model`)."""
+    from del_core.symbolic import StructureSizeError
+
+    order = [str(a) for a in bs.vocabulary]
+    try:
+        model = bs.to_model()
+    except StructureSizeError:
+        model = None
+    info: dict[str, Any] = {
+        "states": len(bs),
+        "agents": list(bs.agents),
+        "atoms": order,
+        "law_bdd_nodes": bs.manager.size(bs.law),
+        "state": None if bs.state is None else sorted(bs.state, key=order.index),
+        "knowledge": {a: None if model is None else model.frame_properties(a).to_dict()["logic"] for a in bs.agents},
+        "belief": {a: "plausibility" if bs.plausibility(a) is not None else
+                   None if model is None else model.frame_properties(a, belief=True).to_dict()["logic"]
+                   for a in bs.agents if bs.belief(a) is not None or bs.plausibility(a) is not None},
+    }
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return EXIT_OK
+    nodes = info["law_bdd_nodes"]
+    print(f"belief structure: {info['states']} states, {len(bs.agents)} agents, {len(order)} atoms")
+    print(f"atoms: {', '.join(order) or '(none)'}")
+    print(f"law: a BDD of {nodes} node{'' if nodes == 1 else 's'}")
+    print(f"state: {', '.join(info['state']) or '(no atom true)'}" if info["state"] is not None else
+          "state: (none given: every state)")
+    for relation in ("knowledge", "belief"):
+        for agent, logic in info[relation].items():
+            print(f"{relation} {agent}: {logic or 'a relation (too many states to read its frame)'}")
     return EXIT_OK

@@ -21,13 +21,19 @@ from del_core.symbolic.errors import (
     UnsupportedOperatorError,
     VocabularyError,
 )
-from del_core.symbolic.files import check_structure_file, is_structure_file, load_structure, save_structure
+from del_core.symbolic.files import (
+    check_structure_file,
+    is_structure_file,
+    load_any_structure,
+    load_structure,
+    save_structure,
+)
 from del_core.symbolic.structure import Extension, KnowledgeStructure
 from del_core.symbolic.transformers import KnowledgeTransformer, from_action
 
 __all__ = [
     "KnowledgeStructure", "Extension", "KnowledgeTransformer", "from_action",
-    "load_structure", "save_structure", "is_structure_file", "check_structure_file",
+    "load_structure", "load_any_structure", "save_structure", "is_structure_file", "check_structure_file",
     "SymbolicError", "VocabularyError", "LawError", "UnsupportedOperatorError", "NonS5ActionError", "StateError",
     "StructureSizeError", "PlausibilityError",
     "BeliefStructure", "BeliefParts", "primed", "bisimilar", "bisimulation_blocks", "minimise", "disjoint_union",

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from del_core import syntax as s
+from del_core.diagrams import Diagram
 from del_core.errors import ActionError, FormulaSyntaxError, UnknownAgentError
 from del_core.events import ActionStructure
 from del_core.models import KripkeModel
@@ -38,6 +39,7 @@ from del_core.relations import BlockRelation, EdgeRelation, Relation
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief_translate import BeliefContext, BeliefEvaluator
 from del_core.symbolic.conversion import world_name, world_states
+from del_core.symbolic.diagram import bdd_diagram
 from del_core.symbolic.doubling import DoubleFrame
 from del_core.symbolic.errors import (
     LawError,
@@ -117,6 +119,11 @@ class BeliefStructure:
         atoms (the target state). Only pairs of states of the law count.
     beliefs:
         Optional ``{agent: formula}``, a separate relation for ``B``, ``Bd`` and ``CB``.
+    plausibility:
+        Optional ``{agent: [boolean formulas]}``, an order instead of a belief relation, most plausible
+        first: a state's rank is the index of the first formula true there (the number of formulas if
+        none is), as in :meth:`from_knowledge`. Upgrades need relations known to be equivalences, which
+        a relation given as a formula is not: build those with :meth:`from_knowledge`.
     state:
         Optional actual state (its true atoms).
     backend:
@@ -129,6 +136,7 @@ class BeliefStructure:
 
     def __init__(self, vocabulary: Iterable[s.Atom | str], law: s.Formula | str,
                  relations: Mapping[str, s.Formula | str], *, beliefs: Mapping[str, s.Formula | str] | None = None,
+                 plausibility: Mapping[str, Sequence[s.Formula | str]] | None = None,
                  state: Iterable[s.Atom | str] | None = None, backend: str | None = None) -> None:
         parts = _empty_parts(vocabulary, list(relations), backend)
         targets = {primed(a): parts.frame.primed[v] for a, v in parts.atoms.items()}
@@ -149,7 +157,11 @@ class BeliefStructure:
         for agent in believed:
             if agent not in found:
                 raise VocabularyError(f"beliefs: agent {agent!r} has no relation")
+        for agent in sorted(set(believed) & set(plausibility or {})):
+            raise PlausibilityError(f"agent {agent!r} has a belief relation and a plausibility order: give one")
         self._set(replace(parts, law=law_bdd, relations=found, beliefs=believed))
+        if plausibility:
+            self._set(replace(self._parts, orders=_orders(self, plausibility)))
         if state is not None:
             self._parts = replace(self._parts, state=self._as_state(state))
 
@@ -253,16 +265,7 @@ class BeliefStructure:
         relations = {agent: parts.frame.same(parts.atoms[a] for a in seen) for agent, seen in ks.observables.items()}
         state = None if ks.state is None else frozenset(parse_atom(a) for a in ks.state)
         bs = cls.from_parts(replace(parts, law=law, relations=relations, state=state, partitions=frozenset(relations)))
-        orders = {}
-        for agent, levels in (plausibility or {}).items():
-            if agent not in relations:
-                raise UnknownAgentError(f"plausibility: unknown agent {agent!r} (agents: {', '.join(relations)})")
-            left, found = m.true, []
-            for k, formula in enumerate([*levels, s.TOP]):
-                truth = bs.truth(_boolean(formula, f"plausibility of {agent!r}, level {k}", parts.atoms))
-                found.append(left & truth)
-                left &= ~truth
-            orders[agent] = tuple(level for level in found if (level & law) != m.false)
+        orders = _orders(bs, plausibility or {})
         return cls.from_parts(replace(bs.parts, orders=orders)) if orders else bs
 
     @classmethod
@@ -452,6 +455,34 @@ class BeliefStructure:
         """The states where ``formula`` holds, each the frozenset of its true atoms' texts."""
         return self._states_of(self.truth(formula, actions))
 
+    def with_state(self, state: Iterable[s.Atom | str] | None) -> BeliefStructure:
+        """The same structure with another actual state (``None``: none), as
+        :meth:`KnowledgeStructure.with_state <del_core.symbolic.structure.KnowledgeStructure.with_state>`.
+
+        >>> BeliefStructure(["p"], "true", {"a": "p_"}).with_state(["p"]).state
+        frozenset({'p'})
+        """
+        chosen = None if state is None else self._as_state(state)
+        return BeliefStructure.from_parts(replace(self._parts, state=chosen))
+
+    def diagram(self, formula: s.Formula | str | None = None, actions: Actions | None = None) -> Diagram:
+        """The BDD of the law (and, given a formula, of the states where it holds) as a picture's data,
+        as :meth:`KnowledgeStructure.diagram <del_core.symbolic.structure.KnowledgeStructure.diagram>`
+        draws it (no level is marked with observers: relations are not observed atoms).
+
+        >>> d = BeliefStructure(["p", "q"], "p | q", {"a": "p_"}).diagram("B[a] p")
+        >>> [name for name, _ in d.roots], d.ruler()
+        (['law', 'law & B[a] p'], ['p', 'q'])
+        """
+        p = self._parts
+        roots = [("law", p.law)]
+        if formula is not None:
+            f = as_formula(formula)
+            roots.append((f"law & {f}", self.truth(f, actions) & p.law))
+        atoms = {p.atoms[a]: str(a) for a in p.vocabulary}
+        return bdd_diagram(self.manager, roots, atoms, None,
+                           notes=[f"{len(self)} states of {len(p.vocabulary)} atoms"])
+
     # -- updates --------------------------------------------------------------------------------------
     def announce(self, formula: s.Formula | str, actions: Actions | None = None) -> BeliefStructure:
         """After the public announcement of ``formula``: the law becomes ``law & ||f||`` and every relation
@@ -611,6 +642,25 @@ def _boolean(formula: s.Formula | str, where: str, allowed: Mapping[s.Atom, str]
         if isinstance(node, s.Atom) and node not in allowed:
             raise VocabularyError(f"{where}: atom {str(node)!r} is not in the vocabulary")
     return f
+
+
+def _orders(bs: BeliefStructure, plausibility: Mapping[str, Sequence[s.Formula | str]]) -> dict[str, Order]:
+    """Each listed agent's order from boolean formulas, most plausible first (a state's level is the
+    first formula true there; one more level for the states where none is)."""
+    p, m = bs.parts, bs.manager
+    orders = {}
+    for agent, levels in plausibility.items():
+        if agent not in p.relations:
+            raise UnknownAgentError(f"plausibility: unknown agent {agent!r} (agents: {', '.join(p.relations)})")
+        if isinstance(levels, str):
+            raise PlausibilityError(f"plausibility of {agent!r}: give a list of formulas, not one text")
+        left, found = m.true, []
+        for k, formula in enumerate([*levels, s.TOP]):
+            truth = bs.truth(_boolean(formula, f"plausibility of {agent!r}, level {k}", p.atoms))
+            found.append(left & truth)
+            left &= ~truth
+        orders[agent] = tuple(level for level in found if (level & p.law) != m.false)
+    return orders
 
 
 def _on(m: Manager, law: Node, order: Order) -> Order:

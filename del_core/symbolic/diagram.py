@@ -23,10 +23,11 @@ MAX_DIAGRAM_NODES = 200
 
 
 def bdd_diagram(manager: Manager, roots: Sequence[tuple[str, Node]], atoms: Mapping[str, str],
-                observed: Mapping[str, Sequence[str]], *, notes: Sequence[str] = (),
+                observed: Mapping[str, Sequence[str]] | None, *, notes: Sequence[str] = (),
                 max_nodes: int = MAX_DIAGRAM_NODES) -> Diagram:
     """The diagram of the named ``roots``, BDDs over the variables ``atoms`` maps to atom names (in the
-    manager's order); ``observed`` maps each agent to the variables it observes.
+    manager's order); ``observed`` maps each agent to the variables it observes (``None``: agents
+    observe no atoms, as in a belief structure).
 
     Raises :class:`~del_core.symbolic.errors.StructureSizeError` past ``max_nodes`` decision nodes.
     """
@@ -57,6 +58,6 @@ def bdd_diagram(manager: Manager, roots: Sequence[tuple[str, Node]], atoms: Mapp
     found = sorted(range(len(nodes)), key=lambda k: (nodes[k].level, k))
     renumber = {old: new for new, old in enumerate(found)} | {FALSE: FALSE, TRUE: TRUE}
     decisions = tuple(Decision(n.atom, n.level, renumber[n.low], renumber[n.high]) for n in (nodes[k] for k in found))
-    watchers = {var: tuple(agent for agent, seen in observed.items() if var in seen) for var in order}
+    watchers = {var: tuple(agent for agent, seen in (observed or {}).items() if var in seen) for var in order}
     return Diagram(decisions, tuple((name, renumber[index[root]]) for name, root in roots),
-                   tuple((atoms[var], watchers[var]) for var in order), tuple(notes))
+                   tuple((atoms[var], watchers[var]) for var in order), tuple(notes), observed is not None)

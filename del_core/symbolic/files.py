@@ -10,7 +10,25 @@ c2 = ["m1", "m3"]
 c3 = ["m1", "m2"]
 ```
 
-A structure file is told from a model file by its ``vocabulary`` key (model files have ``worlds``).
+A *belief-structure* file (:class:`~del_core.symbolic.belief.BeliefStructure`: any relations, belief,
+plausibility) has the same ``vocabulary``, ``law`` and ``state`` and, instead of ``observables``, a
+table per agent: its ``relation`` (required; what ``K`` follows), a boolean formula over the atoms
+(the state it relates) and their primed names (``p_`` for ``p``: the state related to), an optional
+``belief`` relation (what ``B``, ``Bd`` and ``CB`` follow) or an optional ``plausibility`` list of
+boolean formulas, most plausible first (a state's rank is the index of the first one true there):
+
+```toml
+vocabulary = ["basket"]
+state = []                           # the marble is in the box
+[agents.sally]
+relation = "true"                    # she cannot tell the two states apart
+belief = "basket_"                   # she believes it is where she left it
+[agents.anne]
+relation = "basket <-> basket_"      # she saw it moved
+```
+
+A structure file is told from a model file by its ``vocabulary`` key (model files have ``worlds``), a
+belief-structure file from a knowledge-structure file by its ``agents`` table.
 Errors are :class:`~del_core.errors.ModelFileError`\\ s naming the file, the key and the problem.
 """
 
@@ -22,22 +40,35 @@ from pathlib import Path
 from typing import Any
 
 from del_core.errors import EpiplanError, FormulaSyntaxError, ModelFileError
+from del_core.events import ActionStructure
 from del_core.files import read_document, write_document
 from del_core.parsing import parse
+from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.conversion import world_name
-from del_core.symbolic.errors import LawError, StateError, VocabularyError
-from del_core.symbolic.structure import Actions, KnowledgeStructure
+from del_core.symbolic.errors import LawError, PlausibilityError, StateError, VocabularyError
+from del_core.symbolic.structure import KnowledgeStructure
 from del_core.syntax import Formula
 
 __all__ = ["load_structure", "structure_from_dict", "structure_to_dict", "save_structure", "is_structure_file",
-           "is_structure_document", "check_structure_file", "answer_structure", "StructureAnswer"]
+           "is_structure_document", "is_belief_document", "belief_structure_from_dict", "load_any_structure",
+           "Structure", "check_structure_file", "answer_structure", "StructureAnswer"]
 
 _KEYS = {"vocabulary", "law", "observables", "state"}
+_BELIEF_KEYS = {"vocabulary", "law", "state", "agents"}
+_AGENT_KEYS = {"relation", "belief", "plausibility"}
+
+Structure = KnowledgeStructure | BeliefStructure
+"""What a structure file holds."""
 
 
 def is_structure_document(data: Mapping[str, Any]) -> bool:
     """Whether a document is a knowledge-structure file (it has ``vocabulary`` and no ``worlds``)."""
     return "vocabulary" in data and "worlds" not in data
+
+
+def is_belief_document(data: Mapping[str, Any]) -> bool:
+    """Whether a structure document is a belief-structure file (it has an ``agents`` table)."""
+    return is_structure_document(data) and "agents" in data
 
 
 def is_structure_file(path: str | Path) -> bool:
@@ -98,10 +129,97 @@ def structure_from_dict(data: Mapping[str, Any], source: str = "<structure>", *,
     return ks
 
 
+def _formula_text(value: Any, source: str, key: str) -> str:
+    if not isinstance(value, str):
+        raise ModelFileError(source, key, f"a formula must be text, got {type(value).__name__}")
+    try:
+        parse(value)
+    except FormulaSyntaxError as exc:
+        raise ModelFileError(source, key, f"bad formula: {exc}") from None
+    return value
+
+
+def belief_structure_from_dict(data: Mapping[str, Any], source: str = "<structure>", *,
+                               backend: str | None = None) -> BeliefStructure:
+    """A belief structure from the file schema (see the module docstring).
+
+    >>> bs = belief_structure_from_dict({"vocabulary": ["p"], "state": [], "agents": {"a": {"relation": "p_"}}})
+    >>> bs.holds("~p & B[a] p & K[a] p"), len(bs)
+    (True, 2)
+    """
+    unknown = sorted(set(data) - _BELIEF_KEYS)
+    if unknown:
+        known = ", ".join(sorted(_BELIEF_KEYS))
+        raise ModelFileError(source, unknown[0], f"unknown key in a belief-structure file (known: {known})")
+    if "vocabulary" not in data:
+        raise ModelFileError(source, "vocabulary", "missing key")
+    vocabulary = _texts(data["vocabulary"], source, "vocabulary")
+    law = _formula_text(data.get("law", "true"), source, "law")
+    agents = data["agents"]
+    if not isinstance(agents, dict) or not agents:
+        raise ModelFileError(source, "agents", "must be a table of agents, each with its relation")
+    relations: dict[str, str] = {}
+    beliefs: dict[str, str] = {}
+    plausibility: dict[str, list[str]] = {}
+    for agent, spec in agents.items():
+        where = f"agents.{agent}"
+        if not isinstance(spec, dict):
+            raise ModelFileError(source, where, 'must be a table: relation = "FORMULA" (and belief or plausibility)')
+        extra = sorted(set(spec) - _AGENT_KEYS)
+        if extra:
+            raise ModelFileError(source, f"{where}.{extra[0]}",
+                                 f"unknown key (known: {', '.join(sorted(_AGENT_KEYS))})")
+        if "relation" not in spec:
+            raise ModelFileError(source, f"{where}.relation", "missing key")
+        if "belief" in spec and "plausibility" in spec:
+            raise ModelFileError(source, where, "give a belief relation or a plausibility order, not both")
+        relations[agent] = _formula_text(spec["relation"], source, f"{where}.relation")
+        if "belief" in spec:
+            beliefs[agent] = _formula_text(spec["belief"], source, f"{where}.belief")
+        if "plausibility" in spec:
+            levels = spec["plausibility"]
+            if not isinstance(levels, list):
+                raise ModelFileError(source, f"{where}.plausibility",
+                                     "must be a list of formulas, most plausible first")
+            plausibility[agent] = [_formula_text(f, source, f"{where}.plausibility") for f in levels]
+    state = None if "state" not in data else _texts(data["state"], source, "state")
+    try:
+        bs = BeliefStructure(vocabulary, law, relations, beliefs=beliefs, plausibility=plausibility, backend=backend)
+    except (LawError, VocabularyError, PlausibilityError) as exc:
+        raise ModelFileError(source, _belief_key(str(exc)), str(exc)) from None
+    if state is not None:
+        try:
+            bs = bs.with_state(state)
+        except (VocabularyError, StateError) as exc:
+            raise ModelFileError(source, "state", str(exc)) from None
+    return bs
+
+
+def _belief_key(message: str) -> str:
+    """The file key a :class:`BeliefStructure` error is about, read off the start of its message."""
+    for start, key in (("the law", "law"), ("the relation of ", "relation"), ("the belief relation of ", "belief"),
+                       ("plausibility of ", "plausibility"), ("relations: ", "agents")):
+        if message.startswith(start):
+            if key in ("law", "agents"):
+                return key
+            agent = message[len(start):].split("'")[1]
+            return f"agents.{agent}.{key}"
+    return "vocabulary"
+
+
 def load_structure(path: str | Path, *, backend: str | None = None) -> KnowledgeStructure:
     """Read a knowledge-structure file (``.toml`` or ``.json``)."""
     path = Path(path)
     return structure_from_dict(read_document(path), str(path), backend=backend)
+
+
+def load_any_structure(path: str | Path, *, backend: str | None = None) -> Structure:
+    """Read a knowledge- or belief-structure file (``.toml`` or ``.json``), told apart by ``agents``."""
+    path = Path(path)
+    data = read_document(path)
+    if is_belief_document(data):
+        return belief_structure_from_dict(data, str(path), backend=backend)
+    return structure_from_dict(data, str(path), backend=backend)
 
 
 def structure_to_dict(ks: KnowledgeStructure) -> dict[str, Any]:
@@ -168,9 +286,10 @@ class StructureAnswer:
 LISTED_STATES = 1000
 
 
-def answer_structure(ks: KnowledgeStructure, formula: Formula | str, *, actions: Actions | None = None,
+def answer_structure(ks: Structure, formula: Formula | str, *, actions: Mapping[str, ActionStructure] | None = None,
                      state: list[str] | None = None) -> StructureAnswer:
-    """Check ``formula`` on ``ks`` at ``state`` (default: the structure's state, else every state).
+    """Check ``formula`` on ``ks`` (a knowledge or belief structure) at ``state`` (default: the
+    structure's state, else every state).
 
     >>> ks = KnowledgeStructure(["p", "q"], "p | q", {"a": ["p"]}, state=["q"])
     >>> answer = answer_structure(ks, "K[a] q")
@@ -186,9 +305,10 @@ def answer_structure(ks: KnowledgeStructure, formula: Formula | str, *, actions:
     return StructureAnswer(f, holds, chosen, extension.count, total, listed, tuple(str(a) for a in ks.vocabulary))
 
 
-def check_structure_file(path: str | Path, formula_text: str, *, actions: Actions | None = None,
+def check_structure_file(path: str | Path, formula_text: str, *, actions: Mapping[str, ActionStructure] | None = None,
                          state: list[str] | None = None, backend: str | None = None) -> tuple[bool, str]:
-    """What ``epiplan check STRUCTURE.toml FORMULA`` answers: whether the formula holds at the file's
+    """What ``epiplan check STRUCTURE.toml FORMULA`` answers on a knowledge- or belief-structure file:
+    whether the formula holds at the file's
     ``state`` (or at ``state`` if given, or at every state when neither is), and the lines to print.
 
     Raises :class:`~del_core.errors.EpiplanError` (exit 2) on a bad file, formula or state.
@@ -200,5 +320,5 @@ def check_structure_file(path: str | Path, formula_text: str, *, actions: Action
     >>> holds, text.splitlines()[0]
     (True, 'at state {p}: true')
     """
-    answer = answer_structure(load_structure(path, backend=backend), formula_text, actions=actions, state=state)
+    answer = answer_structure(load_any_structure(path, backend=backend), formula_text, actions=actions, state=state)
     return answer.holds, "\n".join(answer.lines())

@@ -1,4 +1,4 @@
-"""Pictures of knowledge structures: the explicit model when it is small, else the BDDs.
+"""Pictures of knowledge and belief structures: the explicit model when it is small, else the BDDs.
 
 A structure of at most :data:`~del_core.symbolic.structure.PICTURE_STATES` states is drawn as its
 explicit S5 model (:meth:`~del_core.symbolic.structure.KnowledgeStructure.to_model`, through
@@ -25,19 +25,21 @@ from pathlib import Path
 from del_core.diagrams import render_diagram
 from del_core.events import ActionStructure
 from del_core.render import render_model
+from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.structure import PICTURE_STATES, KnowledgeStructure
 from del_core.syntax import Formula
 
 __all__ = ["render_structure", "pictured_as_model"]
 
 
-def pictured_as_model(ks: KnowledgeStructure, bdd: bool = False) -> bool:
+def pictured_as_model(ks: KnowledgeStructure | BeliefStructure, bdd: bool = False) -> bool:
     """Whether :func:`render_structure` draws ``ks`` as its explicit model (else as BDDs)."""
     return not bdd and 0 < len(ks) <= PICTURE_STATES
 
 
-def render_structure(ks: KnowledgeStructure, path: str | Path, *, formula: Formula | str | None = None,
-                     actions: Mapping[str, ActionStructure] | None = None, bdd: bool = False, seed: int = 0) -> Path:
+def render_structure(ks: KnowledgeStructure | BeliefStructure, path: str | Path, *,
+                     formula: Formula | str | None = None, actions: Mapping[str, ActionStructure] | None = None,
+                     bdd: bool = False, seed: int = 0) -> Path:
     """Draw ``ks`` to ``path`` (``.png``, ``.svg`` or ``.dot``): see the module docstring."""
     if pictured_as_model(ks, bdd):
         return render_model(ks.to_model(), path, seed=seed, formula=formula, actions=actions)
