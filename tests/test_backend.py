@@ -1,6 +1,7 @@
 """The three backends satisfy :class:`del_core.backend.EpistemicModel` and answer the same formula
 sequences alike through it: muddy children (n = 3) on all three, a KD45 private announcement on the
-explicit model and the belief structure (a knowledge structure refuses it)."""
+explicit model and the belief structure (a knowledge structure refuses it). ``mypy tests/test_backend.py``
+checks the same statically (the lists of backends are typed ``list[EpistemicModel]``)."""
 
 from __future__ import annotations
 
@@ -30,11 +31,11 @@ def muddy_backends() -> list[EpistemicModel]:
 
 
 def trace(model: EpistemicModel, steps: list[tuple[str, object]], questions: list[str],
-          actions: dict[str, ActionStructure]) -> list[object]:
+          actions: dict[str, ActionStructure]) -> list[tuple[str, tuple[int, int, bool, bool] | None, list[bool]]]:
     """The answers of every question after each step, through the protocol only, and until the first
     update the sizes and global answers too (an explicit update keeps what the designated pairs reach,
     a structure the whole product: the point answers alike, the rest of the model need not)."""
-    found: list[object] = []
+    found = []
     updated = False
     for kind, what in steps:
         if kind == "announce":

@@ -19,6 +19,7 @@ import io
 import threading
 from typing import Any
 
+from del_core.backend import EpistemicModel
 from del_core.errors import ConfigError
 from del_core.explain import explain
 from del_core.files import action_from_dict, model_from_dict, model_to_dict, parse_document
@@ -67,10 +68,9 @@ def check(text: str, fmt: str, formula_text: str) -> dict[str, Any]:
     loaded = load(text, fmt)
     formula = parse(formula_text)
     if isinstance(loaded, KnowledgeStructure):
-        extension = loaded.extension(formula)
-        holds = loaded.holds(formula, loaded.state) if loaded.state is not None else extension.count == len(loaded)
-        return {"formula": str(formula), "holds": bool(holds), "states": extension.count, "of": len(loaded),
-                "state": None if loaded.state is None else sorted(loaded.state)}
+        model: EpistemicModel = loaded  # holds at its point: the state, else every state
+        return {"formula": str(formula), "holds": model.holds(formula), "states": len(model.extension(formula)),
+                "of": len(model), "state": None if loaded.state is None else sorted(loaded.state)}
     vector = loaded.truth_vector(formula)
     worlds = {str(w): bool(vector[i]) for i, w in enumerate(loaded.worlds)}
     designated = [str(w) for w in loaded.designated]
@@ -101,7 +101,7 @@ def picture(text: str, fmt: str) -> dict[str, Any]:
     there are more than :data:`MAX_PICTURE_WORLDS` worlds."""
     loaded = load(text, fmt)
     explicit = not isinstance(loaded, KnowledgeStructure)
-    size = len(loaded) if isinstance(loaded, KnowledgeStructure) else loaded.size
+    size = len(loaded)
     if size > MAX_PICTURE_WORLDS:
         what = "worlds" if explicit else "states"
         return {"svg": None, "note": f"{size} {what}: the page draws at most {MAX_PICTURE_WORLDS}",
@@ -136,6 +136,5 @@ def update(text: str, fmt: str, *, announce: str | None = None, action: str | No
         act = action_from_dict(parse_document(action or "", action_fmt, "<action>"), "<action>")
         result = loaded.update(act)
     out_fmt: Format = "toml" if fmt == "smcdel" else _format(fmt)
-    if isinstance(result, KnowledgeStructure):
-        return {"model": _as_text(structure_to_dict(result), out_fmt), "format": out_fmt, "size": len(result)}
-    return {"model": _as_text(model_to_dict(result), out_fmt), "format": out_fmt, "size": result.size}
+    data = structure_to_dict(result) if isinstance(result, KnowledgeStructure) else model_to_dict(result)
+    return {"model": _as_text(data, out_fmt), "format": out_fmt, "size": len(result)}
