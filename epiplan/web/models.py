@@ -1,4 +1,4 @@
-"""The Models page's work on text from a request: read a model, a knowledge structure or an SMCDEL file,
+"""The Models page's work on text from a request: read a model, a knowledge or belief structure or an SMCDEL file,
 check a formula, draw the picture, announce a formula or apply an action model.
 
 Every function takes the text and its format and returns JSON-ready data; bad input raises an
@@ -26,7 +26,15 @@ from del_core.files import action_from_dict, model_from_dict, model_to_dict, par
 from del_core.kripke import KripkeStructure
 from del_core.models import KripkeModel
 from del_core.parsing import parse
-from del_core.symbolic.files import is_structure_document, structure_from_dict, structure_to_dict
+from del_core.symbolic.belief import BeliefStructure
+from del_core.symbolic.files import (
+    Structure,
+    belief_structure_from_dict,
+    is_belief_document,
+    is_structure_document,
+    structure_from_dict,
+    structure_to_dict,
+)
 from del_core.symbolic.structure import KnowledgeStructure
 from epiplan.web.examples import Format
 
@@ -47,8 +55,9 @@ def _format(fmt: str) -> Format:
     return fmt  # type: ignore[return-value]
 
 
-def load(text: str, fmt: str) -> KripkeModel | KnowledgeStructure:
-    """The explicit model or the knowledge structure the text describes (an SMCDEL file: its structure)."""
+def load(text: str, fmt: str) -> KripkeModel | Structure:
+    """The explicit model or the knowledge or belief structure the text describes (an SMCDEL file: its
+    structure)."""
     if _format(fmt) == "smcdel":
         from del_core.smcdel.parsing import parse_smcdel
         from del_core.smcdel.translate import translate_file
@@ -56,6 +65,8 @@ def load(text: str, fmt: str) -> KripkeModel | KnowledgeStructure:
         translated = translate_file(parse_smcdel(text, SOURCE))
         return KnowledgeStructure(translated.vocabulary, translated.law, translated.observables)
     data = parse_document(text, fmt, SOURCE)
+    if is_belief_document(data):
+        return belief_structure_from_dict(data, SOURCE)
     if is_structure_document(data):
         return structure_from_dict(data, SOURCE)
     return model_from_dict(data, SOURCE)
@@ -67,7 +78,7 @@ def check(text: str, fmt: str, formula_text: str) -> dict[str, Any]:
     state, or valid on every state when it has none."""
     loaded = load(text, fmt)
     formula = parse(formula_text)
-    if isinstance(loaded, KnowledgeStructure):
+    if not isinstance(loaded, KripkeModel):
         model: EpistemicModel = loaded  # holds at its point: the state, else every state
         return {"formula": str(formula), "holds": model.holds(formula), "states": len(model.extension(formula)),
                 "of": len(model), "state": None if loaded.state is None else sorted(loaded.state)}
@@ -100,7 +111,7 @@ def picture(text: str, fmt: str) -> dict[str, Any]:
     drawn as its explicit model), its boxes ``box-K`` in world order; ``{"svg": None, "note"}`` when
     there are more than :data:`MAX_PICTURE_WORLDS` worlds."""
     loaded = load(text, fmt)
-    explicit = not isinstance(loaded, KnowledgeStructure)
+    explicit = isinstance(loaded, KripkeModel)
     size = len(loaded)
     if size > MAX_PICTURE_WORLDS:
         what = "worlds" if explicit else "states"
@@ -136,5 +147,7 @@ def update(text: str, fmt: str, *, announce: str | None = None, action: str | No
         act = action_from_dict(parse_document(action or "", action_fmt, "<action>"), "<action>")
         result = loaded.update(act)
     out_fmt: Format = "toml" if fmt == "smcdel" else _format(fmt)
+    if isinstance(result, BeliefStructure):
+        raise ConfigError("a belief structure is not written back as text yet: check and draw it instead")
     data = structure_to_dict(result) if isinstance(result, KnowledgeStructure) else model_to_dict(result)
     return {"model": _as_text(data, out_fmt), "format": out_fmt, "size": len(result)}
