@@ -21,6 +21,7 @@ from del_core.symbolic.errors import (
     UnsupportedOperatorError,
     VocabularyError,
 )
+from del_core.symbolic.factored import product_structure, product_structure_states
 from del_core.symbolic.files import check_structure_file, is_structure_file, load_structure, save_structure
 from del_core.symbolic.structure import Extension, KnowledgeStructure
 from del_core.symbolic.transformers import KnowledgeTransformer, from_action
@@ -31,4 +32,5 @@ __all__ = [
     "SymbolicError", "VocabularyError", "LawError", "UnsupportedOperatorError", "NonS5ActionError", "StateError",
     "StructureSizeError", "PlausibilityError",
     "BeliefStructure", "BeliefParts", "primed", "bisimilar", "bisimulation_blocks", "minimise", "disjoint_union",
+    "product_structure", "product_structure_states",
 ]
