@@ -90,6 +90,11 @@ class TeamSnapshot:
         # interned formulas every step, and a snapshot never changes (the formula is kept, so ids stay valid)
         self._asked: dict[tuple[str | None, int], tuple[Formula, bool]] = {}
 
+    @property
+    def vocabulary(self) -> Vocabulary:
+        """The team's vocabulary: its robots, particles and atoms."""
+        return self._vocabulary
+
     def components(self) -> Mapping[str, KripkeModel]:
         """The components changed from the start by some event (the others are their priors)."""
         return MappingProxyType(self._components)
