@@ -222,40 +222,29 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plausibility", action="store_true", help="soft muddy children and plausibility agreement")
     args = parser.parse_args(argv)
     if args.plausibility:
-        return plausibility_main(args)
-    print("muddy children, child 1 peeks privately (KD45), all muddy: the question at the actual state")
-    print(f"{'n':>4} {'product worlds':>16} {'symbolic s':>11} {'explicit s':>11} answer")
-    for n in (int(x) for x in args.sizes.split(",")):
-        sym_time, sym = best(args.repeat, lambda n=n: symbolic_peek(n))
-        exp = "-"
-        answer = str(sym)
-        if n <= args.explicit_max:
-            exp_time, explicit = best(args.repeat, lambda n=n: explicit_peek(n))
-            exp = f"{exp_time:.3f}"
-            answer += "" if explicit == sym else f" (explicit: {explicit}!)"
-        print(f"{n:>4} {2**n + 2**(n - 1):>16,} {sym_time:>11.3f} {exp:>11} {answer}")
-    start = time.perf_counter()
-    checked, worlds, wrong = agreement(args.pairs)
-    print(f"random agreement: {checked} (model, formula) pairs, {worlds} worlds compared, {wrong} disagreements "
-          f"({time.perf_counter() - start:.1f} s)")
-    return 1 if wrong else 0
+        return run(args, "soft muddy children (each believes it is clean), all muddy", lambda n: 2**n,
+                   symbolic_soft, explicit_soft, "random plausibility agreement", plausibility_agreement, "cases")
+    return run(args, "muddy children, child 1 peeks privately (KD45), all muddy", lambda n: 2**n + 2**(n - 1),
+               symbolic_peek, explicit_peek, "random agreement", agreement, "(model, formula) pairs")
 
 
-def plausibility_main(args: argparse.Namespace) -> int:
-    print("soft muddy children (each believes it is clean), all muddy: the question at the actual state")
+def run(args: argparse.Namespace, family: str, worlds_of, symbolic, explicit, agreement_name: str, agree,
+        unit: str) -> int:
+    """The family's table (symbolic beside explicit up to ``--explicit-max``), then the random agreement."""
+    print(f"{family}: the question at the actual state")
     print(f"{'n':>4} {'worlds':>26} {'symbolic s':>11} {'explicit s':>11} answer")
     for n in (int(x) for x in args.sizes.split(",")):
-        sym_time, sym = best(args.repeat, lambda n=n: symbolic_soft(n))
+        sym_time, sym = best(args.repeat, lambda n=n: symbolic(n))
         exp = "-"
         answer = str(sym)
         if n <= args.explicit_max:
-            exp_time, explicit = best(args.repeat, lambda n=n: explicit_soft(n))
+            exp_time, explicit_answer = best(args.repeat, lambda n=n: explicit(n))
             exp = f"{exp_time:.3f}"
-            answer += "" if explicit == sym else f" (explicit: {explicit}!)"
-        print(f"{n:>4} {2**n:>26,} {sym_time:>11.3f} {exp:>11} {answer}")
+            answer += "" if explicit_answer == sym else f" (explicit: {explicit_answer}!)"
+        print(f"{n:>4} {worlds_of(n):>26,} {sym_time:>11.3f} {exp:>11} {answer}")
     start = time.perf_counter()
-    checked, worlds, wrong = plausibility_agreement(args.pairs)
-    print(f"random plausibility agreement: {checked} cases, {worlds} worlds compared, {wrong} disagreements "
+    checked, worlds, wrong = agree(args.pairs)
+    print(f"{agreement_name}: {checked} {unit}, {worlds} worlds compared, {wrong} disagreements "
           f"({time.perf_counter() - start:.1f} s)")
     return 1 if wrong else 0
 

@@ -50,6 +50,7 @@ from del_core.symbolic.errors import (
     VocabularyError,
 )
 from del_core.symbolic.plausibility import Order, from_ranks, rank_of
+from del_core.symbolic.states import as_atom, as_state
 from del_core.symbolic.structure import Extension, KnowledgeStructure
 
 __all__ = ["BeliefStructure", "BeliefParts", "primed"]
@@ -68,17 +69,6 @@ def primed(atom: s.Atom | str) -> s.Atom:
     """
     a = atom if isinstance(atom, s.Atom) else parse_atom(atom)
     return s.Atom(a.name + "_", a.args)
-
-
-def _atom(value: object, where: str) -> s.Atom:
-    if isinstance(value, s.Atom):
-        return value
-    if not isinstance(value, str):
-        raise VocabularyError(f"{where}: an atom must be text, got {type(value).__name__}")
-    try:
-        return parse_atom(value)
-    except FormulaSyntaxError as exc:
-        raise VocabularyError(f"{where}: {value!r} is not an atom ({exc.reason})") from None
 
 
 @dataclass(frozen=True)
@@ -204,7 +194,7 @@ class BeliefStructure:
                 raise StateError("states: give each state as a list of atoms, not one atom or text")
             true = set()
             for item in row:
-                atom = _atom(item, "states")
+                atom = as_atom(item, "states")
                 if atom not in parts.atoms:
                     raise VocabularyError(f"states: atom {str(atom)!r} is not in the vocabulary")
                 true.add(parts.atoms[atom])
@@ -226,7 +216,7 @@ class BeliefStructure:
                 result |= m.cube(cubes[source]) & reached
             return result
 
-        hidden = frozenset(_atom(a, "auxiliary") for a in auxiliary)
+        hidden = frozenset(as_atom(a, "auxiliary") for a in auxiliary)
         state_bdds = [m.cube(cube) for cube in cubes]
         orders = {}
         for agent, ranks in (plausibility or {}).items():
@@ -379,7 +369,7 @@ class BeliefStructure:
         return frozenset(self._parts.atoms[a] for a in atoms)
 
     def _member(self, bdd: Node, state: Iterable[s.Atom | str]) -> bool:
-        atoms = frozenset(_atom(a, "state") for a in state)
+        atoms = frozenset(as_atom(a, "state") for a in state)
         if any(a not in self._parts.atoms for a in atoms):
             return False
         return self.manager.value_at(bdd & self._parts.law, self._variables_of(atoms))
@@ -397,16 +387,7 @@ class BeliefStructure:
         return [state for _, state in found]
 
     def _as_state(self, state: Iterable[s.Atom | str], where: str = "state") -> frozenset[s.Atom]:
-        if isinstance(state, str | s.Atom):
-            raise StateError(f"{where}: give the set of true atoms, not one atom or text")
-        atoms = frozenset(_atom(a, where) for a in state)
-        for atom in sorted(atoms, key=str):
-            if atom not in self._parts.atoms:
-                raise VocabularyError(f"{where}: atom {str(atom)!r} is not in the vocabulary")
-        if not self._member(self._parts.law, atoms):
-            shown = ", ".join(sorted(str(a) for a in atoms)) or "no atom true"
-            raise StateError(f"{where} {{{shown}}} does not satisfy the law")
-        return atoms
+        return as_state(state, self._parts.atoms, lambda atoms: self._member(self._parts.law, atoms), where)
 
     # -- queries --------------------------------------------------------------------------------------
     def _evaluator_for(self, formula: s.Formula, actions: Actions | None) -> BeliefEvaluator:
@@ -684,7 +665,7 @@ def _empty_parts(vocabulary: Iterable[s.Atom | str], agents: Iterable[str], back
     """A fresh manager with the vocabulary's variables, each followed by its copy; no law yet."""
     if isinstance(vocabulary, str):
         raise VocabularyError("the vocabulary must be a list of atoms, not one text")
-    atoms = [_atom(a, "vocabulary") for a in vocabulary]
+    atoms = [as_atom(a, "vocabulary") for a in vocabulary]
     if len(set(atoms)) != len(atoms):
         twice = next(a for a in atoms if atoms.count(a) > 1)
         raise VocabularyError(f"vocabulary: atom {str(twice)!r} is listed twice")

@@ -37,7 +37,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from del_core.errors import EpiplanError, FormulaSyntaxError, ModelFileError
 from del_core.events import ActionStructure
@@ -59,6 +59,7 @@ _AGENT_KEYS = {"relation", "belief", "plausibility"}
 
 Structure = KnowledgeStructure | BeliefStructure
 """What a structure file holds."""
+S = TypeVar("S", KnowledgeStructure, BeliefStructure)
 
 
 def is_structure_document(data: Mapping[str, Any]) -> bool:
@@ -121,12 +122,15 @@ def structure_from_dict(data: Mapping[str, Any], source: str = "<structure>", *,
         elif text.startswith("observables"):
             key = "observables"
         raise ModelFileError(source, key, text) from None
-    if state is not None:
-        try:
-            ks = ks.with_state(state)
-        except (VocabularyError, StateError) as exc:
-            raise ModelFileError(source, "state", str(exc)) from None
-    return ks
+    return ks if state is None else _with_state(ks, state, source)
+
+
+def _with_state(structure: S, state: list[str], source: str) -> S:
+    """``structure`` with its actual state, a bad state said as the file's ``state`` key."""
+    try:
+        return structure.with_state(state)
+    except (VocabularyError, StateError) as exc:
+        raise ModelFileError(source, "state", str(exc)) from None
 
 
 def _formula_text(value: Any, source: str, key: str) -> str:
@@ -187,12 +191,7 @@ def belief_structure_from_dict(data: Mapping[str, Any], source: str = "<structur
         bs = BeliefStructure(vocabulary, law, relations, beliefs=beliefs, plausibility=plausibility, backend=backend)
     except (LawError, VocabularyError, PlausibilityError) as exc:
         raise ModelFileError(source, _belief_key(str(exc)), str(exc)) from None
-    if state is not None:
-        try:
-            bs = bs.with_state(state)
-        except (VocabularyError, StateError) as exc:
-            raise ModelFileError(source, "state", str(exc)) from None
-    return bs
+    return bs if state is None else _with_state(bs, state, source)
 
 
 def _belief_key(message: str) -> str:

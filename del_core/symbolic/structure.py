@@ -27,7 +27,7 @@ from del_core import syntax as s
 from del_core.diagrams import Diagram, diagram_svg
 from del_core.errors import ActionError, FormulaSyntaxError
 from del_core.events import ActionStructure
-from del_core.parsing import as_formula, parse_atom
+from del_core.parsing import as_formula
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.conversion import StructureData, explicit_model, structure_data
 from del_core.symbolic.diagram import bdd_diagram
@@ -36,6 +36,7 @@ from del_core.symbolic.frames import Context, Frame
 from del_core.symbolic.laws import bdd_formula
 from del_core.symbolic.pointed import PointedEvaluation
 from del_core.symbolic.product import Product
+from del_core.symbolic.states import as_atom, as_state
 from del_core.symbolic.transformers import KnowledgeTransformer, as_transformer
 from del_core.symbolic.translate import Evaluator, check_formula, nodes
 
@@ -51,17 +52,6 @@ Actions = Mapping[str, ActionStructure | KnowledgeTransformer]
 
 _BOOLEAN = (s.Atom, s.Top, s.Bottom, s.Not, s.BinaryOperator)
 _MEMO_LIMIT = 200_000  # stored sub-formula values per structure before they are dropped
-
-
-def _atom(value: object, where: str) -> s.Atom:
-    if isinstance(value, s.Atom):
-        return value
-    if not isinstance(value, str):
-        raise VocabularyError(f"{where}: an atom must be text, got {type(value).__name__}")
-    try:
-        return parse_atom(value)
-    except FormulaSyntaxError as exc:
-        raise VocabularyError(f"{where}: {value!r} is not an atom ({exc.reason})") from None
 
 
 class Extension:
@@ -131,7 +121,7 @@ class KnowledgeStructure:
                  state: Iterable[s.Atom | str] | None = None, backend: str | None = None) -> None:
         if isinstance(vocabulary, str):
             raise VocabularyError("the vocabulary must be a list of atoms, not one text")
-        atoms = [_atom(a, "vocabulary") for a in vocabulary]
+        atoms = [as_atom(a, "vocabulary") for a in vocabulary]
         seen: set[s.Atom] = set()
         for atom in atoms:
             if atom in seen:
@@ -150,7 +140,7 @@ class KnowledgeStructure:
                 raise VocabularyError(f"observables of {agent!r}: give a list of atoms, not one text")
             found = set()
             for item in items:
-                atom = _atom(item, f"observables of {agent!r}")
+                atom = as_atom(item, f"observables of {agent!r}")
                 if atom not in index:
                     raise VocabularyError(f"observables of {agent!r}: atom {str(atom)!r} is not in the vocabulary")
                 found.add(index[atom])
@@ -189,7 +179,7 @@ class KnowledgeStructure:
         for row in states:
             if isinstance(row, str | s.Atom):
                 raise StateError("states: give each state as a list of atoms, not one atom or text")
-            atoms = frozenset(_atom(a, "states") for a in row)
+            atoms = frozenset(as_atom(a, "states") for a in row)
             for atom in sorted(atoms, key=str):
                 if atom not in ks._frame.atoms:
                     raise VocabularyError(f"states: atom {str(atom)!r} is not in the vocabulary")
@@ -270,16 +260,7 @@ class KnowledgeStructure:
 
     # -- states ---------------------------------------------------------------------------------------
     def _as_state(self, state: Iterable[s.Atom | str], where: str = "state") -> frozenset[s.Atom]:
-        if isinstance(state, str | s.Atom):
-            raise StateError(f"{where}: give the set of true atoms, not one atom or text")
-        atoms = frozenset(_atom(a, where) for a in state)
-        for atom in sorted(atoms, key=str):
-            if atom not in self._frame.atoms:
-                raise VocabularyError(f"{where}: atom {str(atom)!r} is not in the vocabulary")
-        if not self._member(self._law, atoms):
-            shown = ", ".join(sorted(str(a) for a in atoms)) or "no atom true"
-            raise StateError(f"{where} {{{shown}}} does not satisfy the law")
-        return atoms
+        return as_state(state, self._frame.atoms, lambda atoms: self._member(self._law, atoms), where)
 
     def _cube_of(self, atoms: frozenset[s.Atom]) -> dict[str, bool]:
         return {self._frame.atoms[a]: a in atoms for a in self._vocabulary}
@@ -289,7 +270,7 @@ class KnowledgeStructure:
         return frozenset(self._frame.atoms[a] for a in atoms)
 
     def _member(self, bdd: Node, state: Iterable[s.Atom | str]) -> bool:
-        atoms = frozenset(_atom(a, "state") for a in state)
+        atoms = frozenset(as_atom(a, "state") for a in state)
         if any(a not in self._frame.atoms for a in atoms):
             return False
         return self._manager.value_at(bdd, self._variables_of(atoms))

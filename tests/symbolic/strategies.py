@@ -87,17 +87,23 @@ def s5_models(draw: st.DrawFn, *, max_worlds: int = 7, max_atoms: int = 8, agent
     return KripkeModel([f"w{i}" for i in range(n)], list(agents[:count]), valuation, knowledge, designated)
 
 
-@st.composite
-def s5_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_events: int = 3,
-               name: str = "act") -> ActionModel:
-    """Random S5 action models: partitions over events, static preconditions, some factual change."""
-    m = draw(st.integers(1, max_events))
+def _event_conditions(draw: st.DrawFn, m: int, atoms: tuple[s.Atom, ...], agents: tuple[str, ...]):
+    """``m`` event names, a precondition for each and some factual change (a boolean formula per atom)."""
     events = [f"e{i}" for i in range(m)]
     pre = {e: draw(formulas(atoms, agents, max_leaves=3)) for e in events}
     post = {}
     for e in events:
         changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
         post[e] = {a: draw(boolean_formulas(atoms, max_leaves=2)) for a in changed}
+    return events, pre, post
+
+
+@st.composite
+def s5_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_events: int = 3,
+               name: str = "act") -> ActionModel:
+    """Random S5 action models: partitions over events, static preconditions, some factual change."""
+    m = draw(st.integers(1, max_events))
+    events, pre, post = _event_conditions(draw, m, atoms, agents)
 
     def partition():
         labels = draw(st.lists(st.integers(0, m - 1), min_size=m, max_size=m))
@@ -178,12 +184,7 @@ def any_actions(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, .
     from tests.strategies import relations as any_relation
 
     m = draw(st.integers(1, max_events))
-    events = [f"e{i}" for i in range(m)]
-    pre = {e: draw(formulas(atoms, agents, max_leaves=3)) for e in events}
-    post = {}
-    for e in events:
-        changed = draw(st.lists(st.sampled_from(atoms), max_size=2, unique=True))
-        post[e] = {a: draw(boolean_formulas(atoms, max_leaves=2)) for a in changed}
+    events, pre, post = _event_conditions(draw, m, atoms, agents)
     shape = shape or draw(st.sampled_from(["edges", "KD45", "partition"]))
 
     def relation():
