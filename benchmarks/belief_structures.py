@@ -43,26 +43,18 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the test suite's strategies
+
+from timing import best  # noqa: E402
 
 from del_core import puzzles as explicit_puzzles  # noqa: E402
 from del_core import syntax as s  # noqa: E402
 from del_core.actions import private_announcement  # noqa: E402
 from del_core.symbolic import BeliefStructure  # noqa: E402
 from del_core.symbolic import puzzles as P  # noqa: E402
-
-
-def best(repeat: int, run: Callable[[], Any]) -> tuple[float, Any]:
-    times, result = [], None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = run()
-        times.append(time.perf_counter() - start)
-    return min(times), result
 
 
 def peek_question(n: int) -> s.Formula:

@@ -21,23 +21,15 @@ formula, and checking it (best of ``--repeat`` runs, wall clock). The rows:
 from __future__ import annotations
 
 import argparse
-import time
 from collections.abc import Callable
 from functools import partial
 from typing import Any
 
+from timing import best
+
 from del_core import puzzles as explicit_puzzles
 from del_core.symbolic import puzzles as P
 from del_core.symbolic.bdd import backend_name
-
-
-def best(repeat: int, run: Callable[[], Any]) -> tuple[float, Any]:
-    times, result = [], None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = run()
-        times.append(time.perf_counter() - start)
-    return min(times), result
 
 
 def muddy(n: int, backend: str | None) -> bool:

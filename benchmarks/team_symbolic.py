@@ -35,12 +35,12 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from collections.abc import Callable
 from math import prod
 from pathlib import Path
-from typing import TypeVar
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from timing import best  # noqa: E402
 
 from del_core import syntax as s  # noqa: E402
 from del_core.errors import ModelError  # noqa: E402
@@ -50,7 +50,6 @@ from robotics_adapter.epistemic.atoms import present, status, track  # noqa: E40
 from robotics_adapter.epistemic.symbolic import team_structure  # noqa: E402
 from robotics_adapter.epistemic.team import Answers, TeamModel, TeamSnapshot  # noqa: E402
 
-T = TypeVar("T")
 Question = tuple[str, s.Formula]
 
 
@@ -99,14 +98,6 @@ def questions(robots: list[str]) -> list[Question]:
     ]
 
 
-def best(repeat: int, run: Callable[[], T]) -> tuple[float, T]:
-    times, result = [], None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = run()
-        times.append(time.perf_counter() - start)
-    assert result is not None
-    return min(times), result
 
 
 def fresh(team: TeamModel) -> TeamSnapshot:
