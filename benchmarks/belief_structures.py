@@ -50,18 +50,17 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the test suit
 
 from timing import best  # noqa: E402
 
-from del_core import puzzles as explicit_puzzles  # noqa: E402
-from del_core import syntax as s  # noqa: E402
-from del_core.actions import private_announcement  # noqa: E402
+from del_core.examples import muddy_children  # noqa: E402
+from del_core.explicit.actions import private_announcement  # noqa: E402
+from del_core.language import syntax as s  # noqa: E402
 from del_core.symbolic import BeliefStructure  # noqa: E402
-from del_core.symbolic import puzzles as P  # noqa: E402
 
 
 def peek_question(n: int) -> s.Formula:
-    c = P.child
-    m = P.muddy_atom
+    c = muddy_children.child
+    m = muddy_children.muddy_atom
     others = tuple(c(i) for i in range(2, n + 1))
-    after_father = s.Announce(P.father_announcement(n), s.Knows(c(1), m(1)) & ~s.KnowsWhether(c(2), m(2)))
+    after_father = s.Announce(muddy_children.father_announcement(n), s.Knows(c(1), m(1)) & ~s.KnowsWhether(c(2), m(2)))
     told = s.Knows(c(1), m(1)) & s.Believes(c(2), ~s.Knows(c(1), m(1))) & \
         s.CommonBelief(others, ~s.Knows(c(1), m(1))) & after_father
     return s.ActionBox("peek", None, told)
@@ -72,38 +71,39 @@ PEEK = {"peek": private_announcement("m1", ["c1"], name="peek")}
 
 def symbolic_peek(n: int) -> bool:
     everyone = range(1, n + 1)
-    bs = BeliefStructure.from_knowledge(P.muddy_children(n, everyone))
+    bs = BeliefStructure.from_knowledge(muddy_children.structure(n, everyone))
     return bs.holds(peek_question(n), actions=PEEK)
 
 
 def explicit_peek(n: int) -> bool:
     everyone = range(1, n + 1)
-    return explicit_puzzles.muddy_children(n, everyone).holds(peek_question(n), actions=PEEK)
+    return muddy_children.model(n, everyone).holds(peek_question(n), actions=PEEK)
 
 
 def soft_question(n: int) -> s.Formula:
-    c, m = P.child, P.muddy_atom
+    c, m = muddy_children.child, muddy_children.muddy_atom
     everyone = s.conjunction([m(i) for i in range(1, n + 1)])
     children = tuple(c(i) for i in range(1, n + 1))
     radical = s.Upgrade("radical", everyone, s.Believes(c(1), m(1)) & ~s.Knows(c(1), m(1)) &
                         s.CommonBelief(children, everyone))
     conservative = s.Upgrade("conservative", m(1), s.Believes(c(1), m(1)) & s.Believes(c(2), ~m(2)))
-    after_father = s.Announce(P.father_announcement(n), s.Believes(c(1), ~m(1)) & radical & conservative)
+    after_father = s.Announce(muddy_children.father_announcement(n), s.Believes(c(1), ~m(1)) & radical & conservative)
     return s.Believes(c(1), ~m(1)) & ~s.Knows(c(1), ~m(1)) & ~s.SafeBelief(c(1), ~m(1)) & \
         s.ConditionalBelief(c(1), m(2), m(1)) & after_father
 
 
 def symbolic_soft(n: int) -> bool:
-    ks = P.muddy_children(n, range(1, n + 1))
-    bs = BeliefStructure.from_knowledge(ks, plausibility={P.child(i): [~P.muddy_atom(i)] for i in range(1, n + 1)})
+    ks = muddy_children.structure(n, range(1, n + 1))
+    clean_first = {muddy_children.child(i): [~muddy_children.muddy_atom(i)] for i in range(1, n + 1)}
+    bs = BeliefStructure.from_knowledge(ks, plausibility=clean_first)
     return bs.holds(soft_question(n))
 
 
 def explicit_soft(n: int) -> bool:
-    from del_core.models import KripkeModel
+    from del_core.explicit.models import KripkeModel
 
-    model = explicit_puzzles.muddy_children(n, range(1, n + 1))
-    ranks = {a: model.truth(P.muddy_atom(i)).astype("int64") for i, a in enumerate(model.agents, start=1)}
+    model = muddy_children.model(n, range(1, n + 1))
+    ranks = {a: model.truth(muddy_children.muddy_atom(i)).astype("int64") for i, a in enumerate(model.agents, start=1)}
     ranked = KripkeModel(model.worlds, model.agents, model.valuation, {a: model.knowledge(a) for a in model.agents},
                          model.designated_indices, ranks)
     return ranked.holds(soft_question(n))
@@ -115,7 +115,7 @@ def plausibility_agreement(pairs: int) -> tuple[int, int, int]:
     from hypothesis import HealthCheck, given, settings
     from hypothesis import strategies as st
 
-    from del_core.update import conservative_upgrade, radical_upgrade
+    from del_core.explicit.update import conservative_upgrade, radical_upgrade
     from tests.strategies import formulas, kripke_models
     from tests.symbolic.strategies import ATOMS, any_actions, boolean_formulas
 
@@ -174,7 +174,7 @@ def agreement(pairs: int) -> tuple[int, int, int]:
     from hypothesis import HealthCheck, given, settings
     from hypothesis import strategies as st
 
-    from del_core.actions import public_announcement, semi_private_announcement
+    from del_core.explicit.actions import public_announcement, semi_private_announcement
     from tests.strategies import formulas
     from tests.symbolic.strategies import ATOMS, any_actions, belief_models, boolean_formulas
 

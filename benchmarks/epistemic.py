@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from del_core.parsing import parse
+from del_core.language.parsing import parse
 from robotics_adapter import EpistemicController, Scenario, Simulator
 from robotics_adapter.epistemic.team import TeamModel, TeamSnapshot
 

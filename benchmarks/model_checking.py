@@ -15,15 +15,15 @@ import resource
 import time
 from functools import cache
 
-from del_core import syntax as s
-from del_core.puzzles import muddy_children, muddy_story
+from del_core.examples import muddy_children
+from del_core.language import syntax as s
 
 
 def story_row(n: int) -> tuple[int, float, float, float, bool]:
     muddy = range(1, n + 1)
-    formula = muddy_story(n, muddy)
+    formula = muddy_children.story(n, muddy)
     start = time.perf_counter()
-    model = muddy_children(n, muddy)
+    model = muddy_children.model(n, muddy)
     built = time.perf_counter()
     result = model.holds(formula)
     done = time.perf_counter()
@@ -77,8 +77,8 @@ def main() -> None:
         print(f"{n:>3} {worlds:>9} {n - 1:>6} {build_s:>8.4f} {check_s:>8.4f} {peak:>13.0f} {str(result):>6}",
               flush=True)
     n = args.ratio_n
-    model = muddy_children(n, range(1, n + 1))
-    formula = muddy_story(n, range(1, n + 1))
+    model = muddy_children.model(n, range(1, n + 1))
+    formula = muddy_children.story(n, range(1, n + 1))
     start = time.perf_counter()
     fast = model.holds(formula)
     fast_s = time.perf_counter() - start

@@ -10,7 +10,7 @@ import random
 import time
 
 from del_core import parse
-from del_core import syntax as s
+from del_core.language import syntax as s
 
 AGENTS = ("a", "b", "c")
 ATOMS = tuple(s.Atom(n) for n in ("p", "q", "r", "muddy1")) + (s.Atom("status", ("ugv1", "exploring")),)

@@ -27,39 +27,40 @@ from typing import Any
 
 from timing import best
 
-from del_core import puzzles as explicit_puzzles
-from del_core.symbolic import puzzles as P
+from del_core.examples import dining_cryptographers as dc
+from del_core.examples import drinking_logicians, muddy_children
+from del_core.examples import sum_and_product as sap
 from del_core.symbolic.bdd import backend_name
 
 
 def muddy(n: int, backend: str | None) -> bool:
     everyone = range(1, n + 1)
-    ks = P.muddy_children(n, everyone, backend=backend)
-    return ks.holds(P.muddy_story(n, everyone), ks.state)
+    ks = muddy_children.structure(n, everyone, backend=backend)
+    return ks.holds(muddy_children.story(n, everyone), ks.state)
 
 
 def muddy_explicit(n: int) -> bool:
     everyone = range(1, n + 1)
-    return explicit_puzzles.muddy_children(n, everyone).holds(explicit_puzzles.muddy_story(n, everyone))
+    return muddy_children.model(n, everyone).holds(muddy_children.story(n, everyone))
 
 
 def dining(n: int, backend: str | None) -> bool:
-    return P.dining_cryptographers(n, backend=backend).valid(P.dc_check_formula(n))
+    return dc.structure(n, backend=backend).valid(dc.check_formula(n))
 
 
 def dining_explicit(n: int) -> bool:
-    model = P.dining_cryptographers(n).to_model(max_states=1 << 20)
-    return model.valid(P.dc_check_formula(n))
+    model = dc.structure(n).to_model(max_states=1 << 20)
+    return model.valid(dc.check_formula(n))
 
 
 def drinking(n: int, backend: str | None) -> bool:
-    ks = P.drinking_logicians(n, backend=backend)
-    return ks.holds(P.drinking_formula(n), ks.state)
+    ks = drinking_logicians.structure(n, backend=backend)
+    return ks.holds(drinking_logicians.story(n), ks.state)
 
 
 def drinking_explicit(n: int) -> bool:
-    model = P.drinking_logicians(n).to_model(max_states=1 << 20)
-    return model.holds(P.drinking_formula(n))
+    model = drinking_logicians.structure(n).to_model(max_states=1 << 20)
+    return model.holds(drinking_logicians.story(n))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -94,14 +95,14 @@ def main(argv: list[str] | None = None) -> None:
         row("drinking logicians", n, f"2^{n}", partial(drinking, n, backend),
             partial(drinking_explicit, n) if n <= 12 else None)
     limit = 30 if args.quick else 100
-    model = P.sum_and_product(limit).to_model()
-    protocol = P.sap_protocol(limit)
+    model = sap.structure(limit).to_model()
+    protocol = sap.protocol(limit)
 
     def sap_explicit() -> list[tuple[int, int]]:
         worlds = sorted(model.extension(protocol))
-        return [(P.sap_number(_atoms(w), "x"), P.sap_number(_atoms(w), "y")) for w in worlds]
+        return [(sap.number(_atoms(w), "x"), sap.number(_atoms(w), "y")) for w in worlds]
 
-    row("sum and product", limit, len(P.sap_pairs(limit)), lambda: P.sap_solutions(limit, backend=backend),
+    row("sum and product", limit, len(sap.pairs(limit)), lambda: sap.solutions(limit, backend=backend),
         sap_explicit)
 
 

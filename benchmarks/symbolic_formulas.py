@@ -26,9 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from del_core import syntax as s
+from del_core.examples import dining_cryptographers as dc
+from del_core.examples import muddy_children
+from del_core.language import syntax as s
 from del_core.symbolic import KnowledgeStructure
-from del_core.symbolic import puzzles as P
 from del_core.symbolic.bdd import backend_name
 
 Build = Callable[[], KnowledgeStructure]
@@ -56,15 +57,15 @@ def extension_size(formula: s.Formula) -> Callable[[KnowledgeStructure], int]:
 
 def unknown(pairs: Sequence[tuple[int, s.Formula]]) -> list[s.Formula]:
     """``~K[ck] f`` for each ``(k, f)``."""
-    return [s.Not(s.Knows(P.cryptographer(k), f)) for k, f in pairs]
+    return [s.Not(s.Knows(dc.cryptographer(k), f)) for k, f in pairs]
 
 
 def payer_family(m: int) -> list[s.Formula]:
-    return unknown([(k, s.Iff(P.paid(1), P.coin(1, k))) for k in range(2, m + 2)])
+    return unknown([(k, s.Iff(dc.paid(1), dc.coin(1, k))) for k in range(2, m + 2)])
 
 
 def mirrored_family(n: int, m: int) -> list[s.Formula]:
-    return unknown([(k, s.Iff(P.paid(n), P.coin(k, n))) for k in range(2, m + 2)])
+    return unknown([(k, s.Iff(dc.paid(n), dc.coin(k, n))) for k in range(2, m + 2)])
 
 
 def random_leaf(rng: np.random.Generator, atoms: Sequence[s.Atom], agents: Sequence[str]) -> s.Formula:
@@ -103,7 +104,7 @@ def main(argv: list[str] | None = None) -> None:
     dc_n, muddy_n, random_n = (10, 10, 6) if args.quick else (40, 60, 40)
     print(f"BDD backend: dd.{backend_name(backend)}; best of {repeat} runs, wall clock, seconds (check only)")
     print(f"{'family':<34} {'m':>5} {'holds s':>9} {'one s':>9} {'extension s':>12} {'nodes':>7}  answer")
-    P.muddy_children(3).holds("m1", [])  # warm up imports and the parser
+    muddy_children.structure(3).holds("m1", [])  # warm up imports and the parser
 
     def row(name: str, m: int, build: Build, one: s.Formula, whole: s.Formula) -> None:
         holds_s, answer = best(repeat, build, at_state(whole))
@@ -113,7 +114,7 @@ def main(argv: list[str] | None = None) -> None:
               flush=True)
 
     def dining(n: int) -> Build:
-        return lambda: P.dining_cryptographers(n, payer=1, backend=backend)
+        return lambda: dc.structure(n, payer=1, backend=backend)
 
     top = dc_n - 1
     for m in sorted({1, min(20, top), top}):
@@ -123,9 +124,10 @@ def main(argv: list[str] | None = None) -> None:
         parts = mirrored_family(dc_n, m)
         row(f"DC n={dc_n} ~K[ck] (paid(n)<->coin(k,n))", m, dining(dc_n), parts[0], s.conjunction(parts))
     everyone = range(1, muddy_n + 1)
-    one = s.Not(s.KnowsWhether(P.child(1), P.muddy_atom(1)))
-    row(f"muddy children n={muddy_n} story", muddy_n, lambda: P.muddy_children(muddy_n, everyone, backend=backend),
-        one, P.muddy_story(muddy_n, everyone))
+    one = s.Not(s.KnowsWhether(muddy_children.child(1), muddy_children.muddy_atom(1)))
+    row(f"muddy children n={muddy_n} story", muddy_n,
+        lambda: muddy_children.structure(muddy_n, everyone, backend=backend), one,
+        muddy_children.story(muddy_n, everyone))
     sample = dining(random_n)()
     for m in (1, 4, 16, 64, 256, 1024):
         leaves = random_family(sample, m)

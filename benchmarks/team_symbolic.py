@@ -21,7 +21,7 @@ UAV misses the next UGV at its first. Then a set of questions is asked in robots
 
 Three ways answer them: **symbolic**, the joint state of every component as one belief structure
 (:func:`robotics_adapter.epistemic.symbolic.team_structure`; build, then all questions); **explicit**,
-the joint product model of every component (:func:`del_core.factored.product_model`, each question
+the joint product model of every component (:func:`del_core.explicit.factored.product_model`, each question
 ``K[robot] f`` at its actual world) where it has at most ``--explicit-max`` worlds (its size printed
 either way); **factored**, what the mission asks (:meth:`TeamSnapshot.holds`: each question on the
 product of the components it mentions, which a question about every component of a large team
@@ -42,10 +42,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from timing import best  # noqa: E402
 
-from del_core import syntax as s  # noqa: E402
 from del_core.errors import ModelError  # noqa: E402
-from del_core.factored import product_model  # noqa: E402
-from del_core.parsing import parse  # noqa: E402
+from del_core.explicit.factored import product_model  # noqa: E402
+from del_core.language import syntax as s  # noqa: E402
+from del_core.language.parsing import parse  # noqa: E402
 from robotics_adapter.epistemic.atoms import present, status, track  # noqa: E402
 from robotics_adapter.epistemic.symbolic import team_structure  # noqa: E402
 from robotics_adapter.epistemic.team import Answers, TeamModel, TeamSnapshot  # noqa: E402

@@ -15,9 +15,9 @@ import itertools
 import time
 
 from del_core import ModelBuilder
-from del_core.actions import private_announcement, public_announcement
-from del_core.puzzles import father_announcement, muddy_children, nobody_knows
-from del_core.update import product_update
+from del_core.examples import muddy_children
+from del_core.explicit.actions import private_announcement, public_announcement
+from del_core.explicit.update import product_update
 
 
 def muddy_rows(max_n: int) -> None:
@@ -25,10 +25,10 @@ def muddy_rows(max_n: int) -> None:
     print(f"{'n':>3} {'worlds in':>10} {'contract':>8} {'total s':>8} {'per update ms':>13} {'final worlds':>12}")
     for n in range(4, max_n + 1, 2):
         for contract in (False, True):
-            model = muddy_children(n, range(1, n + 1))
+            model = muddy_children.model(n, range(1, n + 1))
             start = time.perf_counter()
-            model = product_update(model, public_announcement(father_announcement(n)), contract=contract)
-            nobody = public_announcement(nobody_knows(n))
+            model = product_update(model, public_announcement(muddy_children.father_announcement(n)), contract=contract)
+            nobody = public_announcement(muddy_children.nobody_knows(n))
             for _ in range(n - 1):
                 model = product_update(model, nobody, contract=contract)
             total = time.perf_counter() - start

@@ -1,6 +1,6 @@
 """One interface for the explicit and the symbolic backends: :class:`EpistemicModel`.
 
-An explicit :class:`~del_core.models.KripkeModel`, a
+An explicit :class:`~del_core.explicit.models.KripkeModel`, a
 :class:`~del_core.symbolic.structure.KnowledgeStructure` (S5 on BDDs) and a
 :class:`~del_core.symbolic.belief.BeliefStructure` (any relations, belief, plausibility on BDDs) all
 satisfy it, so a caller that asks formulas, announces and updates need not know which one it holds
@@ -26,7 +26,7 @@ What the operations mean on each backend:
 Options only one backend has stay on the class (``KripkeModel.update(contract=True)``,
 ``BeliefStructure.upgrade``, knowledge transformers for a knowledge structure).
 
->>> from del_core.models import ModelBuilder
+>>> from del_core.explicit.models import ModelBuilder
 >>> m = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).designate("w1").build()
 >>> isinstance(m, EpistemicModel), [m.holds(f) for f in ("p", "K[a] p")], m.announce("p").holds("K[a] p")
 (True, [True, False], True)
@@ -38,8 +38,8 @@ from collections.abc import Collection, Hashable, Mapping
 from typing import TYPE_CHECKING, Protocol, Self, runtime_checkable
 
 if TYPE_CHECKING:
-    from del_core.events import ActionStructure
-    from del_core.syntax import Formula
+    from del_core.explicit.events import ActionStructure
+    from del_core.language.syntax import Formula
 
 __all__ = ["EpistemicModel"]
 

@@ -1,6 +1,6 @@
 """Names a package exports but imports on first use (PEP 562), so importing the package stays light.
 
->>> names, getattr_, dir_ = lazy_names("del_core", {"del_core.printing": ("to_unicode",)})
+>>> names, getattr_, dir_ = lazy_names("del_core", {"del_core.language.printing": ("to_unicode",)})
 >>> names, getattr_("to_unicode").__name__, "to_unicode" in dir_()
 (['to_unicode'], 'to_unicode', True)
 """

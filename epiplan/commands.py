@@ -17,12 +17,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from del_core.errors import ConfigError
-from del_core.syntax import agents_of, atoms_of, modal_depth, size  # light: loaded with del_core
+from del_core.language.syntax import agents_of, atoms_of, modal_depth, size  # light: loaded with del_core
 from epiplan.exitcodes import EXIT_FALSE, EXIT_OK
 from epiplan.structures import check_structure, input_kind, render_structure, show_structure
 
 if TYPE_CHECKING:
-    from del_core.events import ActionStructure
+    from del_core.explicit.events import ActionStructure
 
 __all__ = ["REGISTRARS", "read_formula", "add_formula_arguments"]
 
@@ -52,8 +52,8 @@ def add_formula_arguments(p: argparse.ArgumentParser, help: str) -> None:
 
 
 def _cmd_parse(args: argparse.Namespace) -> int:
-    from del_core.parsing import parse
-    from del_core.printing import to_unicode
+    from del_core.language.parsing import parse
+    from del_core.language.printing import to_unicode
 
     text = read_formula(args)
     if text is None:
@@ -82,7 +82,7 @@ def register_parse(subparsers: Any) -> None:
 
 
 def _load_actions(paths: list[str] | None) -> dict[str, ActionStructure]:
-    from del_core.files import load_actions
+    from del_core.io.files import load_actions
 
     found: dict[str, ActionStructure] = {}
     for path in paths or ():
@@ -110,9 +110,9 @@ def _check_symbolic(args: argparse.Namespace, formula: str | None) -> int | None
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from del_core.explain import explain
-    from del_core.files import load_model
-    from del_core.parsing import parse
+    from del_core.explicit.explain import explain
+    from del_core.io.files import load_model
+    from del_core.language.parsing import parse
 
     text = read_formula(args)
     symbolic = _check_symbolic(args, text)
@@ -178,7 +178,7 @@ def register_check(subparsers: Any) -> None:
 
 
 def _show_action(args: argparse.Namespace) -> int:
-    from del_core.files import load_action
+    from del_core.io.files import load_action
 
     action = load_action(args.model)
     relations = {a: action.relation(a).frame_properties().to_dict() for a in action.agents}
@@ -206,7 +206,7 @@ def _show_action(args: argparse.Namespace) -> int:
 
 
 def _cmd_show(args: argparse.Namespace) -> int:
-    from del_core.files import load_model
+    from del_core.io.files import load_model
 
     kind = input_kind(args.model)
     if kind in ("structure", "smcdel"):
@@ -246,9 +246,9 @@ def register_show(subparsers: Any) -> None:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from del_core.files import load_action, load_model
-    from del_core.parsing import parse
-    from del_core.render import render_action, render_model
+    from del_core.io.files import load_action, load_model
+    from del_core.io.render import render_action, render_model
+    from del_core.language.parsing import parse
 
     kind = input_kind(args.model)
     if args.formula is not None:
@@ -297,9 +297,9 @@ def _upgrade_spec(text: str) -> tuple[str, str]:
 
 
 def _cmd_update(args: argparse.Namespace) -> int:
-    from del_core.files import load_action, load_model, save_model
-    from del_core.parsing import parse
-    from del_core.update import conservative_upgrade, product_update, radical_upgrade
+    from del_core.explicit.update import conservative_upgrade, product_update, radical_upgrade
+    from del_core.io.files import load_action, load_model, save_model
+    from del_core.language.parsing import parse
 
     if not args.actions and not args.upgrade:
         raise ConfigError("give at least one action file or --upgrade")

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
 from del_core.errors import ConfigError, UnknownAgentError
-from del_core.syntax import Formula, modal_depth
+from del_core.language.syntax import Formula, modal_depth
 from epiplan.exitcodes import EXIT_BAD_INPUT, EXIT_FALSE, EXIT_OK
 
 if TYPE_CHECKING:
@@ -175,7 +175,7 @@ def question(robot: str, time_text: str, formula_text: str, names: tuple[str, ..
     >>> question("ugv2", "10.6", "B[ugv2] track(ugv2, 1)", ("uav1", "ugv2"))[:2]
     ('ugv2', 10.6)
     """
-    from del_core.parsing import parse
+    from del_core.language.parsing import parse
 
     robot = robot.strip()
     if robot not in names:
@@ -189,7 +189,7 @@ def parse_truth_question(text: str) -> tuple[float, Formula]:
     >>> parse_truth_question("4.5: present(tau1) & ~done(tau1)")[0]
     4.5
     """
-    from del_core.parsing import parse
+    from del_core.language.parsing import parse
 
     time_text, sep, formula_text = text.partition(":")
     if not sep:
@@ -322,7 +322,7 @@ def run_command(args: argparse.Namespace) -> int:
         if str(args.json) == "-":
             sys.stdout.write(text)
         else:
-            from del_core.atomic import atomic_write_text
+            from del_core.io.atomic import atomic_write_text
 
             atomic_write_text(args.json, text)
     if args.gif is not None or args.png is not None:

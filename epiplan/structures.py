@@ -22,7 +22,7 @@ from del_core.errors import ConfigError
 from epiplan.exitcodes import EXIT_FALSE, EXIT_OK
 
 if TYPE_CHECKING:
-    from del_core.events import ActionStructure
+    from del_core.explicit.events import ActionStructure
     from del_core.symbolic.belief import BeliefStructure
     from del_core.symbolic.files import Structure
 
@@ -36,7 +36,7 @@ InputKind = Literal["model", "action", "structure", "smcdel"]
 def input_kind(path: str) -> InputKind:
     """What a file argument is: an SMCDEL file (by its name or first word), else by its keys a
     knowledge structure (``vocabulary``), an action model (``events``) or a model."""
-    from del_core.files import read_document
+    from del_core.io.files import read_document
     from del_core.smcdel.detect import looks_like_smcdel
 
     if looks_like_smcdel(path):
@@ -65,7 +65,7 @@ def _state(text: str | None) -> list[str] | None:
 def check_structure(args: argparse.Namespace, formula: str, actions: dict[str, ActionStructure]) -> int:
     """``epiplan check STRUCTURE FORMULA [--state P,Q] [--json] [--explain] [--explain-true]``.
 
-    The explanations are the explicit model's (:func:`del_core.explain.explain` on
+    The explanations are the explicit model's (:func:`del_core.explicit.explain.explain` on
     :meth:`~del_core.symbolic.KnowledgeStructure.to_model`), at the state checked, or when validity
     is asked at the first state where the formula fails (with ``--explain-true``, where it holds).
     """
@@ -79,7 +79,7 @@ def check_structure(args: argparse.Namespace, formula: str, actions: dict[str, A
     log.info("loaded %s and checked the formula symbolically in %.3f s", args.model, time.perf_counter() - start)
     trees = []
     if args.explain or args.explain_true:
-        from del_core.explain import explain
+        from del_core.explicit.explain import explain
         from del_core.symbolic import StructureSizeError
 
         try:

@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from del_core.documents import NestingError, loads_bounded
 from del_core.errors import ConfigError
+from del_core.io.documents import NestingError, loads_bounded
 from robotics_adapter.allocation.choice import Allocator
 from robotics_adapter.allocation.precedence import find_cycle
 

@@ -30,8 +30,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Polygon
 from PIL import Image
 
-from del_core.atomic import atomic_path
 from del_core.errors import ConfigError
+from del_core.io.atomic import atomic_path
 from robotics_adapter.config import Scenario, robot_names
 from robotics_adapter.controller import Overlay
 from robotics_adapter.simulator import Frame

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from del_core.errors import ConfigError
-from del_core.parsing import as_formula
+from del_core.language.parsing import as_formula
 from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.controller import BeliefTimeline, Event
 from robotics_adapter.epistemic.readings import History

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 
 
 @dataclass

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from hypothesis import strategies as st
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 
 BASIC_MODEL = Path(__file__).resolve().parent.parent / "examples" / "models" / "basic.toml"  # the schema example
 AGENTS = ("a", "b", "c")
@@ -92,7 +92,7 @@ def relations(draw: st.DrawFn, size: int, *, kind: str | None = None):
     """A random relation over ``size`` worlds: a partition or an arbitrary (possibly non-serial) edge set."""
     import numpy as np
 
-    from del_core.relations import BlockRelation, EdgeRelation
+    from del_core.explicit.relations import BlockRelation, EdgeRelation
 
     kind = kind or draw(st.sampled_from(["partition", "edges"]))
     if kind == "partition":
@@ -110,7 +110,7 @@ def kripke_models(draw: st.DrawFn, *, max_worlds: int = 6, agents: tuple[str, ..
     """Random Kripke models: partitions or arbitrary relations, optional ranks or explicit belief."""
     import numpy as np
 
-    from del_core.models import KripkeModel
+    from del_core.explicit.models import KripkeModel
 
     n = draw(st.integers(1, max_worlds))
     valuation = {a: np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)), dtype=bool) for a in atoms}
@@ -140,7 +140,7 @@ def action_models(draw: st.DrawFn, *, max_events: int = 3, agents: tuple[str, ..
     """Random action models: preconditions and postconditions from small static formulas."""
     import numpy as np
 
-    from del_core.actions import ActionModel
+    from del_core.explicit.actions import ActionModel
 
     m = draw(st.integers(1, max_events))
     events = [f"e{i}" for i in range(m)]

@@ -20,6 +20,6 @@ def test_the_api_reference_builds_without_warnings(tmp_path):
     spec.loader.exec_module(tool)
     assert tool.build(tmp_path) == []
     pages = {p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.html")}
-    assert {"del_core.html", "del_core/symbolic/pictures.html", "del_core/diagrams.html", "robotics_adapter.html",
+    assert {"del_core.html", "del_core/symbolic/pictures.html", "del_core/io/diagrams.html", "robotics_adapter.html",
             "epiplan/structures.html"} <= pages
     assert "render_structure" in (tmp_path / "del_core" / "symbolic" / "pictures.html").read_text(encoding="utf-8")

@@ -7,12 +7,11 @@ from __future__ import annotations
 
 import pytest
 
-from del_core import puzzles
-from del_core.actions import announce_whether, private_announcement, public_announcement, public_assignment
 from del_core.backend import EpistemicModel
-from del_core.events import ActionStructure
-from del_core.models import KripkeModel
-from del_core.symbolic import puzzles as symbolic_puzzles
+from del_core.examples import muddy_children
+from del_core.explicit.actions import announce_whether, private_announcement, public_announcement, public_assignment
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.models import KripkeModel
 from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.errors import NonS5ActionError
 from del_core.symbolic.structure import KnowledgeStructure
@@ -25,8 +24,8 @@ QUESTIONS = ["m1 & ~m3", "K[c1] m2", "Kw[c1] m1", "K[c3] (m1 & m2)", "C[c1,c2,c3
 
 
 def muddy_backends() -> list[EpistemicModel]:
-    explicit = puzzles.muddy_children(3, [1, 2])
-    ks = symbolic_puzzles.muddy_children(3, [1, 2])
+    explicit = muddy_children.model(3, [1, 2])
+    ks = muddy_children.structure(3, [1, 2])
     return [explicit, ks, BeliefStructure.from_knowledge(ks)]
 
 
@@ -70,8 +69,8 @@ def test_muddy_children_answer_alike_through_the_protocol():
 
 
 def peek_backends() -> list[EpistemicModel]:
-    ks = symbolic_puzzles.muddy_children(3, [1, 2])
-    return [puzzles.muddy_children(3, [1, 2]), BeliefStructure.from_knowledge(ks)]
+    ks = muddy_children.structure(3, [1, 2])
+    return [muddy_children.model(3, [1, 2]), BeliefStructure.from_knowledge(ks)]
 
 
 def test_a_kd45_private_announcement_answers_alike_on_the_model_and_the_belief_structure():
@@ -86,7 +85,7 @@ def test_a_kd45_private_announcement_answers_alike_on_the_model_and_the_belief_s
     before = [m.holds("[peek] (K[c1] m1 & B[c2] ~K[c1] m1)", actions={"peek": peek}) for m in peek_backends()]
     assert before == [True, True]
     with pytest.raises(NonS5ActionError):
-        symbolic_puzzles.muddy_children(3, [1, 2]).update(peek)
+        muddy_children.structure(3, [1, 2]).update(peek)
 
 
 def test_an_action_that_cannot_happen_at_the_point():

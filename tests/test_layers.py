@@ -26,11 +26,13 @@ SUBPACKAGES = sorted(path.parent.name for path in PACKAGE.glob("*/__init__.py"))
 MAX_FUNCTION_LOCAL = 6  # imports of del_core's modules inside functions, in all of del_core
 MAX_SUBPACKAGE_LOCAL = 6  # imports of anything inside functions, in the subpackages
 GENERATED = "parser_tables.py"  # Lark's standalone runtime (a node importing only the standard library)
+LAYERS = ("language", "explicit", "io")  # the explicit engine's folders: their modules are named alone below
+BACKENDS = ("symbolic", "smcdel")  # inside these, a function imports only the heavy packages below
 LAZY_THIRD_PARTY = {"dd.cudd", "dd.autoref", "tomli_w"}  # what a subpackage may import inside a function
 
 
 def _node(path: Path) -> str:
-    """``del_core``, ``del_core.syntax``..., ``del_core.symbolic`` (its ``__init__``), ``del_core.symbolic.bdd``..."""
+    """``del_core``, ``del_core.language.syntax``..., ``del_core.symbolic`` (its ``__init__``)..."""
     parts = path.relative_to(PACKAGE).with_suffix("").parts
     if parts[-1] == "__init__":
         parts = parts[:-1]
@@ -97,12 +99,20 @@ def _read() -> tuple[nx.DiGraph, list[Local], list[Local]]:
             text = lines[statement.lineno - 1]
             local.extend((where, statement.lineno, target, text)
                          for target in _targets(statement, nodes) if target != here)
-            if path.parent != PACKAGE:
+            if path.parent.name in BACKENDS:
                 in_subpackages.extend((where, statement.lineno, name, text) for name in _names(statement, nodes))
     return graph, local, in_subpackages
 
 
 GRAPH, FUNCTION_LOCAL, SUBPACKAGE_LOCAL = _read()
+
+
+def _q(name: str) -> str:
+    """The node a short name means: ``syntax`` is ``del_core.language.syntax``, ``symbolic.bdd`` itself."""
+    for layer in LAYERS:
+        if f"del_core.{layer}.{name}" in GRAPH:
+            return f"del_core.{layer}.{name}"
+    return f"del_core.{name}"
 
 
 def test_subpackage_modules_are_nodes_of_their_own():
@@ -131,7 +141,7 @@ def test_subpackages_import_inside_functions_only_heavy_third_party_packages_and
 
 
 def _reaches(module: str) -> set[str]:
-    return nx.descendants(GRAPH, f"del_core.{module}")
+    return nx.descendants(GRAPH, _q(module))
 
 
 @pytest.mark.parametrize(("module", "allowed"), [
@@ -145,14 +155,14 @@ def _reaches(module: str) -> set[str]:
     ("parsing", {"syntax", "nodes", "errors", "syntax_errors", "parser_tables"}),
 ])
 def test_the_language_and_the_relations_are_the_bottom_layers(module, allowed):
-    assert _reaches(module) == {f"del_core.{name}" for name in allowed}
+    assert _reaches(module) == {_q(name) for name in allowed}
 
 
 @pytest.mark.parametrize("module", ["kripke", "events", "product", "upgrades", "checking", "bisimulation",
                                     "update", "explain", "render"])
 def test_the_logic_works_on_the_data_classes_below_the_facade(module):
-    above = {"models", "actions", "files", "puzzles"}
-    assert not _reaches(module) & {f"del_core.{name}" for name in above}
+    above = {"models", "actions", "files"}
+    assert not _reaches(module) & ({_q(name) for name in above} | _inside("examples"))
 
 
 def _imported(package: str) -> set[str]:
@@ -181,8 +191,8 @@ def _inside(sub: str) -> set[str]:
 def test_the_subpackages_sit_on_the_explicit_engine(sub):
     package = {f"del_core.{sub}", *_inside(sub)}
     users = {source for source in GRAPH if source not in package and set(GRAPH.successors(source)) & package}
-    # (the explicit puzzles re-export their symbolic versions)
-    assert users <= {"del_core.puzzles", "del_core.smcdel", *_inside("smcdel")}, users
+    # (the puzzles hold both forms of each)
+    assert users <= {*_inside("examples"), "del_core.smcdel", *_inside("smcdel")}, users
 
 
 def test_the_symbolic_backend_never_reaches_the_smcdel_reader():
@@ -198,14 +208,14 @@ def test_the_symbolic_backend_never_reaches_the_smcdel_reader():
     ("symbolic.laws", {"symbolic.bdd", "symbolic.errors", "syntax", "nodes", "errors"}),
 ])
 def test_the_bottom_of_the_symbolic_backend(module, allowed):
-    assert _reaches(module) == {f"del_core.{name}" for name in allowed}
+    assert _reaches(module) == {_q(name) for name in allowed}
 
 
 @pytest.mark.parametrize("module", ["errors", "bdd", "frames", "laws", "transformers", "conversion", "product",
                                     "translate"])
 def test_below_the_structure_nothing_knows_the_structure(module):
-    above = {"symbolic", "symbolic.structure", "symbolic.files", "symbolic.puzzles"}
-    assert not _reaches(f"symbolic.{module}") & {f"del_core.{name}" for name in above}
+    above = {"symbolic", "symbolic.structure", "symbolic.files"}
+    assert not _reaches(f"symbolic.{module}") & ({_q(name) for name in above} | _inside("examples"))
 
 
 @pytest.mark.parametrize(("module", "below"), [
@@ -238,7 +248,7 @@ def test_the_belief_structure_layers(module, above):
     ("smcdel.parsing", {"smcdel.syntax", "nodes", "errors", "syntax_errors", "parser_tables"}),
 ])
 def test_the_smcdel_reader_parses_below_what_it_translates_and_runs(module, allowed):
-    assert _reaches(module) == {f"del_core.{name}" for name in allowed}
+    assert _reaches(module) == {_q(name) for name in allowed}
 
 
 def test_translating_smcdel_needs_no_runner_or_writer():

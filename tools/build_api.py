@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def modules() -> list[str]:
     """What the reference documents: every module of the two libraries (their packages re-export a chosen
     few, and pdoc follows ``__all__``, so each module is named) and the program's modules. Lark's generated
-    parser tables are left out."""
+    parser tables are left out (pdoc walks their package: excluded by name)."""
     import del_core
     import epiplan
     import robotics_adapter
@@ -34,7 +34,10 @@ def modules() -> list[str]:
     found += [f"epiplan.{m.name}" for m in pkgutil.iter_modules(epiplan.__path__) if m.name != "__main__"]
     # pdoc documents the submodules a package names in its __all__ with the package: not named twice
     shown = {f"{name}.{key}" for name in found for key in getattr(importlib.import_module(name), "__all__", ())}
-    return sorted(set(found) - shown)
+    # and it walks the submodules of a package without __all__ itself
+    walked = {name for name in found if not hasattr(importlib.import_module(name.rpartition(".")[0] or name), "__all__")
+              and name.rpartition(".")[0] in found}
+    return sorted(set(found) - shown - walked)
 
 
 def build(out: Path) -> list[str]:
@@ -45,7 +48,7 @@ def build(out: Path) -> list[str]:
     pdoc.render.configure(docformat="numpy", search=True, show_source=False)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        pdoc.pdoc(*modules(), output_directory=out)
+        pdoc.pdoc(*modules(), "!del_core.language.parser_tables", output_directory=out)
     return [str(w.message).splitlines()[0] for w in caught]
 
 

@@ -25,9 +25,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from del_core import syntax as s
-from del_core.files import write_document
-from del_core.parsing import parse
+from del_core.io.files import write_document
+from del_core.language import syntax as s
+from del_core.language.parsing import parse
 from del_core.smcdel.parsing import SmcdelFile, SmcdelFileError, load_smcdel
 from del_core.smcdel.translate import EpiplanStructure, translate_file
 
@@ -78,7 +78,7 @@ def _query_comments(parsed: SmcdelFile, translated: EpiplanStructure) -> list[st
         pre = action.precondition("yes")
         group = ", ".join(a for a in action.agents)
         lines.append(f"  where {name} is the semi-private announcement of {pre} to {group} "
-                     "(del_core.actions.semi_private_announcement)")
+                     "(del_core.explicit.actions.semi_private_announcement)")
     return lines
 
 

@@ -43,11 +43,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-from del_core import parser_tables
 from del_core.errors import FormulaSyntaxError, ModelFileError
-from del_core.parser_tables import Lark, LarkError, Token, Transformer, UnexpectedInput
+from del_core.language import parser_tables
+from del_core.language.parser_tables import Lark, LarkError, Token, Transformer, UnexpectedInput
+from del_core.language.syntax_errors import TokenWords, locate, snippet
 from del_core.smcdel import syntax as m
-from del_core.syntax_errors import TokenWords, locate, snippet
 
 __all__ = [
     "SmcdelFile", "Query", "QueryKind", "SmcdelSyntaxError", "SmcdelFileError", "parse_smcdel", "load_smcdel",

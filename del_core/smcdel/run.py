@@ -35,7 +35,7 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.smcdel import syntax as m
 from del_core.smcdel.parsing import SmcdelFile, SmcdelFileError, load_smcdel
 from del_core.smcdel.translate import EpiplanStructure, atom_number, translate_file

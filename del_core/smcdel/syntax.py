@@ -9,7 +9,7 @@ The node classes mirror the constructors of SMCDEL's ``Form`` type (``Top``, ``B
 the expansion, and the translation to epiplan (:mod:`del_core.smcdel.translate`) gets a smaller,
 equivalent formula.
 
-Nodes are immutable and hashable (:class:`del_core.nodes.Node`, the base of :mod:`del_core.syntax`'s
+Nodes are immutable and hashable (:class:`del_core.language.nodes.Node`, the base of :mod:`del_core.language.syntax`'s
 nodes too), and printing walks with an explicit stack, so depth is unbounded.
 
 >>> f = Conj((K("alice", Prp(1)), Neg(Kw("bob", Prp(2)))))
@@ -25,7 +25,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from del_core.nodes import Node
+from del_core.language.nodes import Node
 
 __all__ = [
     "Form", "Top", "Bot", "Prp", "Neg", "Conj", "Disj", "Xor", "OneOf", "Impl", "Equi", "Forall", "Exists",
@@ -38,7 +38,7 @@ Pos = tuple[int, int]  # (line, column), both 1-based
 
 
 class Form(Node):
-    """Base of SMCDEL formula nodes (hashing and equality at any depth: :class:`~del_core.nodes.Node`)."""
+    """Base of SMCDEL formula nodes (hashing and equality at any depth: :class:`~del_core.language.nodes.Node`)."""
 
     __slots__ = ()
 

@@ -26,7 +26,7 @@ SMCDEL                          epiplan
 ==============================  =========================================================================
 
 A group announcement is SMCDEL's ``announce``: a fresh atom equal to f that only the group observes;
-:func:`del_core.actions.semi_private_announcement` is the same update (the group tells ``yes`` from
+:func:`del_core.explicit.actions.semi_private_announcement` is the same update (the group tells ``yes`` from
 ``no``; the others know that it learnt whether f). Each distinct (group, f) gets one action,
 ``smcdel_announce_1``, ``smcdel_announce_2``..., collected in :attr:`Translator.actions`.
 
@@ -51,9 +51,9 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from del_core import syntax as s
-from del_core.actions import semi_private_announcement
 from del_core.errors import EpiplanError
+from del_core.explicit.actions import semi_private_announcement
+from del_core.language import syntax as s
 from del_core.smcdel import syntax as m
 
 if TYPE_CHECKING:

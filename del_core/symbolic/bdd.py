@@ -17,7 +17,7 @@ cryptographers, CUDD's automatic reordering built the conjunction of ``~K[ck] (p
 k))`` for 10 values of k in 3.5 s and for 20 in 29 s (the order below: all 39 in 0.023 s); one group
 sifting of the whole manager took 6 s, one of its 16 heaviest variables 0.4 s, after which the next
 conjuncts blew up again. :meth:`Manager.reorder` sifts once on request. The puzzles of
-:mod:`del_core.symbolic.puzzles` choose their vocabularies so that atoms that constrain each other
+:mod:`del_core.examples` choose their vocabularies so that atoms that constrain each other
 are neighbours: each dining cryptographer's payment bit is followed by the coins it shares with the
 earlier ones; Sum and Product puts the sum's bits first, then the bits
 of x and y interleaved, then the product's (its law has 12,532 nodes; 21,000-23,000 in SMCDEL's

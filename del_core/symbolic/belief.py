@@ -29,13 +29,13 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from del_core import syntax as s
-from del_core.diagrams import Diagram
 from del_core.errors import ActionError, FormulaSyntaxError, UnknownAgentError
-from del_core.events import ActionStructure
-from del_core.models import KripkeModel
-from del_core.parsing import as_formula, parse_atom
-from del_core.relations import BlockRelation, EdgeRelation, Relation
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.models import KripkeModel
+from del_core.explicit.relations import BlockRelation, EdgeRelation, Relation
+from del_core.io.diagrams import Diagram
+from del_core.language import syntax as s
+from del_core.language.parsing import as_formula, parse_atom
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief_translate import BeliefContext, BeliefEvaluator
 from del_core.symbolic.conversion import world_name, world_states
@@ -262,9 +262,9 @@ class BeliefStructure:
     def from_model(cls, model: KripkeModel, *, backend: str | None = None) -> BeliefStructure:
         """The belief structure of any Kripke model (see :meth:`from_model_states`).
 
-        >>> from del_core.actions import private_announcement
-        >>> from del_core.puzzles import muddy_children
-        >>> peeked = muddy_children(3, [1, 2]).update(private_announcement("m1", ["c1"]))
+        >>> from del_core.explicit.actions import private_announcement
+        >>> from del_core.examples import muddy_children
+        >>> peeked = muddy_children.model(3, [1, 2]).update(private_announcement("m1", ["c1"]))
         >>> bs = BeliefStructure.from_model(peeked)
         >>> bs.holds("K[c1] m1 & B[c2] ~K[c1] m1"), len(bs) == peeked.size
         (True, True)
@@ -280,7 +280,7 @@ class BeliefStructure:
         relation as BDDs, its plausibility ranks as an order. The designated world, if there is exactly
         one, becomes the actual state.
 
-        >>> from del_core.models import ModelBuilder
+        >>> from del_core.explicit.models import ModelBuilder
         >>> m = (ModelBuilder(["a"]).world("w", "p").world("v").partition("a", [["w", "v"]])
         ...      .ranks("a", {"w": 1, "v": 0}).designate("w").build())
         >>> BeliefStructure.from_model(m).holds("p & B[a] ~p & B[a]{p} p & [^p] B[a] p")
@@ -502,7 +502,7 @@ class BeliefStructure:
         the pair of it and the one designated event that can happen there (none if several can);
         :class:`~del_core.errors.ActionError` if none can.
 
-        >>> from del_core.actions import private_announcement
+        >>> from del_core.explicit.actions import private_announcement
         >>> bs = BeliefStructure.from_knowledge(KnowledgeStructure(["p"], "true", {"a": [], "b": []}, state=["p"]))
         >>> peeked = bs.update(private_announcement("p", ["a"]))
         >>> peeked.holds("K[a] p & ~K[b] p & B[b] ~K[a] p"), len(peeked)

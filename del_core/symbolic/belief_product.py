@@ -14,10 +14,10 @@ Logic -- S5 and beyond*, 2017, sec. 8), so any action model is one: the event in
   are renamed to the copies (``p -> c_p``, ``p' -> c_p'``) and ``p <-> OR_e (code(e) & post_e(p))``
   joins the law.
 
-That is the product update ``M x A`` (:mod:`del_core.product`) pair for pair; ``[A] f`` is
+That is the product update ``M x A`` (:mod:`del_core.explicit.product`) pair for pair; ``[A] f`` is
 ``forall E ((theta+ & designated) -> ||f||_(F x A))`` read on the old values by composing each changed
 atom with its new value and each copy with the atom. Belief relations are multiplied with the event
-relation restricted to the most plausible events (as :func:`del_core.product.full_product` does);
+relation restricted to the most plausible events (as :func:`del_core.explicit.product.full_product` does);
 an agent without one but with a plausibility order on the states or ranks on the events gets the
 action-priority order (:func:`~del_core.symbolic.plausibility.prioritised`: the event's rank first,
 then the old state's). An agent's relation stays an equivalence when its event relation is a partition.
@@ -30,9 +30,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from del_core import syntax as s
-from del_core.events import ActionStructure
-from del_core.relations import Relation
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.relations import Relation
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.doubling import DoubleFrame
 from del_core.symbolic.errors import VocabularyError

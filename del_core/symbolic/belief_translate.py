@@ -35,9 +35,9 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from itertools import count
 
-from del_core import syntax as s
 from del_core.errors import ActionError, UnknownAgentError
-from del_core.events import ActionStructure
+from del_core.explicit.events import ActionStructure
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief_product import BeliefProduct, belief_product
 from del_core.symbolic.doubling import DoubleFrame, box, diamond

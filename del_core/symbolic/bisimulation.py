@@ -17,9 +17,9 @@ whatever the number of states.
 
 An agent with a plausibility order also splits by its relation "at least as plausible, within its
 cell" (:func:`~del_core.symbolic.plausibility.at_least_as_plausible`): Baltag and Smets' plausibility
-bisimulation, as :mod:`del_core.bisimulation` splits by it, which keeps conditional and safe belief.
+bisimulation, as :mod:`del_core.explicit.bisimulation` splits by it, which keeps conditional and safe belief.
 
->>> from del_core.models import ModelBuilder
+>>> from del_core.explicit.models import ModelBuilder
 >>> m = (ModelBuilder(["a"]).world("u", "p").world("v", "p").world("w")
 ...      .edges("a", [("u", "v"), ("v", "u"), ("w", "u")]).designate("w").build())
 >>> bs = BeliefStructure.from_model(m)  # u and v get told apart by an auxiliary atom _world(0)
@@ -31,9 +31,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from del_core import syntax as s
 from del_core.errors import ModelError
-from del_core.models import KripkeModel
+from del_core.explicit.models import KripkeModel
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief import BeliefParts, BeliefStructure
 from del_core.symbolic.doubling import DoubleFrame, preimage
@@ -236,7 +236,7 @@ def bisimilar(first: BeliefStructure | KripkeModel, first_point: Iterable[str] |
     """Whether two pointed structures are bisimilar; either may be an explicit model with a world name,
     and a structure's point ``None`` is its actual state.
 
-    >>> from del_core.models import ModelBuilder
+    >>> from del_core.explicit.models import ModelBuilder
     >>> twice = ModelBuilder(["a"]).world("u", "p").world("v", "p").edges("a", [("u", "v"), ("v", "u")]).build()
     >>> once = BeliefStructure(["p"], "p", {"a": "true"}, state=["p"])
     >>> bisimilar(once, None, twice, "u"), bisimilar(once, None, BeliefStructure(["p"], "p", {"a": "false"}), ["p"])

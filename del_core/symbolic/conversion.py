@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from del_core import syntax as s
-from del_core.models import KripkeModel, partition_from_blocks
+from del_core.explicit.models import KripkeModel, partition_from_blocks
+from del_core.language import syntax as s
 from del_core.symbolic.errors import NonS5ActionError
 
 __all__ = ["explicit_model", "structure_data", "StructureData", "world_name", "world_states"]
@@ -125,8 +125,8 @@ def structure_data(model: KripkeModel) -> StructureData:
     worlds' states, in world index order; the designated world, if there is exactly one, gives the
     actual state.
 
-    >>> from del_core.puzzles import muddy_children
-    >>> data = structure_data(muddy_children(3, [1, 2]))
+    >>> from del_core.examples import muddy_children
+    >>> data = structure_data(muddy_children.model(3, [1, 2]))
     >>> [str(a) for a in data.vocabulary], [str(a) for a in data.observables["c1"]], len(data.states)
     (['m1', 'm2', 'm3'], ['m2', 'm3'], 8)
     """
@@ -182,7 +182,7 @@ def world_states(model: KripkeModel) -> tuple[list[s.Atom], list[list[s.Atom]]]:
     valuation gives two worlds the same atoms, fresh atoms ``_world(k)`` numbering them (SMCDEL's
     translation of Kripke models to belief structures does the same); the true atoms of each world.
 
-    >>> from del_core.models import ModelBuilder
+    >>> from del_core.explicit.models import ModelBuilder
     >>> m = ModelBuilder(["a"]).world("u", "p").world("v", "p").world("w").edges("a", []).build()
     >>> vocabulary, rows = world_states(m)
     >>> [str(a) for a in vocabulary], [[str(a) for a in row] for row in rows]

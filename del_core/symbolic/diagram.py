@@ -1,4 +1,4 @@
-"""BDDs as :class:`~del_core.diagrams.Diagram` data, to draw them: the plain reduced ordered diagram of
+"""BDDs as :class:`~del_core.io.diagrams.Diagram` data, to draw them: the plain reduced ordered diagram of
 each root (no complement edges, so every node means what its picture shows), nodes shared between roots.
 
 >>> from del_core.symbolic.bdd import Manager
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from del_core.diagrams import FALSE, TRUE, Decision, Diagram
+from del_core.io.diagrams import FALSE, TRUE, Decision, Diagram
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.errors import StructureSizeError
 

@@ -1,6 +1,6 @@
 """Products of models over disjoint atoms as one belief structure: a factored state asked whole.
 
-:func:`del_core.factored.product_model` multiplies small explicit models over disjoint atoms into one
+:func:`del_core.explicit.factored.product_model` multiplies small explicit models over disjoint atoms into one
 model whose worlds are the tuples of their worlds. :func:`product_structure` builds the same product
 without listing a tuple: each factor's worlds are written as cubes over its own variables, and
 
@@ -32,10 +32,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from del_core import syntax as s
 from del_core.errors import ModelError
-from del_core.kripke import KripkeStructure
-from del_core.relations import BlockRelation, Relation
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import BlockRelation, Relation
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.belief import BeliefParts, BeliefStructure
 from del_core.symbolic.conversion import world_states
@@ -123,7 +123,7 @@ def product_structure(models: Sequence[KripkeStructure], *, backend: str | None 
     ----------
     models:
         The factors: the same agents, disjoint atoms, no explicit belief relations (as
-        :func:`del_core.factored.product_model` requires).
+        :func:`del_core.explicit.factored.product_model` requires).
     backend:
         ``"cudd"`` or ``"autoref"`` (see :mod:`del_core.symbolic.bdd`).
 
@@ -136,10 +136,10 @@ def product_structure(models: Sequence[KripkeStructure], *, backend: str | None 
     Examples
     --------
     >>> from del_core import ModelBuilder
-    >>> from del_core.actions import private_announcement
-    >>> from del_core.factored import product_model
-    >>> from del_core.puzzles import muddy_children
-    >>> one = muddy_children(2, [1]).update(private_announcement("m1", ["c1"], soft=True))
+    >>> from del_core.explicit.actions import private_announcement
+    >>> from del_core.explicit.factored import product_model
+    >>> from del_core.examples import muddy_children
+    >>> one = muddy_children.model(2, [1]).update(private_announcement("m1", ["c1"], soft=True))
     >>> two = (ModelBuilder(["c1", "c2"]).world("q1", "q").world("q0").partition("c1", [["q1"], ["q0"]])
     ...        .partition("c2", [["q1", "q0"]]).ranks("c2", {"q1": 2, "q0": 0}).designate("q1").build())
     >>> bs, m = product_structure([one, two]), product_model([one, two])

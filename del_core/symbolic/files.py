@@ -40,14 +40,14 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from del_core.errors import EpiplanError, FormulaSyntaxError, ModelFileError
-from del_core.events import ActionStructure
-from del_core.files import read_document, write_document
-from del_core.parsing import parse
+from del_core.explicit.events import ActionStructure
+from del_core.io.files import read_document, write_document
+from del_core.language.parsing import parse
+from del_core.language.syntax import Formula
 from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.conversion import world_name
 from del_core.symbolic.errors import LawError, PlausibilityError, StateError, VocabularyError
 from del_core.symbolic.structure import KnowledgeStructure
-from del_core.syntax import Formula
 
 __all__ = ["load_structure", "structure_from_dict", "structure_to_dict", "save_structure", "is_structure_file",
            "is_structure_document", "is_belief_document", "belief_structure_from_dict", "load_any_structure",

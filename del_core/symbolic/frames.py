@@ -16,7 +16,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable, Mapping
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Node
 
 __all__ = ["Frame", "Context", "next_key"]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.errors import StructureSizeError
 

@@ -2,9 +2,9 @@
 
 A structure of at most :data:`~del_core.symbolic.structure.PICTURE_STATES` states is drawn as its
 explicit S5 model (:meth:`~del_core.symbolic.structure.KnowledgeStructure.to_model`, through
-:func:`del_core.render.render_model`); a larger one, or any with ``bdd=True``, as the BDD of its law
+:func:`del_core.io.render.render_model`); a larger one, or any with ``bdd=True``, as the BDD of its law
 with each level's observers (:meth:`~del_core.symbolic.structure.KnowledgeStructure.diagram`, through
-:func:`del_core.diagrams.render_diagram`). Given a formula, the first shades the worlds where it holds,
+:func:`del_core.io.diagrams.render_diagram`). Given a formula, the first shades the worlds where it holds,
 the second adds the BDD of those states.
 
 >>> import tempfile, pathlib
@@ -22,12 +22,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-from del_core.diagrams import render_diagram
-from del_core.events import ActionStructure
-from del_core.render import render_model
+from del_core.explicit.events import ActionStructure
+from del_core.io.diagrams import render_diagram
+from del_core.io.render import render_model
+from del_core.language.syntax import Formula
 from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.structure import PICTURE_STATES, KnowledgeStructure
-from del_core.syntax import Formula
 
 __all__ = ["render_structure", "pictured_as_model"]
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Generator
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.symbolic.frames import Context
 from del_core.symbolic.translate import Evaluator
 

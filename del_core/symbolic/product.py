@@ -10,14 +10,14 @@ the old values by composing each changed atom with its new value (:func:`action_
 
 The BDDs of the event law and of the changes come from the caller (the evaluator,
 :class:`del_core.symbolic.translate.Evaluator`, which reads them in the event frame), so this module
-evaluates no formula and sits below the evaluator, as :mod:`del_core.product` sits below the checker.
+evaluates no formula and sits below the evaluator, as :mod:`del_core.explicit.product` sits below the checker.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.errors import VocabularyError
 from del_core.symbolic.frames import Frame

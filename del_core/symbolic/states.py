@@ -16,11 +16,11 @@ from __future__ import annotations
 
 from collections.abc import Callable, Container, Iterable
 
-from del_core import syntax as s
 from del_core.errors import FormulaSyntaxError
-from del_core.parsing import parse_atom
+from del_core.language import syntax as s
+from del_core.language.parsing import parse_atom
+from del_core.language.syntax import Atom
 from del_core.symbolic.errors import StateError, VocabularyError
-from del_core.syntax import Atom
 
 __all__ = ["as_atom", "as_state"]
 

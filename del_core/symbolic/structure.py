@@ -23,11 +23,11 @@ from collections.abc import Iterable, Iterator, Mapping
 from itertools import islice
 from typing import TYPE_CHECKING, Any
 
-from del_core import syntax as s
-from del_core.diagrams import Diagram, diagram_svg
 from del_core.errors import ActionError, FormulaSyntaxError
-from del_core.events import ActionStructure
-from del_core.parsing import as_formula
+from del_core.explicit.events import ActionStructure
+from del_core.io.diagrams import Diagram, diagram_svg
+from del_core.language import syntax as s
+from del_core.language.parsing import as_formula
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.conversion import StructureData, explicit_model, structure_data
 from del_core.symbolic.diagram import bdd_diagram
@@ -41,7 +41,7 @@ from del_core.symbolic.transformers import KnowledgeTransformer, as_transformer
 from del_core.symbolic.translate import Evaluator, check_formula, nodes
 
 if TYPE_CHECKING:
-    from del_core.models import KripkeModel
+    from del_core.explicit.models import KripkeModel
 
 __all__ = ["KnowledgeStructure", "Extension", "PICTURE_STATES"]
 
@@ -324,7 +324,7 @@ class KnowledgeStructure:
         """Whether ``formula`` holds at ``state`` (the set of true atoms; it must satisfy the law), by
         default at the actual :attr:`state`, and with neither at every state of the law (validity), as
         :meth:`BeliefStructure.holds <del_core.symbolic.belief.BeliefStructure.holds>` and
-        :meth:`KripkeModel.holds <del_core.models.KripkeModel.holds>` (the designated worlds) read it.
+        :meth:`KripkeModel.holds <del_core.explicit.models.KripkeModel.holds>` (the designated worlds) read it.
 
         At a state, the connectives and announcements are evaluated there and only the modal
         sub-formulas become BDDs (:mod:`del_core.symbolic.pointed`); validity needs the whole BDD.
@@ -381,13 +381,13 @@ class KnowledgeStructure:
         """The product ``F x X`` with an S5 action model (or knowledge transformer): every event, with
         the event atoms (``_ev(action, k)``; ``_ev(action, k, 1)``... if those are taken already) and
         the old values of changed atoms (``_was_p`` for ``p``) added to the vocabulary, at the bottom
-        of the variable order. The product update of :func:`del_core.update.product_update` on the
+        of the variable order. The product update of :func:`del_core.explicit.update.product_update` on the
         explicit side (before keeping only what the designated events reach). With an actual state, the
         new one is the pair of it and the one designated event that can happen there (none if several
         can; :class:`~del_core.errors.ActionError` if none can), as
         :meth:`BeliefStructure.update <del_core.symbolic.belief.BeliefStructure.update>` finds it.
 
-        >>> from del_core.actions import announce_whether
+        >>> from del_core.explicit.actions import announce_whether
         >>> after = KnowledgeStructure(["p", "q"], "true", {"a": ["p"]}, state=["p"]).update(announce_whether("q"))
         >>> sorted(after.state), after.holds("~q & K[a] ~q")
         (['_ev(announce_whether, 0)', 'p'], True)
@@ -509,8 +509,8 @@ class KnowledgeStructure:
         """The knowledge structure of an S5 model (see :func:`del_core.symbolic.conversion.structure_data`).
         The designated world, if there is exactly one, becomes the actual state.
 
-        >>> from del_core.puzzles import muddy_children
-        >>> ks = KnowledgeStructure.from_model(muddy_children(3, [1, 2]))
+        >>> from del_core.examples import muddy_children
+        >>> ks = KnowledgeStructure.from_model(muddy_children.model(3, [1, 2]))
         >>> [str(a) for a in ks.vocabulary], sorted(map(str, ks.observables["c1"])), sorted(ks.state)
         (['m1', 'm2', 'm3'], ['m2', 'm3'], ['m1', 'm2'])
         """

@@ -12,7 +12,7 @@ factual change (postconditions, SMCDEL's ``theta-``), each changed atom p gets a
 value: the old law and the agents' observations are renamed to the copies, and ``p <-> theta-(p)``
 (read on the old values) joins the law.
 
-:func:`from_action` turns an S5 action model (:class:`~del_core.events.ActionStructure`) into a transformer:
+:func:`from_action` turns an S5 action model (:class:`~del_core.explicit.events.ActionStructure`) into a transformer:
 the event's index is written in ``ceil(log2 m)`` event atoms ``_ev(action, k)``; an agent whose event
 partition is the identity observes those atoms, an agent who cannot tell any event apart observes
 none, and every other partition gets its own atoms (the index of the agent's block, fixed per event by
@@ -36,13 +36,13 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Any
 
-from del_core import syntax as s
 from del_core.errors import ActionError
-from del_core.parsing import as_formula, parse_atom
+from del_core.language import syntax as s
+from del_core.language.parsing import as_formula, parse_atom
 from del_core.symbolic.errors import NonS5ActionError, VocabularyError
 
 if TYPE_CHECKING:
-    from del_core.events import ActionStructure
+    from del_core.explicit.events import ActionStructure
 
 __all__ = ["KnowledgeTransformer", "from_action", "as_transformer", "public_announcement_transformer"]
 
@@ -56,7 +56,7 @@ class KnowledgeTransformer:
 
     Parameters
     ----------
-    event_atoms: the fresh atoms ``V+`` (atom text or :class:`~del_core.syntax.Atom`).
+    event_atoms: the fresh atoms ``V+`` (atom text or :class:`~del_core.language.syntax.Atom`).
     event_law: ``theta+``, a formula over the vocabulary and the event atoms; modalities may only stand
         over parts without event atoms (they are read in the structure before the event).
     observables: ``{agent: [event atoms]}``.
@@ -180,7 +180,7 @@ def _cube(assignment: Mapping[s.Atom, bool]) -> s.Formula:
 def from_action(action: ActionStructure) -> KnowledgeTransformer:
     """The knowledge transformer of an S5 action model (see the module docstring).
 
-    >>> from del_core.actions import semi_private_announcement
+    >>> from del_core.explicit.actions import semi_private_announcement
     >>> t = from_action(semi_private_announcement("p", ["a"]))
     >>> [str(x) for x in t.event_atoms], sorted(t.events), sorted(map(str, t.observed_by("a")))
     (['_ev(announce_semi_private, 0)'], ['no', 'yes'], ['_ev(announce_semi_private, 0)'])

@@ -31,8 +31,8 @@ from __future__ import annotations
 from collections.abc import Container, Iterable, Mapping
 from typing import Any
 
-from del_core import syntax as s
 from del_core.errors import ActionError, UnknownAgentError
+from del_core.language import syntax as s
 from del_core.symbolic.bdd import Manager, Node
 from del_core.symbolic.errors import NonS5ActionError, UnsupportedOperatorError, VocabularyError
 from del_core.symbolic.frames import Context, Frame, next_key

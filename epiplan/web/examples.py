@@ -2,7 +2,7 @@
 
 A request names an example; it never names a file. The catalogue is built at start-up from the
 folder installed with the package (``epiplan/examples`` in a wheel) or, in a source checkout, the
-repository's ``examples/``, plus the classic puzzles of :mod:`del_core.puzzles` written as model files.
+repository's ``examples/``, plus the classic puzzles of :mod:`del_core.examples` written as model files.
 
 >>> catalogue = Catalogue.shipped()
 >>> catalogue.text("models/basic.toml").kind, "one_task" in catalogue.missions
@@ -58,7 +58,7 @@ def _format_of(path: Path) -> Format | None:
 
 
 def _kind_of(text: str, fmt: Format) -> Kind:
-    from del_core.files import parse_document
+    from del_core.io.files import parse_document
 
     if fmt == "smcdel":
         return "smcdel"
@@ -69,17 +69,17 @@ def _kind_of(text: str, fmt: Format) -> Kind:
 
 
 def _puzzles() -> list[Example]:
-    """The classic puzzles of :mod:`del_core.puzzles`, as TOML model files."""
+    """The classic puzzles of :mod:`del_core.examples`, as TOML model files."""
     import tomli_w
 
-    from del_core import puzzles
-    from del_core.files import model_to_dict
-    from del_core.kripke import KripkeStructure
+    from del_core.examples import consecutive_numbers, muddy_children, three_cards
+    from del_core.explicit.kripke import KripkeStructure
+    from del_core.io.files import model_to_dict
 
     built: list[tuple[str, Callable[[], KripkeStructure]]] = [
-        ("muddy_children_3", lambda: puzzles.muddy_children(3, muddy=[1, 2])),
-        ("three_cards", puzzles.three_cards),
-        ("consecutive_numbers", lambda: puzzles.consecutive_numbers(6)),
+        ("muddy_children_3", lambda: muddy_children.model(3, muddy=[1, 2])),
+        ("three_cards", three_cards.model),
+        ("consecutive_numbers", lambda: consecutive_numbers.model(6)),
     ]
     return [Example(f"puzzles/{name}", "model", "toml", tomli_w.dumps(model_to_dict(make())))
             for name, make in built]

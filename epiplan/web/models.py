@@ -21,11 +21,11 @@ from typing import Any
 
 from del_core.backend import EpistemicModel
 from del_core.errors import ConfigError
-from del_core.explain import explain
-from del_core.files import action_from_dict, model_from_dict, model_to_dict, parse_document
-from del_core.kripke import KripkeStructure
-from del_core.models import KripkeModel
-from del_core.parsing import parse
+from del_core.explicit.explain import explain
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.models import KripkeModel
+from del_core.io.files import action_from_dict, model_from_dict, model_to_dict, parse_document
+from del_core.language.parsing import parse
 from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.files import (
     Structure,
@@ -92,7 +92,7 @@ def check(text: str, fmt: str, formula_text: str) -> dict[str, Any]:
 def _svg(model: KripkeStructure) -> str:
     import matplotlib
 
-    from del_core.render import draw_picture, model_picture
+    from del_core.io.render import draw_picture, model_picture
 
     picture_data = model_picture(model)
     with _DRAWING, matplotlib.rc_context({"svg.hashsalt": "epiplan-web"}):

@@ -8,16 +8,17 @@ Run: ``python examples/puzzles/consecutive_numbers.py``
 
 from __future__ import annotations
 
-from del_core.actions import public_announcement
-from del_core.puzzles import consecutive_numbers, knows_number
-from del_core.syntax import Not
-from del_core.update import product_update
+from del_core.examples import consecutive_numbers
+from del_core.explicit.actions import public_announcement
+from del_core.explicit.update import product_update
+from del_core.language.syntax import Not
 
 
 def main() -> list[str]:
     limit = 10
-    model = consecutive_numbers(limit, (2, 3))
-    a_knows, b_knows = knows_number("a", "b", limit), knows_number("b", "a", limit)
+    model = consecutive_numbers.model(limit, (2, 3))
+    a_knows = consecutive_numbers.knows_number("a", "b", limit)
+    b_knows = consecutive_numbers.knows_number("b", "a", limit)
     lines = [f"a has 2, b has 3; {model.size} possible pairs."]
     for speaker, statement in [("a", Not(a_knows)), ("b", Not(b_knows)), ("a", a_knows), ("b", b_knows)]:
         if not model.holds(statement):

@@ -13,8 +13,8 @@ import itertools
 import sys
 
 from del_core import ModelBuilder
-from del_core.actions import announce_whether
-from del_core.update import product_update
+from del_core.explicit.actions import announce_whether
+from del_core.explicit.update import product_update
 
 CRYPTOGRAPHERS = ("a", "b", "c")
 COINS = {"a": ("ab", "ca"), "b": ("ab", "bc"), "c": ("bc", "ca")}  # the coins each one sees

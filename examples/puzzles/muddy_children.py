@@ -12,9 +12,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from del_core.actions import public_announcement
-from del_core.puzzles import father_announcement, muddy_children, nobody_knows
-from del_core.update import product_update
+from del_core.examples import muddy_children
+from del_core.explicit.actions import public_announcement
+from del_core.explicit.update import product_update
 
 
 def _arguments(argv: list[str] | None) -> argparse.Namespace:
@@ -30,9 +30,9 @@ def main(argv: list[str] | None = None) -> list[str]:
     n = args.n
     muddy = args.muddy or [1, 2, 3]
     children = [f"c{i}" for i in range(1, n + 1)]
-    model = muddy_children(n, muddy)
+    model = muddy_children.model(n, muddy)
     lines = [f"{n} children, muddy: {', '.join(f'c{i}' for i in muddy)}; {model.size} possible worlds."]
-    model = product_update(model, public_announcement(father_announcement(n)))
+    model = product_update(model, public_announcement(muddy_children.father_announcement(n)))
     lines.append(f"Father: at least one of you is muddy. ({model.size} worlds left)")
     for round_ in range(1, n + 1):
         knowing = [c for i, c in enumerate(children, 1) if model.holds(f"Kw[{c}] m{i}")]
@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> list[str]:
             lines.append(f"Round {round_}: {', '.join(knowing)} know whether they are muddy.")
             break
         lines.append(f"Round {round_}: nobody knows.")
-        model = product_update(model, public_announcement(nobody_knows(n)), contract=True)
+        model = product_update(model, public_announcement(muddy_children.nobody_knows(n)), contract=True)
     answer = sorted(knowing) == sorted(f"c{i}" for i in muddy)
     lines.append(f"Answer: the muddy children know after {round_ - 1} rounds of 'nobody knows' "
                  f"({'as the theory says' if answer and round_ == len(muddy) else 'unexpected!'}).")

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from del_core import ModelBuilder
-from del_core.actions import ActionModel
-from del_core.relations import BlockRelation
-from del_core.update import product_update
+from del_core.explicit.actions import ActionModel
+from del_core.explicit.relations import BlockRelation
+from del_core.explicit.update import product_update
 
 
 def main() -> list[str]:

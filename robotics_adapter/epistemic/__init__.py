@@ -2,7 +2,7 @@
 state its view of it (``team``), the readings of ``K`` (``readings``), the world's record (``truth``),
 the factivity audit (``audit``), the common belief's particles (``common``) and travel times (``travel``)."""
 
-from del_core.factored import MAX_PRODUCT_WORLDS, product_model
+from del_core.explicit.factored import MAX_PRODUCT_WORLDS, product_model
 from robotics_adapter.epistemic.atoms import STATUSES, Status
 from robotics_adapter.epistemic.common import CommonEpoch, PlanLeg
 from robotics_adapter.epistemic.readings import MissionKnowledge, Reading

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from enum import StrEnum
 
-from del_core.syntax import Atom, Formula, Not
+from del_core.language.syntax import Atom, Formula, Not
 
 __all__ = ["Status", "STATUSES", "track", "status", "present", "done", "on_particle"]
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from del_core.syntax import Believes, Formula, Knows, Not
+from del_core.language.syntax import Believes, Formula, Knows, Not
 from robotics_adapter.epistemic.atoms import STATUSES, done, present, status, track
 from robotics_adapter.results import MissionResult
 

@@ -6,7 +6,7 @@ read in the mission's reading:
 
 * ``sound`` (default): ``K`` is the S5 knowledge of the team model (true, at every depth), ``B`` its
   KD45 belief (the most plausible worlds of the cell).
-* ``paper``: ``K`` is read as belief (:func:`del_core.syntax.knowledge_as_belief`: ``K`` as ``B``,
+* ``paper``: ``K`` is read as belief (:func:`del_core.language.syntax.knowledge_as_belief`: ``K`` as ``B``,
   ``C`` as ``CB``), which is what the paper's private actions, whose outsiders believe nothing happened,
   make of it: after contact is lost ``K[i] B[k] track(j, 1)`` holds as the paper writes it, and may be
   false.
@@ -27,11 +27,11 @@ from collections.abc import Sequence
 from enum import StrEnum
 from typing import Any
 
-from del_core.archive import ModelArchive
 from del_core.errors import ConfigError
-from del_core.models import KripkeModel
-from del_core.parsing import as_formula
-from del_core.syntax import knowledge_as_belief
+from del_core.explicit.models import KripkeModel
+from del_core.io.archive import ModelArchive
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import knowledge_as_belief
 from robotics_adapter.epistemic.team import TeamModel, TeamSnapshot
 
 __all__ = ["Reading", "MissionKnowledge", "History"]

@@ -32,14 +32,14 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
 
-from del_core import syntax as s
 from del_core.errors import ConfigError
-from del_core.models import KripkeModel
-from del_core.parsing import as_formula
+from del_core.explicit.models import KripkeModel
+from del_core.language import syntax as s
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import knowledge_as_belief
 from del_core.symbolic.belief import BeliefStructure
 from del_core.symbolic.factored import product_structure
 from del_core.symbolic.structure import Extension
-from del_core.syntax import knowledge_as_belief
 from robotics_adapter.epistemic.readings import History, Reading
 from robotics_adapter.epistemic.team import TeamSnapshot
 from robotics_adapter.epistemic.vocabulary import UnknownAtomError, Vocabulary, is_task

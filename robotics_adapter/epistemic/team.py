@@ -5,7 +5,7 @@ task's ``present``/``done``), each with its **actual world** designated. Every e
 applied once, as an S5 action model whose designated event is what really happened: a robot's own
 observation (``perceive``), a group's announcement of what its members know, a rumour the group passes
 on (a private radical upgrade: belief, not knowledge), a change the group sees (``assign``), and the
-loss of sight when robots part (:func:`del_core.actions.lose_sight`). Whoever does not witness an event
+loss of sight when robots part (:func:`del_core.explicit.actions.lose_sight`). Whoever does not witness an event
 cannot tell it from nothing happening, and finds nothing happening most plausible (Baltag and Smets'
 action-priority update), so beliefs stay the paper's while knowledge stays S5.
 
@@ -36,20 +36,20 @@ from types import MappingProxyType
 
 import numpy as np
 
-from del_core.actions import (
+from del_core.explicit.actions import (
     ActionModel,
     lose_sight,
     private_announcement,
     private_assignment,
     private_upgrade,
 )
-from del_core.factored import product_model
-from del_core.models import KripkeModel
-from del_core.parsing import as_formula
-from del_core.pointed import actual_world, agent_view, first_order_form
-from del_core.relations import BlockRelation
-from del_core.syntax import BOTTOM, TOP, Atom, Formula, Not, conjunction
-from del_core.update import product_update
+from del_core.explicit.factored import product_model
+from del_core.explicit.models import KripkeModel
+from del_core.explicit.pointed import actual_world, agent_view, first_order_form
+from del_core.explicit.relations import BlockRelation
+from del_core.explicit.update import product_update
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import BOTTOM, TOP, Atom, Formula, Not, conjunction
 from robotics_adapter.epistemic.atoms import STATUSES, done, present, status, track
 from robotics_adapter.epistemic.vocabulary import Fact, GroundingError, UnknownAtomError, Vocabulary, is_task
 
@@ -57,7 +57,7 @@ __all__ = ["TeamModel", "TeamSnapshot", "Answers", "prior", "FLATTEN_ABOVE"]
 
 FLATTEN_ABOVE = 24
 """A component that an update leaves with more worlds than this is replaced by its first-order form
-(:func:`del_core.pointed.first_order_form`). Below, components are exact: every formula, at any depth,
+(:func:`del_core.explicit.pointed.first_order_form`). Below, components are exact: every formula, at any depth,
 answers as on the model the events define. (A bisimulation contraction first would keep them exact
 longer, but costs more than the whole rest of an 8-robot mission's epistemic work.)"""
 

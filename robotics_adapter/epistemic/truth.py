@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 
 from del_core.errors import ConfigError
-from del_core.models import KripkeModel
-from del_core.parsing import as_formula
-from del_core.relations import BlockRelation
-from del_core.syntax import Atom, atoms_of, modal_depth
+from del_core.explicit.models import KripkeModel
+from del_core.explicit.relations import BlockRelation
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import Atom, atoms_of, modal_depth
 from robotics_adapter.epistemic.vocabulary import UnknownAtomError
 
 __all__ = ["TruthRecord", "truth_at"]

@@ -13,8 +13,8 @@ import re
 from collections.abc import Iterable, Sequence
 
 from del_core.errors import EpiplanError, UnknownAgentError
-from del_core.parsing import as_formula
-from del_core.syntax import BOTTOM, TOP, Atom, Formula, Not, agents_of, atoms_of
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import BOTTOM, TOP, Atom, Formula, Not, agents_of, atoms_of
 from robotics_adapter.epistemic.atoms import STATUSES, track
 
 __all__ = ["Fact", "GroundingError", "UnknownAtomError", "Vocabulary", "is_task"]

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from del_core.atomic import atomic_path, atomic_write_text
+from del_core.io.atomic import atomic_path, atomic_write_text
 from robotics_adapter.results import COVERED
 from robotics_adapter.sweep.solvers import solver_table
 from robotics_adapter.sweep.store import read_records

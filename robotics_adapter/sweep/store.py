@@ -24,8 +24,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from del_core.atomic import atomic_write_text
 from del_core.errors import ConfigError
+from del_core.io.atomic import atomic_write_text
 from robotics_adapter.sweep.plan import MissionKey
 
 __all__ = ["Store", "open_store", "read_records"]

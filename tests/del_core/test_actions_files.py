@@ -3,8 +3,8 @@
 import pytest
 
 from del_core import ModelFileError
-from del_core.actions import private_announcement
-from del_core.files import action_from_dict, action_to_dict, load_action, load_model, save_action
+from del_core.explicit.actions import private_announcement
+from del_core.io.files import action_from_dict, action_to_dict, load_action, load_model, save_action
 from epiplan.cli import main
 
 PEEK = """

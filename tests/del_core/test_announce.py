@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from hypothesis import given
 
-from del_core import syntax as s
 from del_core.errors import ModelError
+from del_core.language import syntax as s
 from tests.strategies import kripke_models, static_formulas
 
 
@@ -30,8 +30,8 @@ def test_announcing_a_falsehood_everywhere_is_a_model_error(model):
 
 
 def test_the_muddy_children_father_announcement():
-    from del_core.puzzles import muddy_children
+    from del_core.examples import muddy_children
 
-    model = muddy_children(3, [1, 2])
+    model = muddy_children.model(3, [1, 2])
     after = model.announce("m1 | m2 | m3")
     assert after.size == model.size - 1 and after.holds("~K[c1] m1 & ~K[c2] m2")

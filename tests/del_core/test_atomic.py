@@ -7,9 +7,9 @@ import os
 
 import pytest
 
-from del_core.atomic import atomic_path, atomic_write_text
-from del_core.files import load_model, save_model
-from del_core.puzzles import muddy_children
+from del_core.examples import muddy_children
+from del_core.io.atomic import atomic_path, atomic_write_text
+from del_core.io.files import load_model, save_model
 
 
 def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
@@ -24,10 +24,10 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
 
 def test_a_replaced_file_keeps_its_permissions_and_links_are_followed(tmp_path):
     target = tmp_path / "model.toml"
-    save_model(muddy_children(2, [1]), target)
+    save_model(muddy_children.model(2, [1]), target)
     os.chmod(target, 0o640)
     link = tmp_path / "link.toml"
     link.symlink_to(target)
-    save_model(muddy_children(2, [1]), link)
+    save_model(muddy_children.model(2, [1]), link)
     assert link.is_symlink() and (target.stat().st_mode & 0o777) == 0o640
     assert load_model(target).size == 4

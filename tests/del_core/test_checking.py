@@ -6,19 +6,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from del_core import ModelError, UnknownAgentError, UnknownWorldError, parse
-from del_core import syntax as s
-from del_core.models import KripkeModel, ModelBuilder
-from del_core.puzzles import (
-    consecutive_numbers,
-    father_announcement,
-    knows_number,
-    muddy_children,
-    muddy_children_know,
-    muddy_story,
-    nobody_knows,
-    three_cards,
-)
-from del_core.relations import BlockRelation, EdgeRelation
+from del_core.examples import consecutive_numbers, muddy_children, three_cards
+from del_core.explicit.models import KripkeModel, ModelBuilder
+from del_core.explicit.relations import BlockRelation, EdgeRelation
+from del_core.language import syntax as s
 from tests import reference
 from tests.strategies import formulas, kripke_models, s5_models
 
@@ -116,7 +107,7 @@ def test_moore_sentence_is_unsuccessful():
 
 
 def test_announcing_a_falsehood_everywhere_is_vacuous():
-    m = three_cards()
+    m = three_cards.model()
     assert m.valid("[!false] false") and not m.satisfiable("<!false> true")
     assert m.valid("[!has(a, 0) & has(a, 1)] K[b] false")
 
@@ -168,7 +159,7 @@ def test_explicit_belief_relation_kd45():
 
 
 def test_deep_formula_checks_without_recursion():
-    m = three_cards()
+    m = three_cards.model()
     f = parse("has(a, 0)")
     for _ in range(30_000):
         f = s.Not(f)
@@ -224,8 +215,8 @@ def test_model_validation_errors():
 @pytest.mark.parametrize(("n", "k"), [(1, 1), (2, 1), (2, 2), (3, 2), (4, 3), (5, 5), (6, 2), (7, 4)])
 def test_muddy_children_know_after_exactly_k_minus_1_rounds(n, k):
     muddy = list(range(1, k + 1))
-    m = muddy_children(n, muddy)
-    know = muddy_children_know(muddy)
+    m = muddy_children.model(n, muddy)
+    know = muddy_children.children_know(muddy)
     clean = [i for i in range(1, n + 1) if i not in muddy]
     clean_know = s.conjunction([s.Knows(f"c{i}", ~s.Atom(f"m{i}")) for i in clean])
     state: s.Formula
@@ -233,28 +224,29 @@ def test_muddy_children_know_after_exactly_k_minus_1_rounds(n, k):
         # after the father and `rounds` rounds of "nobody knows": the muddy children know iff rounds == k-1
         inner: s.Formula = know
         for _ in range(rounds):
-            inner = s.Announce(nobody_knows(n), inner)
-        state = s.Announce(father_announcement(n), inner)
+            inner = s.Announce(muddy_children.nobody_knows(n), inner)
+        state = s.Announce(muddy_children.father_announcement(n), inner)
         assert m.holds(state) == (rounds == k - 1)
-    assert m.holds(muddy_story(n, muddy))
+    assert m.holds(muddy_children.story(n, muddy))
     # once the muddy children have said so, the clean children know too
     if clean:
         last = clean_know
-        chain = s.Announce(s.Not(nobody_knows(n)), last)
+        chain = s.Announce(s.Not(muddy_children.nobody_knows(n)), last)
         for _ in range(k - 1):
-            chain = s.Announce(nobody_knows(n), chain)
-        assert m.holds(s.Announce(father_announcement(n), chain))
+            chain = s.Announce(muddy_children.nobody_knows(n), chain)
+        assert m.holds(s.Announce(muddy_children.father_announcement(n), chain))
 
 
 def test_without_the_father_nobody_ever_learns():
-    m = muddy_children(3, [1, 2])
-    f = s.Announce(nobody_knows(3), s.Announce(nobody_knows(3), muddy_children_know([1, 2])))
+    m = muddy_children.model(3, [1, 2])
+    nobody = muddy_children.nobody_knows(3)
+    f = s.Announce(nobody, s.Announce(nobody, muddy_children.children_know([1, 2])))
     assert not m.holds(f)
 
 
 def test_consecutive_numbers_story():
-    m = consecutive_numbers(10, (2, 3))
-    a_knows, b_knows = knows_number("a", "b", 10), knows_number("b", "a", 10)
+    m = consecutive_numbers.model(10, (2, 3))
+    a_knows, b_knows = consecutive_numbers.knows_number("a", "b", 10), consecutive_numbers.knows_number("b", "a", 10)
     story = s.Announce(~a_knows, s.Announce(~b_knows, a_knows & s.Announce(a_knows, b_knows)))
     assert m.holds(~a_knows & ~b_knows) and m.holds(story)
     # and at (4, 3) a does not learn b's number from the same two announcements
@@ -262,7 +254,7 @@ def test_consecutive_numbers_story():
 
 
 def test_three_cards():
-    m = three_cards()
+    m = three_cards.model()
     assert m.holds("K[a] has(a, 0) & ~K[a] has(b, 1) & K[a] (has(b, 1) | has(b, 2))")
     assert m.holds("C[a,b,c] (has(a, 0) | has(a, 1) | has(a, 2))")
     assert m.holds("[!has(a,0) | has(b,0)] K[c] has(a,0)") is False

@@ -7,10 +7,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core import syntax as s
-from del_core.models import KripkeModel
-from del_core.parsing import parse
-from del_core.relations import BlockRelation
+from del_core.explicit.models import KripkeModel
+from del_core.explicit.relations import BlockRelation
+from del_core.language import syntax as s
+from del_core.language.parsing import parse
 from tests.strategies import ATOMS, kripke_models, static_formulas
 
 p, q = s.Atom("p"), s.Atom("q")

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 
 from del_core import ModelFileError
-from del_core.files import load_model, model_from_dict, model_to_dict, save_model
-from del_core.puzzles import muddy_children, three_cards
+from del_core.examples import muddy_children, three_cards
+from del_core.io.files import load_model, model_from_dict, model_to_dict, save_model
 from tests.strategies import BASIC_MODEL, formulas, kripke_models
 
 # The schema's example file, with the atom written without a space (atoms are normalised).
@@ -45,7 +45,7 @@ def test_random_models_survive_the_dict_round_trip(model, formula):
 
 
 def test_library_models_round_trip(tmp_path):
-    for m in (three_cards(), muddy_children(3, [1, 3])):
+    for m in (three_cards.model(), muddy_children.model(3, [1, 3])):
         save_model(m, tmp_path / "x.toml")
         again = load_model(tmp_path / "x.toml")
         assert again.extension("C[a,b] true" if "a" in m.agents else "K[c1] m1") == \

@@ -1,4 +1,4 @@
-"""``del_core/parser_tables.py`` is what ``tools/generate_parsers.py`` writes from today's grammars (the
+"""``del_core/language/parser_tables.py`` is what ``tools/generate_parsers.py`` writes from today's grammars (the
 parsing tests check that its tables parse, and fail, as the grammars say)."""
 
 from __future__ import annotations
@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from del_core import parser_tables
+from del_core.language import parser_tables
 
 ROOT = Path(__file__).resolve().parents[2]
-STALE = "grammars changed: run python tools/generate_parsers.py and commit del_core/parser_tables.py"
+STALE = "grammars changed: run python tools/generate_parsers.py and commit del_core/language/parser_tables.py"
 
 
 def test_the_tables_were_generated_from_the_grammars_as_they_are():
@@ -34,5 +34,5 @@ def test_the_tool_writes_the_committed_module_up_to_the_numbering_of_the_tables(
     if lark.__version__ != parser_tables.__version__:
         pytest.skip(f"tables written with Lark {parser_tables.__version__}, Lark {lark.__version__} installed")
     generate = runpy.run_path(str(ROOT / "tools" / "generate_parsers.py"))["generate"]
-    committed = (ROOT / "del_core" / "parser_tables.py").read_text(encoding="utf-8")
+    committed = (ROOT / "del_core" / "language" / "parser_tables.py").read_text(encoding="utf-8")
     assert _without_tables(generate()) == _without_tables(committed), STALE

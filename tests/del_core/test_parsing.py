@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from del_core import FormulaSyntaxError, parse, parse_atom, to_text, to_unicode
-from del_core import syntax as s
+from del_core.language import syntax as s
 from tests.strategies import ACTIONS, formulas
 
 p, q, r = s.Atom("p"), s.Atom("q"), s.Atom("r")
@@ -213,7 +213,7 @@ def _grammar_text_strategy():
 
     from lark import Lark
 
-    from del_core.parsing import grammar_text
+    from del_core.language.parsing import grammar_text
 
     grammar = Lark(grammar_text(), parser="lalr", start="start")
     rules: dict[str, list[tuple]] = {}

@@ -9,12 +9,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core.actions import lose_sight, private_announcement, private_assignment, private_upgrade
 from del_core.errors import ActionError, ModelError
-from del_core.models import KripkeModel
-from del_core.pointed import agent_view, first_order_form
-from del_core.relations import BlockRelation
-from del_core.syntax import BOTTOM, TOP, Atom, Believes, Knows, Not, knowledge_as_belief
+from del_core.explicit.actions import lose_sight, private_announcement, private_assignment, private_upgrade
+from del_core.explicit.models import KripkeModel
+from del_core.explicit.pointed import agent_view, first_order_form
+from del_core.explicit.relations import BlockRelation
+from del_core.language.syntax import BOTTOM, TOP, Atom, Believes, Knows, Not, knowledge_as_belief
 from tests.strategies import AGENTS, formulas, s5_models
 
 ATOMS = (Atom("p"), Atom("q"))
@@ -129,7 +129,7 @@ def test_lose_sight_leaves_the_world_as_it_was_and_the_watchers_unsure():
 def test_knowledge_read_as_belief():
     f = knowledge_as_belief(Knows("a", Not(Knows("b", Atom("p")))))
     assert str(f) == "B[a] ~B[b] p"
-    from del_core.parsing import parse
+    from del_core.language.parsing import parse
     assert str(knowledge_as_belief(parse("E[a,b] p & Kw[a] q & M[a] r & D[a,b] p"))) == \
         "B[a] p & B[b] p & (B[a] q | B[a] ~q) & Bd[a] r & D[a,b] p"
 

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 from del_core import ModelBuilder, parse
-from del_core.actions import ActionModel, public_announcement
-from del_core.bisimulation import bisimilar, bisimulation_contraction, distinguishing_formula
 from del_core.errors import ActionError, FormulaSyntaxError, ModelFileError
-from del_core.files import action_from_dict, action_to_dict, model_from_dict, model_to_dict
-from del_core.relations import BlockRelation
-from del_core.update import product_update
+from del_core.explicit.actions import ActionModel, public_announcement
+from del_core.explicit.bisimulation import bisimilar, bisimulation_contraction, distinguishing_formula
+from del_core.explicit.relations import BlockRelation
+from del_core.explicit.update import product_update
+from del_core.io.files import action_from_dict, action_to_dict, model_from_dict, model_to_dict
 
 
 # 1. parsing.py: keywords lexed as NAME by the contextual lexer reach Atom(), whose validation raises
@@ -94,7 +94,7 @@ def test_self_referential_action_is_an_error_not_a_hang():
         import resource
         resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
         from del_core import ModelBuilder
-        from del_core.actions import public_announcement
+        from del_core.explicit.actions import public_announcement
         from del_core.errors import ActionError
         m = (ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]])
              .designate("w1").build())
@@ -204,7 +204,7 @@ def test_deep_formula_pickles_and_deep_copies():
 # 14. render.py model_to_dot escapes world labels but not agent names (model files allow any string as
 #     an agent), so an agent called 'a"b' produces invalid DOT.
 def test_dot_escapes_agent_names():
-    from del_core.render import model_to_dot
+    from del_core.io.render import model_to_dot
 
     m = model_from_dict({"agents": ['a"b'], "designated": ["w1"], "worlds": {"w1": [], "w2": []},
                          "knowledge": {'a"b': {"edges": [["w1", "w2"]]}}})
@@ -221,7 +221,7 @@ def test_unused_actions_are_not_checked():
 
 # 16. checking.py: a composed action names its first part; another action under that name is a conflict.
 def test_conflicting_action_names_are_an_error():
-    from del_core.actions import compose
+    from del_core.explicit.actions import compose
 
     m = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).designate("w1").build()
     first, second = public_announcement("p", name="first"), public_announcement("K[a] p", name="second")

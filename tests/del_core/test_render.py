@@ -9,11 +9,11 @@ import pytest
 from hypothesis import given, settings
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
-from del_core.actions import private_announcement, private_assignment
-from del_core.files import load_action, load_model
-from del_core.models import ModelBuilder
-from del_core.puzzles import muddy_children
-from del_core.render import (
+from del_core.examples import muddy_children
+from del_core.explicit.actions import private_announcement, private_assignment
+from del_core.explicit.models import ModelBuilder
+from del_core.io.files import load_action, load_model
+from del_core.io.render import (
     S5_NOTE,
     action_picture,
     draw_picture,
@@ -196,7 +196,8 @@ def _check(fig, picture):
 
 
 @pytest.mark.parametrize("make", [lambda: load_model(BASIC_MODEL), lambda: load_model(BRIDGE), _s5_model, _k_model,
-                                  lambda: muddy_children(3, muddy=[1, 2])], ids=["basic", "bridge", "s5", "k", "muddy"])
+                                  lambda: muddy_children.model(3, muddy=[1, 2])],
+                         ids=["basic", "bridge", "s5", "k", "muddy"])
 def test_a_model_figure_has_fitting_boxes_and_lines_to_their_borders(make):
     model = make()
     picture = model_picture(model)
@@ -223,7 +224,7 @@ def test_designated_boxes_have_a_thick_border():
 
 
 def test_pictures_are_the_same_for_a_seed(tmp_path):
-    model = muddy_children(3, muddy=[1, 2])
+    model = muddy_children.model(3, muddy=[1, 2])
     for suffix in (".svg", ".png"):
         first = render_model(model, tmp_path / f"a{suffix}", seed=3)
         second = render_model(model, tmp_path / f"b{suffix}", seed=3)

@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core import kripke, relations
-from del_core.relations import EdgeRelation, union_reachability
+from del_core.explicit import kripke, relations
+from del_core.explicit.relations import EdgeRelation, union_reachability
 from tests.strategies import kripke_models, relations_over
 
 
@@ -65,7 +65,7 @@ def test_pairs_build_the_same_relation_as_a_sparse_matrix(pairs):
 @given(kripke_models(max_worlds=8))
 def test_dense_bisimulation_refinement_equals_the_hashed_one(model):
     """Same partition in every round (up to block numbering), with or without plausibility levels."""
-    from del_core import bisimulation
+    from del_core.explicit import bisimulation
 
     structure = bisimulation._structure(model)
     initial = bisimulation._valuation_classes(model, equal_ranks=True)

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 
 from del_core import InvalidFormulaError, parse
-from del_core import syntax as s
+from del_core.language import syntax as s
 from tests.strategies import formulas
 
 p, q, r = s.Atom("p"), s.Atom("q"), s.Atom("r")

@@ -6,8 +6,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from del_core import ActionError, ModelBuilder, parse
-from del_core import syntax as s
-from del_core.actions import (
+from del_core.examples import muddy_children
+from del_core.explicit.actions import (
     ActionModel,
     announce,
     announce_whether,
@@ -20,10 +20,15 @@ from del_core.actions import (
     semi_private_announcement,
     trivial_action,
 )
-from del_core.bisimulation import bisimilar, bisimulation_classes, bisimulation_contraction, distinguishing_formula
-from del_core.puzzles import muddy_children
-from del_core.relations import BlockRelation
-from del_core.update import product_update
+from del_core.explicit.bisimulation import (
+    bisimilar,
+    bisimulation_classes,
+    bisimulation_contraction,
+    distinguishing_formula,
+)
+from del_core.explicit.relations import BlockRelation
+from del_core.explicit.update import product_update
+from del_core.language import syntax as s
 from tests import reference
 from tests.strategies import ATOMS, action_models, formulas, kripke_models, s5_models
 
@@ -209,7 +214,7 @@ def test_the_papers_perceive_and_announce_actions():
 
 def test_muddy_children_step_by_step_with_action_models():
     n, muddy = 4, [1, 2, 3]
-    m = muddy_children(n, muddy)
+    m = muddy_children.model(n, muddy)
     m = product_update(m, public_announcement("m1 | m2 | m3 | m4"))
     nobody = " & ".join(f"~Kw[c{i}] m{i}" for i in range(1, n + 1))
     for _ in range(len(muddy) - 1):
@@ -232,7 +237,7 @@ def test_update_errors():
 
 
 def test_contract_option_and_names():
-    m = muddy_children(3, [1, 2])
+    m = muddy_children.model(3, [1, 2])
     big = product_update(m, private_announcement("m1", ["c2"]))
     small = product_update(m, private_announcement("m1", ["c2"]), contract=True)
     assert small.size < big.size

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core import syntax as s
 from del_core.errors import ModelError
-from del_core.models import KripkeModel
-from del_core.relations import EdgeRelation
-from del_core.update import conservative_upgrade, radical_upgrade
+from del_core.explicit.models import KripkeModel
+from del_core.explicit.relations import EdgeRelation
+from del_core.explicit.update import conservative_upgrade, radical_upgrade
+from del_core.language import syntax as s
 from tests import reference
 from tests.strategies import ATOMS, formulas, kripke_models
 

@@ -129,7 +129,7 @@ def test_render_draws_an_action_file(tmp_path, capsys):
 
 
 def test_models_and_actions_draw_themselves_in_notebooks():
-    from del_core.files import load_action, load_model
+    from del_core.io.files import load_action, load_model
 
     assert "<svg" in load_model(str(BASIC_MODEL))._repr_svg_()
     assert "<svg" in load_action(EXAMPLES / "peek.toml")._repr_svg_()

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from del_core.documents import MAX_NESTING
+from del_core.io.documents import MAX_NESTING
 from epiplan.cli import main
 
 MODEL = Path(__file__).resolve().parents[2] / "examples" / "models" / "basic.toml"

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from itertools import product
 
 from del_core import ModelBuilder
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.smcdel import syntax as m
 
 

@@ -72,7 +72,7 @@ def test_group_announcements_are_named_in_the_comments(tmp_path):
     text = out.read_text(encoding="utf-8")
     assert "#   TRUE? at state [p1, p2]: [smcdel_announce_1:yes] K[a] p2" in text
     assert ("#   where smcdel_announce_1 is the semi-private announcement of p2 to a "
-            "(del_core.actions.semi_private_announcement)") in text
+            "(del_core.explicit.actions.semi_private_announcement)") in text
 
 
 def test_agents_named_like_epiplan_keywords_still_read_back(tmp_path):

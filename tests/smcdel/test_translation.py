@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from del_core import parse
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.smcdel import (
     Translator,
     UnsupportedSmcdelError,

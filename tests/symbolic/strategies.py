@@ -8,9 +8,9 @@ import functools
 import numpy as np
 from hypothesis import strategies as st
 
-from del_core import syntax as s
-from del_core.actions import ActionModel, public_announcement, semi_private_announcement
-from del_core.models import KripkeModel, partition_from_blocks
+from del_core.explicit.actions import ActionModel, public_announcement, semi_private_announcement
+from del_core.explicit.models import KripkeModel, partition_from_blocks
+from del_core.language import syntax as s
 from del_core.symbolic import KnowledgeStructure
 from tests.strategies import formulas as all_formulas
 
@@ -138,7 +138,7 @@ def action_sets(draw: st.DrawFn, atoms: tuple[s.Atom, ...], agents: tuple[str, .
 @st.composite
 def kd45_relations(draw: st.DrawFn, size: int):
     """A random KD45 relation: worlds fall into cells, each cell points to a non-empty subset of itself."""
-    from del_core.relations import EdgeRelation
+    from del_core.explicit.relations import EdgeRelation
 
     cells = draw(st.lists(st.integers(0, size - 1), min_size=size, max_size=size))
     targets = {}

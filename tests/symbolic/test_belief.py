@@ -13,17 +13,18 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from del_core import puzzles
-from del_core.actions import (
+from del_core.errors import ActionError, UnknownAgentError
+from del_core.examples import muddy_children
+from del_core.explicit.actions import (
     compose,
     private_announcement,
     public_announcement,
     semi_private_announcement,
 )
-from del_core.bisimulation import bisimilar as explicit_bisimilar
-from del_core.bisimulation import bisimulation_classes, bisimulation_contraction
-from del_core.errors import ActionError, UnknownAgentError
-from del_core.models import KripkeModel, ModelBuilder
+from del_core.explicit.bisimulation import bisimilar as explicit_bisimilar
+from del_core.explicit.bisimulation import bisimulation_classes, bisimulation_contraction
+from del_core.explicit.models import KripkeModel, ModelBuilder
+from del_core.explicit.update import product_update
 from del_core.symbolic import (
     BeliefStructure,
     KnowledgeStructure,
@@ -35,7 +36,6 @@ from del_core.symbolic import (
     bisimulation_blocks,
     minimise,
 )
-from del_core.update import product_update
 from tests.strategies import formulas as all_formulas
 from tests.symbolic.strategies import ATOMS, any_actions, belief_models, boolean_formulas, knowledge_structures
 from tests.symbolic.strategies import formulas as s5_formulas
@@ -165,7 +165,7 @@ def test_bisimilarity_across_structures_is_the_explicit_one(first, second):
 def test_a_private_peek_at_muddy_children_on_both_engines():
     story = "[peek] (K[c1] m1 & B[c2] ~K[c1] m1 & CB[c2,c3] ~K[c1] m1 & ~C[c1,c2] ~K[c1] m1)"
     peek = {"peek": private_announcement("m1", ["c1"], name="peek")}
-    explicit = puzzles.muddy_children(3, [1, 2])
+    explicit = muddy_children.model(3, [1, 2])
     symbolic = BeliefStructure.from_knowledge(KnowledgeStructure(
         ["m1", "m2", "m3"], "true", {f"c{i}": [f"m{j}" for j in (1, 2, 3) if j != i] for i in (1, 2, 3)},
         state=["m1", "m2"]))

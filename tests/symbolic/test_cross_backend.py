@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 from del_core.symbolic import KnowledgeStructure
 from del_core.symbolic.conversion import world_name
 from tests.symbolic.strategies import action_sets, formulas, knowledge_structures, s5_models
@@ -56,7 +56,7 @@ def test_model_agrees_with_its_structure(model, data):
     names = ("act", "pub", "semi") if leaves else ()
     formula = data.draw(formulas(atoms or (), agents, max_leaves=7, actions=names,
                                  events=tuple(actions["act"].events) if actions else ())
-                        if leaves else st.just(__import__("del_core").syntax.TOP))
+                        if leaves else st.just(s.TOP))
     truth = model.truth_vector(formula, actions=actions)
     symbolic = symbolic_extension(ks, formula, actions)
     for w, state in enumerate(states):

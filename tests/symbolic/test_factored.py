@@ -1,7 +1,7 @@
 """Products of models as one belief structure (``del_core.symbolic.factored``) against the explicit product.
 
 Three random factors over disjoint atoms (partitions or any relations, ranks for some agents), multiplied by
-:func:`del_core.factored.product_model` and by :func:`product_structure`: the structure answers what
+:func:`del_core.explicit.factored.product_model` and by :func:`product_structure`: the structure answers what
 the explicit checker answers on the product, at every world, for formulas with every operator (safe
 belief and upgrades too: the structure is the product, whose ranks are the sums).
 """
@@ -14,10 +14,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from del_core import syntax as s
 from del_core.errors import ModelError
-from del_core.factored import product_model
-from del_core.models import KripkeModel, ModelBuilder
+from del_core.explicit.factored import product_model
+from del_core.explicit.models import KripkeModel, ModelBuilder
+from del_core.language import syntax as s
 from del_core.symbolic.factored import product_structure, product_structure_states
 from tests.strategies import formulas, kripke_models
 

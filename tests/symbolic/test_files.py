@@ -7,8 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from del_core import syntax as s
 from del_core.errors import EpiplanError, ModelFileError
+from del_core.examples import muddy_children
+from del_core.language import syntax as s
 from del_core.symbolic import KnowledgeStructure
 from del_core.symbolic.files import (
     check_structure_file,
@@ -19,7 +20,6 @@ from del_core.symbolic.files import (
     structure_to_dict,
 )
 from del_core.symbolic.laws import bdd_formula
-from del_core.symbolic.puzzles import muddy_children
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "structures" / "muddy3.toml"
 GOOD = {"vocabulary": ["p", "q"], "law": "p | q", "observables": {"a": ["p"]}, "state": ["p"]}
@@ -61,7 +61,7 @@ def test_save_and_load_round_trip(tmp_path, suffix):
 
 
 def test_law_formulas_read_off_bdds():
-    ks = muddy_children(4).announce("m1 | m2 | m3 | m4")
+    ks = muddy_children.structure(4).announce("m1 | m2 | m3 | m4")
     again = KnowledgeStructure(ks.vocabulary, ks.formula_of(ks.law), {})
     assert len(again) == len(ks) == 15
     assert str(ks.formula_of(ks.manager.true)) == "true" and str(ks.formula_of(ks.manager.false)) == "false"

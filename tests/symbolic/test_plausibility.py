@@ -12,13 +12,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from del_core import syntax as s
-from del_core.actions import private_upgrade
-from del_core.bisimulation import bisimilar as explicit_bisimilar
 from del_core.errors import ModelError
-from del_core.models import ModelBuilder
+from del_core.explicit.actions import private_upgrade
+from del_core.explicit.bisimulation import bisimilar as explicit_bisimilar
+from del_core.explicit.models import ModelBuilder
+from del_core.explicit.update import conservative_upgrade, radical_upgrade
+from del_core.language import syntax as s
 from del_core.symbolic import BeliefStructure, KnowledgeStructure, PlausibilityError, bisimilar, minimise
-from del_core.update import conservative_upgrade, radical_upgrade
 from tests.strategies import formulas as all_formulas
 from tests.strategies import kripke_models
 from tests.symbolic.strategies import ATOMS, any_actions, boolean_formulas

@@ -8,9 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from del_core import syntax as s
+from del_core.examples import dining_cryptographers as dc
+from del_core.language import syntax as s
 from del_core.symbolic import KnowledgeStructure
-from del_core.symbolic import puzzles as P
 from del_core.symbolic.bdd import available_backends
 from tests.symbolic.strategies import formulas, knowledge_structures
 
@@ -47,13 +47,13 @@ def test_reordering_changes_no_answer(ks, data, backend):
 
 
 def conjunction_at_forty(terms) -> tuple[KnowledgeStructure, s.Formula]:
-    return P.dining_cryptographers(40, payer=1), s.conjunction([s.Not(s.Knows(P.cryptographer(k), f))
+    return dc.structure(40, payer=1), s.conjunction([s.Not(s.Knows(dc.cryptographer(k), f))
                                                                 for k, f in terms])
 
 
 def test_the_dining_cryptographers_conjunction_stays_linear():
     """``~K[ck] (paid(1) <-> coin(1, k))`` for k = 2..40: the coin sits next to paid(k)."""
-    ks, formula = conjunction_at_forty((k, s.Iff(P.paid(1), P.coin(1, k))) for k in range(2, 41))
+    ks, formula = conjunction_at_forty((k, s.Iff(dc.paid(1), dc.coin(1, k))) for k in range(2, 41))
     assert ks.holds(formula, ks.state)
     extension = ks.extension(formula)
     assert ks.manager.size(extension.bdd) < 200

@@ -4,16 +4,16 @@ from __future__ import annotations
 
 import pytest
 
-from del_core import syntax as s
-from del_core.actions import (
+from del_core.errors import ActionError, EpiplanError, UnknownAgentError
+from del_core.explicit.actions import (
     private_announcement,
     public_announcement,
     public_assignment,
     semi_private_announcement,
 )
-from del_core.errors import ActionError, EpiplanError, UnknownAgentError
-from del_core.models import ModelBuilder
-from del_core.parsing import parse
+from del_core.explicit.models import ModelBuilder
+from del_core.language import syntax as s
+from del_core.language.parsing import parse
 from del_core.symbolic import (
     KnowledgeStructure,
     KnowledgeTransformer,

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from del_core.syntax import Formula, Not
+from del_core.language.syntax import Formula, Not
 from robotics_adapter.allocation import Gossip, PerformTask
 from robotics_adapter.controller import Group, KnownTask
 from robotics_adapter.epistemic.atoms import Status, on_particle, status, track

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from del_core.syntax import Believes, Formula, Not
+from del_core.language.syntax import Believes, Formula, Not
 from robotics_adapter.allocation import Step
 from robotics_adapter.controller import KnownTask, MissionInfo
 from robotics_adapter.epistemic.atoms import Status, status, track

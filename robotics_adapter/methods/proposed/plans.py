@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from del_core.syntax import Formula, Not
+from del_core.language.syntax import Formula, Not
 from robotics_adapter.allocation import Allocation, Gossip, PerformTask
 from robotics_adapter.controller import Command
 

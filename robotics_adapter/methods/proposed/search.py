@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from del_core.syntax import Not
+from del_core.language.syntax import Not
 from robotics_adapter.allocation import Gossip
 from robotics_adapter.controller import Group
 from robotics_adapter.epistemic.atoms import Status, track

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from del_core.syntax import Formula
+from del_core.language.syntax import Formula
 from robotics_adapter.allocation import Gossip, PerformTask
 from robotics_adapter.controller import Command, Group, RobotView
 from robotics_adapter.coverage import frontier_goal

@@ -34,15 +34,15 @@ from typing import Any
 
 import numpy as np
 
-from del_core.atomic import atomic_write_text
-from del_core.documents import NestingError, loads_bounded
 from del_core.errors import ActionError, FormulaSyntaxError, ModelError, ModelFileError
-from del_core.events import ActionStructure
-from del_core.kripke import KripkeStructure
-from del_core.models import ActionModel, KripkeModel
-from del_core.parsing import parse, parse_atom
-from del_core.relations import BlockRelation, EdgeRelation, Relation
-from del_core.syntax import Atom, Formula
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.models import ActionModel, KripkeModel
+from del_core.explicit.relations import BlockRelation, EdgeRelation, Relation
+from del_core.io.atomic import atomic_write_text
+from del_core.io.documents import NestingError, loads_bounded
+from del_core.language.parsing import parse, parse_atom
+from del_core.language.syntax import Atom, Formula
 
 __all__ = ["load_model", "save_model", "model_from_dict", "model_to_dict", "load_action", "load_actions",
            "save_action", "action_from_dict", "action_to_dict", "read_document", "parse_document", "write_document",

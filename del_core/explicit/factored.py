@@ -17,8 +17,8 @@ import numpy as np
 from scipy import sparse
 
 from del_core.errors import ModelError
-from del_core.kripke import KripkeStructure
-from del_core.relations import BlockRelation, EdgeRelation, Relation
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import BlockRelation, EdgeRelation, Relation
 
 __all__ = ["MAX_PRODUCT_WORLDS", "product_model"]
 

@@ -1,7 +1,7 @@
-"""Formula text to :class:`~del_core.syntax.Formula`, with errors in human words.
+"""Formula text to :class:`~del_core.language.syntax.Formula`, with errors in human words.
 
 The LALR parser of ``grammars/formula.lark`` is loaded from the tables generated into
-:mod:`del_core.parser_tables` (Lark's standalone runtime: Lark itself is not imported, nor the grammar
+:mod:`del_core.language.parser_tables` (Lark's standalone runtime: Lark itself is not imported, nor the grammar
 built, at run time) and builds AST nodes directly while it reduces (a Lark ``transformer`` on an LALR
 parser), so no recursive tree walk is ever needed and 100,000-deep formulas parse safely. Equal
 sub-formulas of one parse are shared (hash-consed), which makes later memoised traversals cheap.
@@ -24,11 +24,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from del_core import parser_tables
-from del_core import syntax as s
 from del_core.errors import FormulaSyntaxError
-from del_core.parser_tables import Lark, LarkError, Token, Transformer, UnexpectedInput
-from del_core.syntax_errors import TokenWords, locate, snippet
+from del_core.language import parser_tables
+from del_core.language import syntax as s
+from del_core.language.parser_tables import Lark, LarkError, Token, Transformer, UnexpectedInput
+from del_core.language.syntax_errors import TokenWords, locate, snippet
 
 __all__ = ["parse", "parse_atom", "grammar_text", "as_formula"]
 
@@ -87,7 +87,7 @@ def grammar_text() -> str:
     packaged = resources.files("del_core").joinpath("grammars", GRAMMAR_FILE)
     if packaged.is_file():
         return packaged.read_text(encoding="utf-8")
-    return (Path(__file__).resolve().parent.parent / "grammars" / GRAMMAR_FILE).read_text(encoding="utf-8")
+    return (Path(__file__).resolve().parents[2] / "grammars" / GRAMMAR_FILE).read_text(encoding="utf-8")
 
 
 class _MisplacedKeyword(Exception):
@@ -263,7 +263,7 @@ def _run(text: object, start: str) -> Any:
 
 
 def parse(text: str | bytes) -> s.Formula:
-    """Parse formula text (see the README for the language) into a :class:`~del_core.syntax.Formula`.
+    """Parse formula text (see the README for the language) into a :class:`~del_core.language.syntax.Formula`.
 
     Raises :class:`~del_core.errors.FormulaSyntaxError`, and nothing else, on bad input.
 

@@ -5,7 +5,7 @@ Printing is iterative (an explicit stack of pieces), so any depth prints in line
 the right, and a child is bracketed only where the grammar would otherwise read it differently. The
 three notations share that layout (the same brackets in the same places); each only spells the nodes.
 
->>> from del_core.parsing import parse
+>>> from del_core.language.parsing import parse
 >>> to_text(parse("(p & q) & r")), to_text(parse("p & (q & r)")), to_text(parse("(p -> q) -> r"))
 ('p & q & r', 'p & (q & r)', '(p -> q) -> r')
 >>> to_unicode(parse("K[a] ~p -> true"))
@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from del_core import syntax as s
+from del_core.language import syntax as s
 
 __all__ = ["to_text", "to_unicode", "to_latex", "Symbols", "ASCII", "UNICODE"]
 
@@ -198,7 +198,7 @@ def to_latex(formula: s.Formula) -> str:
     ``B_{a}^{psi}``, ``\mathit{SB}_{a}``, ``C_{a,b}``, ``[!psi]``, ``[\Uparrow psi]``, ``[\uparrow psi]``,
     ``\langle act \rangle``; names longer than a letter in ``\mathit``; brackets as in :func:`to_text`.
 
-    >>> from del_core.parsing import parse
+    >>> from del_core.language.parsing import parse
     >>> print(to_latex(parse("~K[uav1] track(ugv1, 2) -> <!p> SB[a] (q | r)")))
     \lnot K_{\mathit{uav1}} \mathit{track}(\mathit{ugv1}, 2) \rightarrow \langle !p \rangle \mathit{SB}_{a} (q \lor r)
     """

@@ -12,7 +12,7 @@ cell, so they stay small integers after any number of upgrades. An agent whose k
 partition has no information cells: upgrading is then a :class:`~del_core.errors.ModelError` naming it.
 
 :func:`upgraded` takes psi's truth vector, so the checker can call it for ``[^^psi] f``; upgrading by a
-formula is :func:`del_core.update.radical_upgrade` / :func:`~del_core.update.conservative_upgrade`.
+formula is :func:`del_core.explicit.update.radical_upgrade` / :func:`~del_core.explicit.update.conservative_upgrade`.
 
 >>> import numpy as np
 >>> from del_core import ModelBuilder
@@ -31,8 +31,8 @@ from typing import TypeVar
 import numpy as np
 
 from del_core.errors import ModelError
-from del_core.kripke import KripkeStructure
-from del_core.relations import BlockRelation
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import BlockRelation
 
 __all__ = ["upgraded"]
 

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from del_core.atomic import atomic_path, atomic_write_text
 from del_core.errors import ModelError
+from del_core.io.atomic import atomic_path, atomic_write_text
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -1,5 +1,5 @@
 """Immutable trees with value semantics at any depth: the base of epiplan's formula nodes
-(:mod:`del_core.syntax`) and of SMCDEL's (:mod:`del_core.smcdel.syntax`).
+(:mod:`del_core.language.syntax`) and of SMCDEL's (:mod:`del_core.smcdel.syntax`).
 
 A node's hash is computed once, when it is built, from its type, its label (the non-node data: an
 agent, an atom name...) and its children's hashes; equality compares with an explicit stack, so a

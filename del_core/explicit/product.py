@@ -8,12 +8,12 @@ follow Baltag and Smets' action-priority rule: the event's rank first, then the 
 is numpy over arrays of pairs (one pass per event or per event edge, never per world pair).
 
 The truth of the pre- and postconditions comes from the caller (the checker, or
-:func:`del_core.update.product_update`), so this module evaluates no formula and sits below the checker.
+:func:`del_core.explicit.update.product_update`), so this module evaluates no formula and sits below the checker.
 
 >>> import numpy as np
->>> from del_core.actions import public_announcement
->>> from del_core.puzzles import muddy_children
->>> m = muddy_children(3, [1, 2])
+>>> from del_core.explicit.actions import public_announcement
+>>> from del_core.examples import muddy_children
+>>> m = muddy_children.model(3, [1, 2])
 >>> action = public_announcement("m1 | m2 | m3")
 >>> anyone = m.truth("m1") | m.truth("m2") | m.truth("m3")
 >>> product, world_of, event_of = full_product(m, action, {action.precondition("e"): anyone})
@@ -28,10 +28,10 @@ from typing import TypeVar
 
 import numpy as np
 
-from del_core.events import ActionStructure
-from del_core.kripke import KripkeStructure
-from del_core.relations import Relation, product_relation
-from del_core.syntax import Formula
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import Relation, product_relation
+from del_core.language.syntax import Formula
 
 __all__ = ["full_product"]
 

@@ -25,12 +25,12 @@ from typing import Any
 
 import numpy as np
 
-from del_core import syntax as s
-from del_core.checking import evaluate
-from del_core.kripke import KripkeStructure
-from del_core.parsing import as_formula
-from del_core.relations import Relation
-from del_core.upgrades import upgraded
+from del_core.explicit.checking import evaluate
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import Relation
+from del_core.explicit.upgrades import upgraded
+from del_core.language import syntax as s
+from del_core.language.parsing import as_formula
 
 __all__ = ["Explanation", "explain"]
 

@@ -34,8 +34,8 @@ from typing import TypeVar
 import numpy as np
 
 from del_core.errors import ModelError
-from del_core.kripke import KripkeStructure
-from del_core.relations import BlockRelation
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import BlockRelation
 
 __all__ = ["agent_view", "first_order_form", "actual_world"]
 

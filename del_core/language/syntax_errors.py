@@ -1,5 +1,5 @@
 """Where a Lark parse went wrong, in words: the line, column, token found, what was expected, and a
-snippet with a caret. Shared by the formula parser (:mod:`del_core.parsing`) and the SMCDEL reader
+snippet with a caret. Shared by the formula parser (:mod:`del_core.language.parsing`) and the SMCDEL reader
 (:mod:`del_core.smcdel.parsing`); each grammar names its own tokens.
 
 >>> print(snippet("K[a] & q", 1, 6))
@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping, Set
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from del_core.parser_tables import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from del_core.language.parser_tables import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 __all__ = ["Located", "TokenWords", "locate", "snippet", "end_position", "with_expected"]
 

@@ -1,8 +1,8 @@
 """The standard actions of DEL, including the paper's robot actions, and the composition of actions.
 
-Each returns an :class:`~del_core.models.ActionModel` (events, pre- and postconditions, event relations,
-ranks, designated events: see :mod:`del_core.events`) whose ``others`` relation covers every agent it
-does not list. Action files are read and written by :mod:`del_core.files`.
+Each returns an :class:`~del_core.explicit.models.ActionModel` (events, pre- and postconditions, event relations,
+ranks, designated events: see :mod:`del_core.explicit.events`) whose ``others`` relation covers every agent it
+does not list. Action files are read and written by :mod:`del_core.io.files`.
 
 >>> a = private_announcement("p", ["a"])
 >>> a.events, [str(a.precondition(e)) for e in a.events]
@@ -16,10 +16,10 @@ from collections.abc import Iterable, Mapping, Sequence
 import numpy as np
 
 from del_core.errors import ActionError
-from del_core.models import ActionModel
-from del_core.parsing import as_formula
-from del_core.relations import BlockRelation, EdgeRelation, Relation, product_relation
-from del_core.syntax import ActionBox, Atom, Formula, Not, conjunction
+from del_core.explicit.models import ActionModel
+from del_core.explicit.relations import BlockRelation, EdgeRelation, Relation, product_relation
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import ActionBox, Atom, Formula, Not, conjunction
 
 __all__ = [
     "ActionModel", "public_announcement", "announce_whether", "private_announcement", "semi_private_announcement",
@@ -130,7 +130,7 @@ def lose_sight(watchers: Iterable[str], outcomes: Sequence[Mapping[Atom, Formula
     "only later particles"), and ``skip`` (nothing happened, for the agents who did not notice).
 
     >>> from del_core import ModelBuilder
-    >>> from del_core.syntax import BOTTOM, TOP
+    >>> from del_core.language.syntax import BOTTOM, TOP
     >>> m = ModelBuilder(["a", "b", "c"]).world("w", "p").designate("w")
     >>> m = m.partition("a", [["w"]]).partition("b", [["w"]]).partition("c", [["w"]]).build()
     >>> lost = m.update(lose_sight(["a"], [{Atom("p"): TOP}, {Atom("p"): BOTTOM}], keepers=["b"]))

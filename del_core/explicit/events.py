@@ -3,11 +3,11 @@
 An :class:`ActionStructure` has events, a precondition per event, optional postconditions per event
 (factual change ``atom := formula``, evaluated in the old world), per-agent event relations (partition
 or edges, as for Kripke models), optional plausibility ranks on events, and designated events. An agent
-the action does not list uses the ``others`` relation. Users hold :class:`del_core.models.ActionModel`
-(this data and its picture); the standard actions are in :mod:`del_core.actions`.
+the action does not list uses the ``others`` relation. Users hold :class:`del_core.explicit.models.ActionModel`
+(this data and its picture); the standard actions are in :mod:`del_core.explicit.actions`.
 
 >>> import numpy as np
->>> from del_core.relations import BlockRelation
+>>> from del_core.explicit.relations import BlockRelation
 >>> a = ActionStructure(["e", "skip"], {"e": "p"}, {}, ["e"], others=BlockRelation(np.zeros(2, int)), name="peek")
 >>> a, [str(a.precondition(e)) for e in a.events], a.relation("b").is_partition()
 (ActionStructure('peek', events=['e', 'skip'], designated=['e']), ['p', 'true'], True)
@@ -21,9 +21,9 @@ from typing import Any, Self
 import numpy as np
 
 from del_core.errors import ActionError
-from del_core.parsing import as_formula, parse_atom
-from del_core.relations import Relation
-from del_core.syntax import TOP, Atom, Formula
+from del_core.explicit.relations import Relation
+from del_core.language.parsing import as_formula, parse_atom
+from del_core.language.syntax import TOP, Atom, Formula
 
 __all__ = ["ActionStructure"]
 
@@ -41,7 +41,7 @@ class ActionStructure:
     plausibility: ``{agent: int rank per event}``, lower is more plausible; the key ``"others"`` ranks the
         events for every agent that uses the ``others`` relation.
     others: the relation of every agent not in ``relations`` (``None``: such agents are an error).
-    name: the action's name (used by ``[name] phi`` and by :func:`del_core.actions.compose`).
+    name: the action's name (used by ``[name] phi`` and by :func:`del_core.explicit.actions.compose`).
     requires: actions that the pre/postconditions refer to by name (filled by ``compose``).
     """
 

@@ -8,8 +8,8 @@ model and an ``alive`` mask, and every operator ignores dead worlds (values at d
 meaningless). ``[act] psi`` evaluates ``psi`` in the product update, a new model.
 
 >>> from del_core import parse
->>> from del_core.puzzles import muddy_children
->>> m = muddy_children(3, muddy=[1, 2])
+>>> from del_core.examples import muddy_children
+>>> m = muddy_children.model(3, muddy=[1, 2])
 >>> bool(evaluate(m, parse("K[c1] m1")).any())
 False
 >>> bool(evaluate(m, parse("[!m1 | m2 | m3] C[c1,c2] (m1 | m2 | m3)")).all())
@@ -25,13 +25,13 @@ from typing import Any
 
 import numpy as np
 
-from del_core import syntax as s
 from del_core.errors import ActionError, UnknownAgentError
-from del_core.events import ActionStructure
-from del_core.kripke import KripkeStructure
-from del_core.product import full_product
-from del_core.relations import Relation, union_reachability
-from del_core.upgrades import upgraded
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.product import full_product
+from del_core.explicit.relations import Relation, union_reachability
+from del_core.explicit.upgrades import upgraded
+from del_core.language import syntax as s
 
 __all__ = ["evaluate"]
 

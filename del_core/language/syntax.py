@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 from del_core.errors import InvalidFormulaError
-from del_core.nodes import Node
+from del_core.language.nodes import Node
 
 __all__ = [
     "Formula",
@@ -103,7 +103,7 @@ def _check_atom(name: object, args: object) -> None:
 
 
 class Formula(Node):
-    """Base of every formula node (hashing and equality at any depth: :class:`~del_core.nodes.Node`).
+    """Base of every formula node (hashing and equality at any depth: :class:`~del_core.language.nodes.Node`).
 
     Python operators build formulas: ``f & g``, ``f | g``, ``~f``, ``f >> g`` (implication).
     """
@@ -146,19 +146,19 @@ class Formula(Node):
         """The node with this label and these children (the inverse of ``_label`` and ``children``)."""
         return cls(*label, *children)
 
-    # -- text: the notations live in del_core.printing, which imports this module ---------------
+    # -- text: the notations live in del_core.language.printing, which imports this module ---------------
     def __str__(self) -> str:
-        from del_core.printing import to_text  # printing dispatches on these classes: it sits above syntax
+        from del_core.language.printing import to_text  # printing dispatches on these classes: it sits above syntax
 
         return to_text(self)
 
     def to_latex(self) -> str:
-        r"""The formula in LaTeX math (see :func:`del_core.printing.to_latex`).
+        r"""The formula in LaTeX math (see :func:`del_core.language.printing.to_latex`).
 
         >>> Knows("a", Atom("p") >> Bottom()).to_latex()
         'K_{a} (p \\rightarrow \\bot)'
         """
-        from del_core.printing import to_latex  # printing dispatches on these classes: it sits above syntax
+        from del_core.language.printing import to_latex  # printing dispatches on these classes: it sits above syntax
 
         return to_latex(self)
 
@@ -401,7 +401,7 @@ class Announce(Formula):
 class Upgrade(Formula):
     """``[^^psi] f`` (``kind="radical"``, Unicode ``[⇑psi]``) or ``[^psi] f`` (``"conservative"``,
     ``[↑psi]``): f holds after every agent's plausibility is upgraded with psi (see
-    :mod:`del_core.upgrades`); knowledge is unchanged and an upgrade can always happen.
+    :mod:`del_core.explicit.upgrades`); knowledge is unchanged and an upgrade can always happen.
 
     >>> str(Upgrade("radical", Atom("p"), Believes("a", Atom("p"))))
     '[^^p] B[a] p'

@@ -11,9 +11,9 @@ bisimilar worlds to have the same dense rank, so the quotient can carry one rank
 A signature is a 128-bit sum of random block weights; after convergence the partition is checked to
 be exactly stable and refined again (new weights) in the astronomically unlikely case it is not.
 
->>> from del_core.puzzles import muddy_children
->>> from del_core.actions import public_announcement
->>> m = muddy_children(3, [1, 2]).update(public_announcement("true"))
+>>> from del_core.examples import muddy_children
+>>> from del_core.explicit.actions import public_announcement
+>>> m = muddy_children.model(3, [1, 2]).update(public_announcement("true"))
 >>> bisimulation_contraction(m).size
 8
 """
@@ -26,9 +26,9 @@ from typing import TypeVar
 import numpy as np
 
 from del_core.errors import ModelError
-from del_core.kripke import KripkeStructure, SubsetNames
-from del_core.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation
-from del_core.syntax import TOP, BelievesPossible, Formula, Not, Possible, conjunction
+from del_core.explicit.kripke import KripkeStructure, SubsetNames
+from del_core.explicit.relations import DENSE_LIMIT, BlockRelation, EdgeRelation, Relation
+from del_core.language.syntax import TOP, BelievesPossible, Formula, Not, Possible, conjunction
 
 __all__ = ["bisimulation_classes", "bisimulation_contraction", "bisimilar", "distinguishing_formula",
            "disjoint_union"]

@@ -1,21 +1,21 @@
 """How models change: the product update with an action model, and soft upgrades with a formula.
 
 The checker evaluates the action's conditions (or the upgrade's formula) on the model;
-:mod:`del_core.product` and :mod:`del_core.upgrades` build the new model from those truth vectors.
+:mod:`del_core.explicit.product` and :mod:`del_core.explicit.upgrades` build the new model from those truth vectors.
 
 * :func:`product_update` -- ``M ⊗ A``, kept to what the designated pairs can reach (see
-  :mod:`del_core.product` for the product itself);
+  :mod:`del_core.explicit.product` for the product itself);
 * :func:`radical_upgrade` (``⇑psi``) and :func:`conservative_upgrade` (``↑psi``) for every agent: knowledge
-  unchanged, plausibility reordered within each information cell (see :mod:`del_core.upgrades`).
+  unchanged, plausibility reordered within each information cell (see :mod:`del_core.explicit.upgrades`).
 
 Every function returns a model of the class it was given.
 
->>> from del_core.actions import public_announcement
->>> from del_core.puzzles import muddy_children
->>> m = product_update(muddy_children(3, [1, 2]), public_announcement("m1 | m2 | m3"))
+>>> from del_core.explicit.actions import public_announcement
+>>> from del_core.examples import muddy_children
+>>> m = product_update(muddy_children.model(3, [1, 2]), public_announcement("m1 | m2 | m3"))
 >>> m.size, m.holds("K[c3] ~m3")
 (7, False)
->>> radical_upgrade(muddy_children(3, [1, 2]), "m3").holds("B[c3] m3 & ~K[c3] m3")
+>>> radical_upgrade(muddy_children.model(3, [1, 2]), "m3").holds("B[c3] m3 & ~K[c3] m3")
 True
 """
 
@@ -23,15 +23,15 @@ from __future__ import annotations
 
 from typing import TypeVar
 
-from del_core.bisimulation import bisimulation_contraction
-from del_core.checking import evaluate
 from del_core.errors import ActionError
-from del_core.events import ActionStructure
-from del_core.kripke import KripkeStructure
-from del_core.parsing import as_formula
-from del_core.product import full_product
-from del_core.syntax import Formula
-from del_core.upgrades import upgraded
+from del_core.explicit.bisimulation import bisimulation_contraction
+from del_core.explicit.checking import evaluate
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.product import full_product
+from del_core.explicit.upgrades import upgraded
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import Formula
 
 __all__ = ["product_update", "radical_upgrade", "conservative_upgrade"]
 

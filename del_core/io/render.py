@@ -23,14 +23,14 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from del_core.checking import evaluate
-from del_core.diagrams import write_picture
 from del_core.errors import ModelError
-from del_core.events import ActionStructure
-from del_core.kripke import KripkeStructure
-from del_core.parsing import as_formula
-from del_core.relations import Relation
-from del_core.syntax import Formula
+from del_core.explicit.checking import evaluate
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.kripke import KripkeStructure
+from del_core.explicit.relations import Relation
+from del_core.io.diagrams import write_picture
+from del_core.language.parsing import as_formula
+from del_core.language.syntax import Formula
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -193,7 +193,7 @@ def model_picture(model: KripkeStructure, formula: Formula | str | None = None,
     """What a picture of ``model`` shows (boxes, links, loops, legend), before any layout; given a
     ``formula``, the worlds where it holds are shaded (``actions`` names the action models it uses).
 
-    >>> from del_core.models import ModelBuilder
+    >>> from del_core.explicit.models import ModelBuilder
     >>> m = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).designate("w1").build()
     >>> picture = model_picture(m)
     >>> picture.links

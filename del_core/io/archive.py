@@ -6,7 +6,7 @@ For a history of many states that mostly repeat or share parts: a long run keeps
 states, not the run's length. The archive is for one process (its blobs are pickles of its own
 objects, never read from elsewhere).
 
->>> from del_core.models import ModelBuilder
+>>> from del_core.explicit.models import ModelBuilder
 >>> archive = ModelArchive()
 >>> m = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).build()
 >>> same = ModelBuilder(["a"]).world("w1", "p").world("w2").partition("a", [["w1", "w2"]]).build()

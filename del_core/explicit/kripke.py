@@ -3,13 +3,13 @@ belief, designated worlds -- and what follows from the data alone (belief relati
 
 A :class:`KripkeStructure` is immutable. Worlds have names and are indexed ``0..n-1`` internally; the
 valuation maps each ground atom to a boolean vector over worlds (an atom the model never mentions is
-false everywhere); each agent has a knowledge :class:`~del_core.relations.Relation` and, optionally,
+false everywhere); each agent has a knowledge :class:`~del_core.explicit.relations.Relation` and, optionally,
 plausibility ranks (lower = more plausible; Baltag and Smets) or an explicit belief relation. Its
-queries (``holds``, ``explain``...) are added by :class:`del_core.models.KripkeModel`, the class users
+queries (``holds``, ``explain``...) are added by :class:`del_core.explicit.models.KripkeModel`, the class users
 hold; everything here that derives a structure from a structure returns one of the same class.
 
 >>> import numpy as np
->>> from del_core.relations import BlockRelation
+>>> from del_core.explicit.relations import BlockRelation
 >>> m = KripkeStructure(["w1", "w2"], ["a"], {"p": np.array([True, False])}, {"a": BlockRelation(np.zeros(2, int))},
 ...                     designated=[0])
 >>> sorted(map(str, m.true_atoms("w1"))), list(m.restrict(["w2"]).worlds), m.belief("a") is m.knowledge("a")
@@ -25,8 +25,7 @@ from typing import TYPE_CHECKING, Any, Self
 import numpy as np
 
 from del_core.errors import ModelError, UnknownAgentError, UnknownWorldError
-from del_core.parsing import parse_atom
-from del_core.relations import (
+from del_core.explicit.relations import (
     DENSE_LIMIT,
     EdgeRelation,
     FrameProperties,
@@ -35,7 +34,8 @@ from del_core.relations import (
     dense_union,
     union_reachability,
 )
-from del_core.syntax import Atom
+from del_core.language.parsing import parse_atom
+from del_core.language.syntax import Atom
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -237,8 +237,8 @@ class KripkeStructure:
     def designate(self, indices: np.ndarray | Iterable[int]) -> Self:
         """This model with other designated worlds; everything else (and what was derived from it) shared.
 
-        >>> from del_core.models import KripkeModel
-        >>> from del_core.relations import BlockRelation
+        >>> from del_core.explicit.models import KripkeModel
+        >>> from del_core.explicit.relations import BlockRelation
         >>> m = KripkeModel(["u", "v"], ["a"], {"p": [True, False]}, {"a": BlockRelation([0, 0])}, [0])
         >>> m.designate([1]).designated, m.designated
         (('v',), ('u',))

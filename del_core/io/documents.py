@@ -12,7 +12,7 @@ its own error naming the file.
 >>> loads_bounded(lambda text: eval(text), "[" * 200 + "]" * 200)
 Traceback (most recent call last):
 ...
-del_core.documents.NestingError: nested too deeply (more than 64 levels of arrays and tables)
+del_core.io.documents.NestingError: nested too deeply (more than 64 levels of arrays and tables)
 """
 
 from __future__ import annotations

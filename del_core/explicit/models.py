@@ -1,9 +1,10 @@
 """The models users hold: :class:`KripkeModel` and :class:`ActionModel`, and :class:`ModelBuilder`.
 
-They are the data classes of :mod:`del_core.kripke` and :mod:`del_core.events` with their queries and
-pictures as thin delegates to the modules that compute them (:mod:`~del_core.checking`,
-:mod:`~del_core.explain`, :mod:`~del_core.update`, :mod:`~del_core.render`). Those modules work on the
-data classes and so sit below this one; whatever they derive from a model (an update, a submodel, a
+They are the data classes of :mod:`del_core.explicit.kripke` and :mod:`del_core.explicit.events`
+with their queries and pictures as thin delegates to the modules that compute them
+(:mod:`~del_core.explicit.checking`, :mod:`~del_core.explicit.explain`, :mod:`~del_core.explicit.update`,
+:mod:`~del_core.io.render`). Those modules work on the data classes and so sit below this one; whatever
+they derive from a model (an update, a submodel, a
 contraction) is of the class they were given, so a model built here keeps its queries.
 
 >>> m = (ModelBuilder(["a"])
@@ -23,16 +24,16 @@ from typing import Self
 
 import numpy as np
 
-from del_core.checking import evaluate
 from del_core.errors import ModelError, UnknownWorldError
-from del_core.events import ActionStructure
-from del_core.explain import Explanation, explain
-from del_core.kripke import KripkeStructure, SubsetNames
-from del_core.parsing import as_formula, parse_atom
-from del_core.relations import BlockRelation, EdgeRelation, Relation
-from del_core.render import MAX_RENDERED_WORLDS, render_action, render_model
-from del_core.syntax import Atom, Formula
-from del_core.update import product_update
+from del_core.explicit.checking import evaluate
+from del_core.explicit.events import ActionStructure
+from del_core.explicit.explain import Explanation, explain
+from del_core.explicit.kripke import KripkeStructure, SubsetNames
+from del_core.explicit.relations import BlockRelation, EdgeRelation, Relation
+from del_core.explicit.update import product_update
+from del_core.io.render import MAX_RENDERED_WORLDS, render_action, render_model
+from del_core.language.parsing import as_formula, parse_atom
+from del_core.language.syntax import Atom, Formula
 
 __all__ = ["KripkeModel", "ActionModel", "ModelBuilder", "SubsetNames", "partition_from_blocks",
            "relation_from_edges"]
@@ -40,7 +41,7 @@ __all__ = ["KripkeModel", "ActionModel", "ModelBuilder", "SubsetNames", "partiti
 
 class KripkeModel(KripkeStructure):
     """A Kripke (plausibility) model that answers questions; the data and its parameters are those of
-    :class:`~del_core.kripke.KripkeStructure`. ``actions`` names the action models of ``[name] f``."""
+    :class:`~del_core.explicit.kripke.KripkeStructure`. ``actions`` names the action models of ``[name] f``."""
 
     def truth_vector(self, formula: Formula | str, actions: Mapping[str, ActionStructure] | None = None
                      ) -> np.ndarray:
@@ -73,11 +74,11 @@ class KripkeModel(KripkeStructure):
         return bool(self.truth_vector(formula, actions).any())
 
     def explain(self, formula: Formula | str, world: str) -> Explanation:
-        """Why ``formula`` holds or fails at ``world``: see :func:`del_core.explain.explain`."""
+        """Why ``formula`` holds or fails at ``world``: see :func:`del_core.explicit.explain.explain`."""
         return explain(self, formula, world)
 
     def update(self, action: ActionStructure, *, contract: bool = False) -> Self:
-        """The product update ``self ⊗ action``: see :func:`del_core.update.product_update`."""
+        """The product update ``self ⊗ action``: see :func:`del_core.explicit.update.product_update`."""
         return product_update(self, action, contract=contract)
 
     def announce(self, formula: Formula | str, actions: Mapping[str, ActionStructure] | None = None) -> Self:
@@ -96,7 +97,7 @@ class KripkeModel(KripkeStructure):
         return self.restrict(truth)
 
     def _repr_svg_(self) -> str | None:
-        """The picture of :func:`del_core.render.render_model`, for Jupyter (None above its size limit)."""
+        """The picture of :func:`del_core.io.render.render_model`, for Jupyter (None above its size limit)."""
         if self.size > MAX_RENDERED_WORLDS:
             return None
         with tempfile.TemporaryDirectory() as folder:
@@ -105,10 +106,10 @@ class KripkeModel(KripkeStructure):
 
 class ActionModel(ActionStructure):
     """An action model that draws itself; the data and its parameters are those of
-    :class:`~del_core.events.ActionStructure`, the standard actions are in :mod:`del_core.actions`."""
+    :class:`~del_core.explicit.events.ActionStructure`, the standard actions are in :mod:`del_core.explicit.actions`."""
 
     def _repr_svg_(self) -> str:
-        """The picture of :func:`del_core.render.render_action`, for Jupyter."""
+        """The picture of :func:`del_core.io.render.render_action`, for Jupyter."""
         with tempfile.TemporaryDirectory() as folder:
             return render_action(self, Path(folder) / "action.svg").read_text(encoding="utf-8")
 
