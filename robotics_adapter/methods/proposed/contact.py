@@ -39,6 +39,8 @@ def step_connected(ctrl: EpistemicController, time_s: float, minds: list[Mind], 
     new_tasks = hear_tasks(ctrl, minds, views)
     done = hear_done(ctrl, minds, views)
     for m in minds:
+        if m.epoch is not None:  # what the common epoch found unreachable, the whole team now knows
+            m.dead |= m.epoch.dead
         m.epoch = None
         m.meeting_since = None
         m.fallback = False
