@@ -25,6 +25,7 @@ from typing import Any
 from del_core.errors import ConfigError
 from del_core.language.parsing import as_formula
 from robotics_adapter.allocation.choice import Solver
+from robotics_adapter.bounds import WorkBounds
 from robotics_adapter.controller import BeliefTimeline, Event
 from robotics_adapter.epistemic.readings import History
 from robotics_adapter.epistemic.truth import TruthRecord, truth_at
@@ -99,9 +100,9 @@ class MissionResult:
     connected_fraction: float = 1.0  # share of steps on which the communication graph was connected
     fault_plan: tuple[FaultPlan, ...] = ()
     events: tuple[Event, ...] = ()
-    coverage_bound_s: float | None = None
-    """The physical floor of the map's cover: the true free area over the team's swath rate, the sum over
-    robots of 2 x LiDAR range x top speed (no team can cover the world faster)."""
+    bounds: WorkBounds | None = None
+    """The floors of the work time (:mod:`robotics_adapter.bounds`): the true free area over the team's
+    swath rate, the fastest robot's reach of the covered share, the tasks' nearest capable runs."""
     plans_by_solver: Mapping[Solver, int] = field(default_factory=dict)  # plans made by each allocation solver
     beliefs: BeliefTimeline | None = field(default=None, compare=False, repr=False)
     truth_record: TruthRecord | None = field(default=None, compare=False, repr=False)
@@ -237,7 +238,7 @@ class MissionResult:
             "times": {"tasks_done_s": _ms(self.tasks_done_s), "covered_s": _ms(self.covered_s()),
                       "covered_threshold": COVERED, "work_s": _ms(self.work_time_s),
                       "home_s": _ms(self.mission_time_s) if self.completed else None,
-                      "coverage_bound_s": _ms(self.coverage_bound_s)},
+                      **_bounds(self.bounds)},
             "wall_time_s": None if reproducible else round(self.wall_time_s, 3),
             "plans_by_solver": {s.value: n for s, n in sorted(self.plans_by_solver.items(), key=lambda x: x[0].value)},
         }
@@ -249,3 +250,12 @@ class MissionResult:
 
 def _ms(value: float | None) -> float | None:
     return None if value is None else round(float(value), 3)
+
+
+def _bounds(bounds: WorkBounds | None) -> dict[str, float | None]:
+    """The record's floors: ``coverage_bound_s`` (the area's), ``reach_bound_s``, ``tasks_bound_s`` and
+    their maximum ``work_bound_s``."""
+    if bounds is None:
+        return {"coverage_bound_s": None, "reach_bound_s": None, "tasks_bound_s": None, "work_bound_s": None}
+    return {"coverage_bound_s": _ms(bounds.area_s), "reach_bound_s": _ms(bounds.reach_s),
+            "tasks_bound_s": _ms(bounds.tasks_s), "work_bound_s": _ms(bounds.work_s)}

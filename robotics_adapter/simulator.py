@@ -37,6 +37,7 @@ import numpy as np
 
 from del_core.errors import ConfigError
 from robotics_adapter.allocation.choice import Solver
+from robotics_adapter.bounds import WorkBounds, work_bounds
 from robotics_adapter.comms import comm_adjacency, components, edges
 from robotics_adapter.config import Scenario, robot_names
 from robotics_adapter.control import step_dynamics
@@ -369,13 +370,13 @@ class Simulator:
         known = typing.cast(np.ndarray, (np.abs(self.maps.log_odds) >= self.maps.view(0).known_threshold).any(axis=0))
         return self.world.free_fraction_known(known)
 
-    def coverage_bound_s(self) -> float:
-        """The true free area over the team's swath rate (sum of 2 x LiDAR range x top speed): no team
-        covers the world faster."""
+    def work_bounds(self) -> WorkBounds:
+        """The floors of the work time (the map's area, its reach, the tasks): no team works faster."""
         sc = self.scenario
-        area = float((~self.world.occupied).sum()) * self.world.grid.cell_m ** 2
-        swath = sum(2.0 * sc.sensing.lidar_range_m * sc.robot_types[t].speed_mps for t in sc.team)
-        return area / swath
+        types = [sc.robot_types[t] for t in sc.team]
+        return work_bounds(self.world.grid, ~self.world.occupied, self.world.base_xy, [t.speed_mps for t in types],
+                           sc.sensing.lidar_range_m, covered=COVERED, tasks=self.world.tasks,
+                           capabilities=[t.capabilities for t in types], task_radius_m=sc.tasks.radius_m)
 
     def _explored(self) -> bool:
         return self.scenario.tasks_known is not None or self.known_fraction() >= COVERED - 1e-9
@@ -476,7 +477,7 @@ class Simulator:
             connected_fraction=self.connected_steps / self.steps if self.steps else 1.0,
             fault_plan=tuple(FaultPlan(self.names[f.robot], f.time_s, f.speed_factor) for f in self.faults),
             events=tuple(log.events) if log is not None else (),
-            coverage_bound_s=self.coverage_bound_s(),
+            bounds=self.work_bounds(),
             beliefs=log.beliefs if log is not None else None,
             truth_record=log.truth if log is not None else None,
             plans_by_solver={s: n for s, n in (plans or {}).items() if n},

@@ -46,14 +46,14 @@ def _mean(values: Sequence[float]) -> float:
 def summarise(records: list[dict[str, Any]]) -> dict[tuple[str, int], dict[str, Any]]:
     """Per (method, fault count): missions, completed share, the work time (every task done and the map
     covered, the table's metric) and the mission time (until everyone is home) of completed missions with
-    their means and 95% CI, the coverage bound's mean, the failures' errors, and each completed mission's
+    their means and 95% CI, the coverage and work bounds' means, the failures' errors, and each completed mission's
     work time by (team size, world) for pairing (``parts``: with the times its tasks were done and its map
     covered)."""
     cells: dict[tuple[str, int], dict[str, Any]] = {}
     for record in records:
         key = record["key"]
         cell = cells.setdefault((key["method"], key["faults"]), {
-            "n": 0, "work": [], "home": [], "bound": [], "failed": [], "paired": {}, "parts": {}})
+            "n": 0, "work": [], "home": [], "bound": [], "work_bound": [], "failed": [], "paired": {}, "parts": {}})
         cell["n"] += 1
         times = record.get("times") or {}
         if record.get("failed"):
@@ -66,6 +66,7 @@ def summarise(records: list[dict[str, Any]]) -> dict[tuple[str, int], dict[str, 
             cell["work"].append(times["work_s"])
             cell["home"].append(record["mission_time_s"])
             cell["bound"].append(times["coverage_bound_s"])
+            cell["work_bound"].append(times.get("work_bound_s"))  # (records before 2026-12-24: none)
             cell["paired"][(key["team_size"], key["world"])] = times["work_s"]
             found = {tuple(t["position"]): t["discovered_at_s"] for t in record.get("tasks", ())}
             last = max(record.get("tasks", ()), key=lambda t: t["completed_at_s"] or -1.0, default=None)
@@ -76,6 +77,8 @@ def summarise(records: list[dict[str, Any]]) -> dict[tuple[str, int], dict[str, 
         cell["completed"] = len(cell["work"]) / cell["n"]
         cell["mean"], cell["ci"] = _mean(cell["work"]), _interval(cell["work"])
         cell["mean_home"], cell["mean_bound"] = _mean(cell["home"]), _mean(cell["bound"])
+        known = [b for b in cell["work_bound"] if b is not None]
+        cell["mean_work_bound"] = _mean(known) if known and len(known) == len(cell["work_bound"]) else None
     return cells
 
 
@@ -180,6 +183,12 @@ def report(out: Path, *, picture: bool = True) -> str:
     lines += _table("Mean work time over the mean coverage bound (free area / sum of 2 x LiDAR range x top "
                     "speed; the bound in s in brackets):", cells, methods, faults,
                     lambda c: f"{c['mean'] / c['mean_bound']:.2f} ({c['mean_bound']:.1f})" if c["work"] else "-")
+    if any(c["mean_work_bound"] for c in cells.values()):
+        lines += _table("Mean work time over the mean work bound (the largest floor of a mission: the area's above, "
+                        "the fastest robot's reach of the covered share, and each task's nearest capable robot "
+                        "straight from the base plus its duration; robotics_adapter.bounds):", cells, methods, faults,
+                        lambda c: f"{c['mean'] / c['mean_work_bound']:.2f} ({c['mean_work_bound']:.1f})"
+                        if c["work"] and c["mean_work_bound"] else "-")
     lines += solver_table(records)
     if "ideal" in methods and "proposed" in methods:
         lines += _upsets(cells, "ideal", "proposed", faults)

@@ -35,3 +35,22 @@ def test_every_record_carries_the_times_of_table_i():
     assert times["covered_threshold"] == 0.95
     # the bound: a 50 m x 50 m world, 5 m LiDAR, 6 + 2 + 2 m/s: at most 2,500 / 100 = 25 s
     assert 15.0 < times["coverage_bound_s"] <= 25.0 < times["covered_s"]
+    # the work bound is the largest floor, and no mission beats it
+    floors = (times["coverage_bound_s"], times["reach_bound_s"], times["tasks_bound_s"])
+    assert times["work_bound_s"] == max(floors) and min(floors) > 0.0
+    assert times["tasks_done_s"] >= times["tasks_bound_s"] and times["work_s"] >= times["work_bound_s"]
+
+
+def test_the_reach_bound_is_the_covered_share_of_the_cells_run_to_at_top_speed():
+    import numpy as np
+
+    from robotics_adapter.bounds import work_bounds
+    from robotics_adapter.geometry import GridSpec
+
+    free = np.zeros((20, 20), dtype=bool)
+    free[0, :] = True  # one row of 20 cells, the base at its left end, a 1 m LiDAR, a 2 m/s robot
+    grid, base = GridSpec(20, 20, 1.0), np.array([0.0, 0.5])
+    half = work_bounds(grid, free, base, [2.0], 1.0, covered=0.5)
+    whole = work_bounds(grid, free, base, [2.0], 1.0, covered=1.0)
+    assert half.reach_s == (9.5 - 1.0) / 2.0 and whole.reach_s == (19.5 - 1.0) / 2.0
+    assert half.area_s == whole.area_s == 20.0 / (2.0 * 1.0 * 2.0) and half.tasks_s == 0.0
