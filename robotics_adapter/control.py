@@ -22,7 +22,7 @@ from robotics_adapter.geometry import GridSpec, segment_clear
 __all__ = ["apf_velocity", "obstacle_points", "step_dynamics"]
 
 _TURNS = (0.0, np.pi / 6, -np.pi / 6, np.pi / 3, -np.pi / 3, np.pi / 2, -np.pi / 2)
-_TURN_COS_SIN = tuple((np.cos(turn), np.sin(turn)) for turn in _TURNS)  # computed once: _guard runs every step
+_TURN_COS_SIN = tuple((float(np.cos(turn)), float(np.sin(turn))) for turn in _TURNS)  # once: _guard runs every step
 
 
 def obstacle_points(occupied_or_log_odds: np.ndarray, grid: GridSpec, position: np.ndarray, radius_m: float,
@@ -38,6 +38,8 @@ def obstacle_points(occupied_or_log_odds: np.ndarray, grid: GridSpec, position: 
     window = occupied_or_log_odds[y0:y1, x0:x1]
     mask = window if threshold is None else window >= threshold
     rows, cols = np.nonzero(mask)
+    if not len(rows):  # (most steps: nothing near)
+        return np.zeros((0, 2))
     return grid.centers(rows + y0, cols + x0)
 
 
@@ -63,20 +65,25 @@ def apf_velocity(position: np.ndarray, target: np.ndarray, occupied: np.ndarray,
         near = d < influence_m
         gain = repulsion * (1.0 / d[near] - 1.0 / influence_m) / d[near] ** 2
         force = force + (gain[:, None] * away[near] / d[near, None]).sum(axis=0)
-    norm = float(np.hypot(*force))
+    fx, fy = float(force[0]), float(force[1])
+    norm = float(np.hypot(fx, fy))
     if norm < 1e-9:
         return np.zeros(2)
-    v = force / norm * min(speed, dist / dt)
-    return _guard(position, v, occupied, grid, dt)
+    pace = min(speed, dist / dt)
+    return _guard((float(position[0]), float(position[1])), fx / norm * pace, fy / norm * pace, occupied, grid, dt)
 
 
-def _guard(position: np.ndarray, v: np.ndarray, occupied: np.ndarray, grid: GridSpec, dt: float) -> np.ndarray:
+def _guard(position: tuple[float, float], vx: float, vy: float, occupied: np.ndarray, grid: GridSpec,
+           dt: float) -> np.ndarray:
+    """The first of the turned and shortened steps ``(vx, vy)`` that stays clear (two-vectors as floats: the
+    same doubles as numpy's, without its overhead on a pair of numbers)."""
+    px, py = position
     for scale in (1.0, 0.5, 0.25):
         for c, s in _TURN_COS_SIN:
-            u = scale * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
-            end = position + u * dt
+            ux, uy = scale * (c * vx - s * vy), scale * (s * vx + c * vy)
+            end = (px + ux * dt, py + uy * dt)
             if grid.contains(end) and segment_clear(occupied, grid, position, end):
-                return u
+                return np.array([ux, uy])
     return np.zeros(2)
 
 

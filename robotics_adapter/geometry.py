@@ -83,7 +83,8 @@ class GridSpec:
         return 0 <= x < self.cols * self.cell_m and 0 <= y < self.rows * self.cell_m
 
 
-def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, b: np.ndarray, step_cells: float = 0.25) -> bool:
+def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray | tuple[float, float],
+                  b: np.ndarray | tuple[float, float], step_cells: float = 0.25) -> bool:
     """Whether the segment from ``a`` to ``b`` (metres) crosses no blocked cell.
 
     The segment is sampled every ``step_cells`` cells, end points included (points are truncated to

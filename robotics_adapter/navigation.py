@@ -88,11 +88,11 @@ class Navigator:
         """How many (path cell, margin offset) pairs fall on a known obstacle."""
         return int(np.count_nonzero(occupied.reshape(-1)[self._margin])) if len(self._margin) else 0
 
-    def _set_cells(self, cells: np.ndarray) -> None:
-        """The path's cells ``(k, 2)``, and the flat indices of every (cell, margin offset) pair (clipped to
-        the grid), which :meth:`_margin_hits` reads every step."""
-        rows = np.minimum(np.maximum(cells[:, None, 0] + self._offsets[None, :, 0], 0), self.grid.rows - 1)
-        cols = np.minimum(np.maximum(cells[:, None, 1] + self._offsets[None, :, 1], 0), self.grid.cols - 1)
+    def _set_cells(self, rows: np.ndarray, cols: np.ndarray) -> None:
+        """The path's cells (rows and columns, each once, in any order), as the flat indices of every (cell,
+        margin offset) pair (clipped to the grid), which :meth:`_margin_hits` counts every step."""
+        rows = np.minimum(np.maximum(rows[:, None] + self._offsets[None, :, 0], 0), self.grid.rows - 1)
+        cols = np.minimum(np.maximum(cols[:, None] + self._offsets[None, :, 1], 0), self.grid.cols - 1)
         self._margin = (rows * self.grid.cols + cols).reshape(-1)
 
     def plan(self, position: np.ndarray, omap: OccupancyGrid) -> str:
@@ -112,7 +112,7 @@ class Navigator:
             return self.status
         occupied = omap.occupied
         self.plans += 1
-        straight = np.vstack([position, self.goal])
+        straight = np.array([position, self.goal], dtype=float)
         self._follow(straight, occupied)
         if self._hits == 0:  # the straight line keeps the margin: no search needed
             return self.status
@@ -134,7 +134,7 @@ class Navigator:
             self.status = NAV_UNREACHABLE
             self._wait = self.retry_calls
             self.waypoints = np.zeros((0, 2))
-            self._set_cells(np.zeros((0, 2), dtype=np.intp))
+            self._set_cells(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))
             return self.status
         waypoints = smooth_path(path, blocked, self.grid)
         if len(waypoints) < 2:
@@ -150,8 +150,13 @@ class Navigator:
         self._next = 0
         self._best_gap, self._stalled = np.inf, 0
         rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
-        flat = np.unique(rows * self.grid.cols + cols)
-        self._set_cells(np.stack([flat // self.grid.cols, flat % self.grid.cols], axis=1))
+        if len(polyline) == 2:  # a straight path's samples are monotone: each cell's form one run
+            first = np.ones(len(rows), dtype=bool)
+            first[1:] = (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])
+            self._set_cells(rows[first], cols[first])
+        else:
+            flat = np.unique(rows * self.grid.cols + cols)
+            self._set_cells(flat // self.grid.cols, flat % self.grid.cols)
         self._hits = self._margin_hits(occupied)
 
     def route(self, position: np.ndarray) -> np.ndarray:

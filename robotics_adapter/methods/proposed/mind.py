@@ -14,6 +14,7 @@ from robotics_adapter.controller import KnownTask, MissionInfo
 from robotics_adapter.epistemic.atoms import Status, status, track
 from robotics_adapter.epistemic.common import CommonEpoch
 from robotics_adapter.epistemic.readings import MissionKnowledge
+from robotics_adapter.epistemic.team import TeamSnapshot
 
 __all__ = ["Mind", "believes_off_track", "believes_in"]
 
@@ -74,6 +75,8 @@ class Mind:
         self.goal: np.ndarray | None = None
         self.goal_time = -np.inf
         self.dead = np.zeros(info.grid.shape, dtype=bool)
+        # search indices by teammate, for one snapshot of the team model (asked many times between events)
+        self._indices: tuple[TeamSnapshot | None, dict[int, int | None]] = (None, {})
 
     # -- asking the epistemic state ---------------------------------------------------------------
     def believes(self, formula: Any) -> bool:
@@ -84,11 +87,15 @@ class Mind:
     def search_index(self, j: int) -> int | None:
         """The most plausible particle (1-based) of teammate j that this robot does not believe to be
         wrong: the least b with ``~B[i] ~track(j, b)``; None when it believes j is on none (lost)."""
-        me, other = self.name, self.info.names[j]
-        for b in range(1, self.nb + 1):
-            if not self.believes(believes_off_track(me, other, b)):
-                return b
-        return None
+        snapshot = self.knowledge.snapshot()
+        if self._indices[0] is not snapshot:
+            self._indices = (snapshot, {})
+        known = self._indices[1]
+        if j not in known:
+            me, other = self.name, self.info.names[j]
+            known[j] = next((b for b in range(1, self.nb + 1)
+                             if not snapshot.holds(me, believes_off_track(me, other, b))), None)
+        return known[j]
 
     def open_tasks(self) -> list[KnownTask]:
         return [t for name, t in sorted(self.tasks.items(), key=lambda kv: int(kv[0][3:]))
