@@ -30,6 +30,7 @@ __all__ = [
     "voronoi_cells",
     "frontier_utility",
     "frontier_goal",
+    "frontier_goals",
     "euclidean_cost",
     "meeting_point",
 ]
@@ -114,6 +115,21 @@ def frontier_goal(points: np.ndarray, positions: np.ndarray, weights: np.ndarray
     inside = voronoi_membership(points, positions, weights)[:, generator]  # boundary points are inside
     utility = frontier_utility(points, inside, generator, np.asarray(positions)[generator], delta, cost)
     return int(np.argmin(utility))
+
+
+def frontier_goals(points: np.ndarray, positions: np.ndarray, weights: np.ndarray, delta: float) -> np.ndarray:
+    """:func:`frontier_goal` of every generator at once, with the straight-line cost: ``(N,)`` indices into
+    ``points`` (which must not be empty); the partition is computed once, not once per generator.
+
+    >>> frontier_goals(np.array([[0.9, 0.0], [-5.0, 0.0]]), np.array([[0.0, 0.0], [1.0, 0.0]]), np.ones(2),
+    ...                delta=50.0).tolist()
+    [1, 0]
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    positions = np.asarray(positions, dtype=float).reshape(-1, 2)
+    inside = voronoi_membership(points, positions, weights)
+    dist = np.hypot(*(points[:, None, :] - positions[None, :, :]).transpose(2, 0, 1))
+    return np.argmin(dist + delta * ~inside, axis=0)
 
 
 def meeting_point(positions: np.ndarray) -> np.ndarray:

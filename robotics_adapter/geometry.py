@@ -46,8 +46,13 @@ class GridSpec:
 
     def to_cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Rows and columns of many points ``(..., 2)``, clipped to the grid."""
-        ix = np.minimum(np.maximum(np.floor(xy[..., 0] / self.cell_m).astype(np.intp), 0), self.cols - 1)
-        iy = np.minimum(np.maximum(np.floor(xy[..., 1] / self.cell_m).astype(np.intp), 0), self.rows - 1)
+        return self.cells_of(xy[..., 0], xy[..., 1])
+
+    def cells_of(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rows and columns of many points given as their x and y arrays (:meth:`to_cells` of ``(x, y)``
+        pairs; big samples are faster built as two contiguous arrays than as pairs)."""
+        ix = np.minimum(np.maximum(np.floor(x / self.cell_m).astype(np.intp), 0), self.cols - 1)
+        iy = np.minimum(np.maximum(np.floor(y / self.cell_m).astype(np.intp), 0), self.rows - 1)
         return iy, ix
 
     def center(self, cell: tuple[int, int]) -> tuple[float, float]:

@@ -161,5 +161,5 @@ def segments_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, ends: np.
     longest = float(np.hypot(delta[:, 0], delta[:, 1]).max()) if len(delta) else 0.0
     n = max(int(np.ceil(longest / (grid.cell_m * step_cells))), 1)
     s = np.linspace(0.0, 1.0, n + 1)
-    rows, cols = grid.to_cells(a + s[None, :, None] * delta[:, None, :])
+    rows, cols = grid.cells_of(a[0] + s[None, :] * delta[:, 0, None], a[1] + s[None, :] * delta[:, 1, None])
     return ~blocked[rows, cols].any(axis=1)

@@ -40,26 +40,26 @@ class Scan:
 
 
 @functools.lru_cache(maxsize=16)
-def _ray_table(max_range: float, n_rays: int, cell_m: float, step_cells: float) -> tuple[np.ndarray, np.ndarray]:
-    """The sample distances ``(S,)`` and the offsets ``(n_rays, S, 2)`` of every ray's samples (read-only)."""
+def _ray_table(max_range: float, n_rays: int, cell_m: float, step_cells: float
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The sample distances ``(S,)`` and the x and the y offsets ``(n_rays, S)`` of every ray's samples
+    (read-only; x and y apart, as contiguous planes: numpy adds those several times faster than pairs)."""
     step = cell_m * step_cells
     dists = np.arange(step, max_range + 1e-9, step)
     angles = np.linspace(0.0, 2 * np.pi, n_rays, endpoint=False)
-    dirs = np.stack([np.cos(angles), np.sin(angles)], axis=1)
-    offsets = dists[None, :, None] * dirs[:, None, :]
-    dists.flags.writeable = offsets.flags.writeable = False
-    return dists, offsets
+    dx, dy = dists[None, :] * np.cos(angles)[:, None], dists[None, :] * np.sin(angles)[:, None]
+    dists.flags.writeable = dx.flags.writeable = dy.flags.writeable = False
+    return dists, dx, dy
 
 
 def cast_rays(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, max_range: float, n_rays: int,
               step_cells: float = 0.5) -> Scan:
     """Cast ``n_rays`` evenly spaced rays (angle 0 = +x, counter-clockwise) from each origin ``(R, 2)``."""
     origins = np.asarray(origins, dtype=float).reshape(-1, 2)
-    dists, offsets = _ray_table(float(max_range), int(n_rays), float(grid.cell_m), float(step_cells))
+    dists, dx, dy = _ray_table(float(max_range), int(n_rays), float(grid.cell_m), float(step_cells))
     cells = grid.rows * grid.cols
-    pts = origins[:, None, None, :] + offsets[None]
-    ixy = np.floor(pts / grid.cell_m).astype(np.intp)
-    ix, iy = ixy[..., 0], ixy[..., 1]
+    ix = np.floor((origins[:, 0, None, None] + dx[None]) / grid.cell_m).astype(np.intp)
+    iy = np.floor((origins[:, 1, None, None] + dy[None]) / grid.cell_m).astype(np.intp)
     inside = (ix.astype(np.uintp) < grid.cols) & (iy.astype(np.uintp) < grid.rows)  # negatives wrap round
     flat = np.where(inside, iy * grid.cols + ix, 0)  # samples outside are blocked, never marked
     blocked = occupied.reshape(-1)[flat]
@@ -99,7 +99,7 @@ def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: 
     dist = np.hypot(delta[..., 0], delta[..., 1])
     n = max(int(np.ceil(max_range / (grid.cell_m * step_cells))), 1)
     s = np.linspace(0.0, 1.0, n + 1)
-    pts = origins[:, None, None, :] + s[None, None, :, None] * delta[:, :, None, :]
-    rows, cols = grid.to_cells(pts)
+    rows, cols = grid.cells_of(origins[:, None, None, 0] + s * delta[:, :, None, 0],
+                               origins[:, None, None, 1] + s * delta[:, :, None, 1])
     clear = ~occupied[rows, cols].any(axis=2)
     return (dist <= max_range) & clear

@@ -36,7 +36,7 @@ import numpy as np
 from scipy import ndimage
 
 from robotics_adapter.controller import MissionInfo
-from robotics_adapter.coverage import frontier_goal, meeting_point
+from robotics_adapter.coverage import frontier_goals, meeting_point
 from robotics_adapter.mapping import OccupancyGrid, frontier_mask, logit
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE, Navigator
 from robotics_adapter.planning import inflate
@@ -218,11 +218,9 @@ class CommonEpoch:
             self._meet()
             return
         points = self.info.grid.centers(cells[:, 0], cells[:, 1])
-        for j in range(len(self.c)):
-            pick = frontier_goal(points, self.c, self.weights, j, self.delta_m)
-            if pick is not None:
-                self.goals[j] = points[pick]
-                self._goal_time[j] = self.time_s
+        for j, pick in enumerate(frontier_goals(points, self.c, self.weights, self.delta_m)):
+            self.goals[j] = points[pick]
+            self._goal_time[j] = self.time_s
 
     def _meet(self) -> None:
         if self.meeting is not None:
