@@ -96,8 +96,9 @@ class Moves:
         before = j < at
         inside = ~before & (j < at + inserted)
         rest = np.where(before, j, j - inserted)  # place in the row once the segment is cut
-        kept = self.source[row, np.clip(np.where(rest < cut_from, rest, rest + cut), 0, self.source.shape[1] - 1)]
-        new = self.source[src, np.clip(src_from + j - at, 0, self.source.shape[1] - 1)]
+        last = self.source.shape[1] - 1  # (np.clip is a slow wrapper of these two)
+        kept = self.source[row, np.minimum(np.maximum(np.where(rest < cut_from, rest, rest + cut), 0), last)]
+        new = self.source[src, np.minimum(np.maximum(src_from + j - at, 0), last)]
         return np.where(j < lengths[row] - cut + inserted, np.where(inside, new, kept), -1)
 
 

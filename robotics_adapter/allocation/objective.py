@@ -77,7 +77,7 @@ def simulate(compiled: Compiled, genes: np.ndarray, returns: np.ndarray, *, deta
     for k in range(c.requires.shape[1]):
         have[:, k] = np.bincount(task_key, weights=c.capabilities[crew, k], minlength=keys)
     have = have.reshape(pop, m + 1, -1)[:, :m]
-    shortfall = np.clip(c.requires[None] - have, 0, None).astype(np.int64)
+    shortfall = np.maximum(c.requires[None] - have, 0).astype(np.int64)
 
     step = (sp * n + si) * t + se  # flat index of every step
     told_step, told_key = step[~at_task], sp[~at_task] * n + c.target[col[~at_task]]
