@@ -65,7 +65,7 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
     s = (start[0] + 1) * width + start[1] + 1
     g = (goal[0] + 1) * width + goal[1] + 1
     padded.flat[g] = False
-    blk = padded.ravel().tolist()
+    blk = bytearray(padded.ravel())  # (indexed as fast as a list of bools, built hundreds of times faster)
     gr, gc = divmod(g, width)
     straight = (1, -1, width, -width)
     diagonal = ((width + 1, 1, width), (width - 1, -1, width), (-width + 1, 1, -width), (-width - 1, -1, -width))
