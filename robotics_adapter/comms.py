@@ -33,7 +33,7 @@ def components(adjacency: np.ndarray) -> list[tuple[int, ...]]:
     """Connected components, each a sorted tuple, ordered by their smallest member (depth-first search:
     teams are small, so this beats building a sparse graph every step)."""
     n = len(adjacency)
-    neighbours = [np.flatnonzero(row).tolist() for row in adjacency]
+    neighbours = [[j for j, linked in enumerate(row) if linked] for row in np.asarray(adjacency).tolist()]
     label = [-1] * n
     groups: list[tuple[int, ...]] = []
     for root in range(n):

@@ -70,7 +70,8 @@ def cast_rays(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, max_ran
     samples = np.arange(len(dists))
     before = samples < first[:, :, None]
     at_hit = (samples == first[:, :, None]) & inside
-    own = np.arange(len(origins)) * cells + np.ravel_multi_index(grid.to_cells(origins), grid.shape)
+    rows, cols = grid.to_cells(origins)  # (clipped to the grid)
+    own = np.arange(len(origins)) * cells + rows * grid.cols + cols
     seen = np.zeros(len(origins) * cells, dtype=np.int8)
     seen[flat[before]] = 1
     seen[own] = 1

@@ -151,7 +151,7 @@ class CommonEpoch:
         scan = cast_rays(self.map.occupied, info.grid, self.c, info.lidar_range_m, _RAYS,
                          0.5)
         cells = info.grid.rows * info.grid.cols
-        free = np.unique(scan.free % cells)
+        free = scan.free % cells  # (a cell seen by several robots: each copy assigns the same value)
         flat = self.log_odds.reshape(-1)
         flat[free] = np.maximum(flat[free] + self._miss, -self._clamp)
         self._frontier = None
