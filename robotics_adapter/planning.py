@@ -65,7 +65,7 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
     s = (start[0] + 1) * width + start[1] + 1
     g = (goal[0] + 1) * width + goal[1] + 1
     padded.flat[g] = False
-    blk = padded.ravel().tolist()
+    blk = bytearray(padded.ravel())  # (indexed as fast as a list of bools, built hundreds of times faster)
     gr, gc = divmod(g, width)
     straight = (1, -1, width, -width)
     diagonal = ((width + 1, 1, width), (width - 1, -1, width), (-width + 1, 1, -width), (-width - 1, -1, -width))
@@ -161,5 +161,5 @@ def segments_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray, ends: np.
     longest = float(np.hypot(delta[:, 0], delta[:, 1]).max()) if len(delta) else 0.0
     n = max(int(np.ceil(longest / (grid.cell_m * step_cells))), 1)
     s = np.linspace(0.0, 1.0, n + 1)
-    rows, cols = grid.to_cells(a + s[None, :, None] * delta[:, None, :])
+    rows, cols = grid.cells_of(a[0] + s[None, :] * delta[:, 0, None], a[1] + s[None, :] * delta[:, 1, None])
     return ~blocked[rows, cols].any(axis=1)
