@@ -131,6 +131,35 @@ def _upsets(cells: dict[tuple[str, int], dict[str, Any]], low: str, high: str, f
             f"last task found s | map covered s ({low} / {high}) |", "|---|---|---|---|---|---|---|---|---|", *rows]
 
 
+def _by_team(records: list[dict[str, Any]], methods: list[str], faults: list[int]) -> list[str]:
+    """Mean work time per method, team size and fault count (completed missions), the last fault count
+    over none, and each mean over the mean work bound of the same missions: where faults or the bound
+    weigh, by team size."""
+    found: dict[tuple[str, int, int], list[tuple[float, float | None]]] = {}
+    for r in records:
+        times, key = r.get("times") or {}, r["key"]
+        if not r.get("failed") and r.get("completed") and times.get("work_s") is not None:
+            found.setdefault((key["method"], key["team_size"], key["faults"]), []).append(
+                (times["work_s"], times.get("work_bound_s")))
+    sizes = sorted({n for _, n, _ in found})
+    if not sizes or len(faults) < 2:
+        return []
+    header = ("| method | robots | " + " | ".join(str(f) for f in faults) + f" | {faults[-1]} / {faults[0]} | "
+              + " | ".join(f"over bound, {f}" for f in faults) + " |")
+    lines = ["", f"By team size: mean work time (s), {faults[-1]} faults over {faults[0]}, and over the mean work "
+             "bound:", "", header, "|---|---|" + "---|" * (2 * len(faults) + 1)]
+    for method in methods:
+        for n in sizes:
+            cells = [found.get((method, n, f), []) for f in faults]
+            means = [_mean([w for w, _ in c]) if c else None for c in cells]
+            bound = [_mean([b or 0.0 for _, b in c]) if c and all(b for _, b in c) else None for c in cells]
+            trend = f"{means[-1] / means[0]:.2f}" if means[0] and means[-1] else "-"
+            over = [f"{m / b:.2f}" if m and b else "-" for m, b in zip(means, bound, strict=True)]
+            lines.append(f"| {method} | {n} | " + " | ".join(_part(m) for m in means) + f" | {trend} | "
+                         + " | ".join(over) + " |")
+    return lines
+
+
 def _part(value: float | None) -> str:
     return "-" if value is None else f"{value:.1f}"
 
@@ -189,6 +218,7 @@ def report(out: Path, *, picture: bool = True) -> str:
                         "straight from the base plus its duration; robotics_adapter.bounds):", cells, methods, faults,
                         lambda c: f"{c['mean'] / c['mean_work_bound']:.2f} ({c['mean_work_bound']:.1f})"
                         if c["work"] and c["mean_work_bound"] else "-")
+    lines += _by_team(records, methods, faults)
     lines += solver_table(records)
     if "ideal" in methods and "proposed" in methods:
         lines += _upsets(cells, "ideal", "proposed", faults)
