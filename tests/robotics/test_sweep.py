@@ -412,3 +412,19 @@ def test_the_report_says_why_proposed_beat_ideal_in_a_pair():
     assert lines[-1] == "| 0 | 3 | 4 | 47.2 | 37.2 | last task | 47.2 / 37.2 | 33.6 / 13.4 | 35.0 / 35.0 |"
     assert _upsets(summarise([record("ideal", 30.0, 30.0, 30.0, 5.0), record("proposed", 37.2, 37.2, 35.0, 13.4)]),
                    "ideal", "proposed", [0]) == []
+
+
+def test_the_report_shows_the_fault_trend_and_the_work_bound_by_team_size():
+    from robotics_adapter.sweep.report import _by_team
+
+    def record(n, faults, work, bound):
+        return {"key": {"team_size": n, "world": 0, "faults": faults, "method": "ideal"}, "completed": True,
+                "times": {"work_s": work, "work_bound_s": bound}}
+
+    records = [record(2, 0, 60.0, 30.0), record(2, 2, 120.0, 30.0), record(8, 0, 24.0, 20.0), record(8, 2, 25.0, 20.0),
+               {"key": {"team_size": 8, "world": 1, "faults": 2, "method": "ideal"}, "failed": True, "error": "x"}]
+    lines = _by_team(records, ["ideal"], [0, 2])
+    assert lines[-2:] == ["| ideal | 2 | 60.0 | 120.0 | 2.00 | 2.00 | 4.00 |",
+                          "| ideal | 8 | 24.0 | 25.0 | 1.04 | 1.20 | 1.25 |"]
+    no_bound = _by_team([{**r, "times": {"work_s": r["times"]["work_s"]}} for r in records[:2]], ["ideal"], [0, 2])
+    assert no_bound[-1] == "| ideal | 2 | 60.0 | 120.0 | 2.00 | - | - |"
