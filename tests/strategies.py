@@ -85,6 +85,22 @@ def static_formulas(atoms: tuple[s.Atom, ...] = ATOMS, agents: tuple[str, ...] =
     return formulas(atoms, agents, max_leaves=max_leaves, announcements=False)
 
 
+def shallow_formulas(atoms: tuple[s.Atom, ...] = ATOMS, agents: tuple[str, ...] = AGENTS,
+                     *, max_leaves: int = 6) -> st.SearchStrategy[s.Formula]:
+    """Formulas of the checker's fast path (del_core.explicit.shallow): the connectives and K, B, M, BM, KW,
+    with now and then an agent no model has."""
+    leaves = st.one_of(st.sampled_from(atoms), st.just(s.TOP), st.just(s.BOTTOM))
+    agent = st.sampled_from((*agents, "stranger"))
+    unary = (s.Knows, s.Believes, s.Possible, s.BelievesPossible, s.KnowsWhether)
+    binary = (s.And, s.Or, s.Implies, s.Iff)
+
+    def extend(children: st.SearchStrategy[s.Formula]) -> st.SearchStrategy[s.Formula]:
+        return st.one_of(children.map(s.Not), *(st.builds(op, children, children) for op in binary),
+                         *(st.builds(op, agent, children) for op in unary))
+
+    return st.recursive(leaves, extend, max_leaves=max_leaves)
+
+
 # -- random Kripke models ------------------------------------------------------------------------------
 
 @st.composite

@@ -30,6 +30,7 @@ from del_core.explicit.events import ActionStructure
 from del_core.explicit.kripke import KripkeStructure
 from del_core.explicit.product import full_product
 from del_core.explicit.relations import Relation, union_reachability
+from del_core.explicit.shallow import shallow_value
 from del_core.explicit.upgrades import upgraded
 from del_core.language import syntax as s
 
@@ -127,8 +128,13 @@ def evaluate(model: KripkeStructure, formula: s.Formula,
     """The truth value of ``formula`` at every world of ``model``, as a boolean vector.
 
     ``actions`` names the action models that ``[name] phi`` refers to; actions that a given action
-    needs (a composed action refers to its first part) are added automatically.
+    needs (a composed action refers to its first part) are added automatically. Small static formulas
+    take the fast path of :mod:`del_core.explicit.shallow` (same answers, without the labelling's set-up).
     """
+    if not actions:
+        value = shallow_value(model, formula)
+        if value is not None:
+            return value
     actions = _with_requirements(actions or {})
     _check_vocabulary(model, formula, actions)
     return _Evaluator(model, actions).run(formula)
