@@ -298,7 +298,9 @@ class KripkeStructure:
             return self
         seed = np.zeros(self.size, dtype=bool)
         seed[origin] = True
-        relations = list(self._knowledge.values()) + [self.belief(a) for a in self._agents]
+        # belief derived from ranks is part of knowledge and adds no step; agents sharing a relation share it
+        steps = [*self._knowledge.values(), *self._belief.values()]
+        relations = list({id(r): r for r in steps}.values())
         if self.size <= DENSE_LIMIT:  # small models: a dense fixed point beats building sparse graphs
             reached = dense_closure(dense_union(relations, self.size), seed)
             return self if reached.all() else self.restrict(reached)

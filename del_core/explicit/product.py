@@ -56,10 +56,25 @@ class _PairNames(Sequence[str]):
 
 
 def _dense(ranks: np.ndarray | None, size: int) -> np.ndarray:
-    """Ranks renumbered 0, 1, 2... in the same order (so lexicographic products cannot overflow)."""
+    """Ranks renumbered 0, 1, 2... in the same order (so lexicographic products cannot overflow).
+
+    Ranks spanning a short range (the usual case) are renumbered through a table of the values present,
+    with no sort: the same numbers as ``np.unique(ranks, return_inverse=True)[1]``.
+    """
     if ranks is None:
         return np.zeros(size, dtype=np.int64)
-    return np.unique(ranks, return_inverse=True)[1].reshape(-1).astype(np.int64)
+    low = int(ranks.min()) if ranks.size else 0
+    shifted = ranks - low
+    span = int(shifted.max()) + 1 if ranks.size else 0
+    if not span or span > 4 * ranks.size + 64:
+        return np.unique(ranks, return_inverse=True)[1].reshape(-1).astype(np.int64)
+    table = np.cumsum(np.bincount(shifted, minlength=span) > 0, dtype=np.int64) - 1
+    return table[shifted]
+
+
+def _content(ranks: np.ndarray | None) -> bytes | None:
+    """A rank vector's content (both models and actions keep ranks as int64)."""
+    return None if ranks is None else ranks.tobytes()
 
 
 def _event_belief(action: ActionStructure, agent: str) -> Relation:
@@ -83,16 +98,14 @@ def full_product(model: M, action: ActionStructure, truth: Mapping[Formula, np.n
     pair_index = np.full((n, m), -1, dtype=np.int64)
     pair_index[world_of, event_of] = np.arange(world_of.size)
 
-    valuation: dict = {}
-    assigned = action.assigned_atoms()
-    for atom in set(model.atoms) | assigned:
-        vec = model.truth(atom)[world_of]
-        for e in range(m):
-            post = action.postcondition(e).get(atom)
-            if post is not None:
-                at_e = event_of == e
-                vec[at_e] = truth[post][world_of[at_e]]
-        valuation[atom] = vec
+    valuation: dict = {atom: model.truth(atom)[world_of] for atom in set(model.atoms) | action.assigned_atoms()}
+    for e in range(m):
+        post = action.postcondition(e)
+        if post:
+            at_e = event_of == e
+            rows = world_of[at_e]
+            for atom, formula in post.items():
+                valuation[atom][at_e] = truth[formula][rows]
 
     # Agents that share their world relation and event relation (the "others" of a private event, say)
     # share the product too: it is computed once per distinct pair of objects.
@@ -108,7 +121,7 @@ def full_product(model: M, action: ActionStructure, truth: Mapping[Formula, np.n
     knowledge = {a: product(model.knowledge(a), action.relation(a)) for a in model.agents}
     belief = {}
     plausibility = {}
-    ranks_made: dict[tuple[int, int], np.ndarray] = {}
+    ranks_made: dict[tuple[bytes | None, bytes | None], np.ndarray] = {}  # by content: agents often agree
     for agent in model.agents:
         explicit = model.explicit_belief(agent)
         world_ranks = model.plausibility(agent)
@@ -116,12 +129,13 @@ def full_product(model: M, action: ActionStructure, truth: Mapping[Formula, np.n
         if explicit is not None:
             belief[agent] = product(explicit, _event_belief(action, agent))
         elif world_ranks is not None or event_ranks is not None:
-            key = (id(world_ranks), id(event_ranks))
-            if key not in ranks_made:
+            key = (_content(world_ranks), _content(event_ranks))
+            made = ranks_made.get(key)
+            if made is None:
                 wr = _dense(world_ranks, n)
                 er = _dense(event_ranks, m)
-                ranks_made[key] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
-            plausibility[agent] = ranks_made[key]
+                made = ranks_made[key] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
+            plausibility[agent] = made
 
     designated_world = np.zeros(n, dtype=bool)
     designated_world[model.designated_indices] = True
