@@ -20,10 +20,13 @@ objects, never read from elsewhere).
 from __future__ import annotations
 
 import hashlib
+import io
 import pickle
 import zlib
 from collections import OrderedDict
 from typing import Any
+
+import numpy as np
 
 __all__ = ["ModelArchive"]
 
@@ -49,7 +52,9 @@ class ModelArchive:
 
     def put(self, model: Any) -> bytes:
         """Archive ``model`` (once per content) and return its digest."""
-        raw = pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL)
+        buffer = io.BytesIO()
+        _Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(model)
+        raw = buffer.getvalue()
         digest = hashlib.blake2b(raw, digest_size=16).digest()
         key = self._keys.setdefault(digest, digest)  # one digest object per content: callers keep many
         if key not in self._blobs:
@@ -73,3 +78,17 @@ class ModelArchive:
         self._decoded.move_to_end(key)
         while len(self._decoded) > self._limit:
             self._decoded.popitem(last=False)
+
+
+class _Pickler(pickle.Pickler):
+    """Pickles plain numpy arrays as their dtype, shape and bytes (numpy's own reduction costs several times
+    more for the many small arrays of a model); they come back read-only, as models keep them."""
+
+    def reducer_override(self, obj: Any) -> Any:
+        if type(obj) is np.ndarray and obj.flags.c_contiguous and not obj.dtype.hasobject:
+            return _array, (obj.dtype.str, obj.shape, obj.tobytes())
+        return NotImplemented
+
+
+def _array(dtype: str, shape: tuple[int, ...], data: bytes) -> np.ndarray:
+    return np.frombuffer(data, dtype=np.dtype(dtype)).reshape(shape)

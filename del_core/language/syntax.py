@@ -136,6 +136,8 @@ class Formula(Node):
     # -- value semantics (hash and equality: Node's) --------------------------------------------
     def __reduce__(self) -> tuple[Any, ...]:
         # Pickle and copy as a flat table of the distinct nodes, children first: safe at any depth.
+        if not self.children():  # a leaf (an atom, mostly): its one-row table without the walk
+            return (_rebuild, (((type(self), self._label(), ()),),))
         nodes = list(walk(self))
         index = {node: i for i, node in enumerate(nodes)}
         table = tuple((type(n), n._label(), tuple(index[c] for c in n.children())) for n in nodes)
