@@ -35,7 +35,7 @@ import numpy as np
 
 from del_core.errors import ModelError
 from del_core.explicit.kripke import KripkeStructure
-from del_core.explicit.relations import BlockRelation
+from del_core.explicit.relations import BlockRelation, dense_ranks
 
 __all__ = ["agent_view", "first_order_form", "actual_world"]
 
@@ -67,11 +67,12 @@ def first_order_form(model: M) -> M:
     no two worlds with one valuation that some agent's cell of the actual world could merge."""
     actual = actual_world(model)
     atoms = sorted(model.atoms, key=str)
-    table = np.stack([model.truth(a) for a in atoms], axis=1) if atoms else np.zeros((model.size, 0), dtype=bool)
-    _, first, kind = np.unique(table, axis=0, return_index=True, return_inverse=True)
-    kind = kind.reshape(-1)
+    first, kind = _valuation_kinds(model, atoms)
     cells = {a: _cell(model, a, actual) for a in model.agents}
-    used = np.unique(np.concatenate([kind[c] for c in cells.values()]))
+    seen = np.zeros(first.size, dtype=bool)
+    for cell in cells.values():
+        seen[kind[cell]] = True
+    used = np.flatnonzero(seen)
     if used.size == model.size:
         return model
     new_of = np.full(first.size, -1, dtype=np.int64)
@@ -79,19 +80,40 @@ def first_order_form(model: M) -> M:
     knowledge: dict[str, BlockRelation] = {}
     plausibility: dict[str, np.ndarray] = {}
     shared: dict[bytes, BlockRelation] = {}
+    made: dict[tuple[int, int], tuple[BlockRelation, np.ndarray | None]] = {}  # agents sharing relation and ranks
     for agent, cell in cells.items():
-        inside = np.zeros(used.size, dtype=bool)
-        inside[new_of[kind[cell]]] = True
-        labels = (~inside).astype(np.int64)
-        knowledge[agent] = shared.setdefault(labels.tobytes(), BlockRelation(labels))
         ranks = model.plausibility(agent)
-        if ranks is not None:
-            best = np.full(used.size, np.iinfo(np.int64).max, dtype=np.int64)
-            np.minimum.at(best, new_of[kind[cell]], ranks[cell])
-            dense = np.zeros(used.size, dtype=np.int64)
-            dense[inside] = np.unique(best[inside], return_inverse=True)[1].reshape(-1)
+        key = (id(model.knowledge(agent)), id(ranks))
+        if key not in made:
+            inside = np.zeros(used.size, dtype=bool)
+            inside[new_of[kind[cell]]] = True
+            labels = (~inside).astype(np.int64)
+            dense = None
+            if ranks is not None:
+                best = np.full(used.size, np.iinfo(np.int64).max, dtype=np.int64)
+                np.minimum.at(best, new_of[kind[cell]], ranks[cell])
+                dense = np.zeros(used.size, dtype=np.int64)
+                dense[inside] = dense_ranks(best[inside])
+            made[key] = (shared.setdefault(labels.tobytes(), BlockRelation(labels)), dense)
+        knowledge[agent], dense = made[key]
+        if dense is not None:
             plausibility[agent] = dense
     representatives = first[used]
     valuation = {a: model.truth(a)[representatives] for a in atoms}
     names = [model.worlds[int(i)] for i in representatives]
     return type(model)(names, model.agents, valuation, knowledge, [int(new_of[kind[actual]])], plausibility)
+
+
+def _valuation_kinds(model: KripkeStructure, atoms: list) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct valuations over ``atoms``, sorted as bool rows: each one's first world, and each world's
+    valuation (``np.unique(rows, axis=0)``'s index and inverse, through one integer per row when they fit)."""
+    if 0 < len(atoms) <= 62:  # first atom the most significant bit: the rows' order
+        weights = np.left_shift(1, np.arange(len(atoms) - 1, -1, -1, dtype=np.int64))
+        keys = np.zeros(model.size, dtype=np.int64)
+        for atom, weight in zip(atoms, weights.tolist(), strict=True):
+            keys[model.truth(atom)] += weight
+        _, first, kind = np.unique(keys, return_index=True, return_inverse=True)
+        return first, kind.reshape(-1)
+    table = np.stack([model.truth(a) for a in atoms], axis=1) if atoms else np.zeros((model.size, 0), dtype=bool)
+    _, first, kind = np.unique(table, axis=0, return_index=True, return_inverse=True)
+    return first, kind.reshape(-1)

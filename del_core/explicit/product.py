@@ -30,7 +30,7 @@ import numpy as np
 
 from del_core.explicit.events import ActionStructure
 from del_core.explicit.kripke import KripkeStructure
-from del_core.explicit.relations import Relation, product_relation
+from del_core.explicit.relations import Relation, dense_ranks, product_relation
 from del_core.language.syntax import Formula
 
 __all__ = ["full_product"]
@@ -56,20 +56,8 @@ class _PairNames(Sequence[str]):
 
 
 def _dense(ranks: np.ndarray | None, size: int) -> np.ndarray:
-    """Ranks renumbered 0, 1, 2... in the same order (so lexicographic products cannot overflow).
-
-    Ranks spanning a short range (the usual case) are renumbered through a table of the values present,
-    with no sort: the same numbers as ``np.unique(ranks, return_inverse=True)[1]``.
-    """
-    if ranks is None:
-        return np.zeros(size, dtype=np.int64)
-    low = int(ranks.min()) if ranks.size else 0
-    shifted = ranks - low
-    span = int(shifted.max()) + 1 if ranks.size else 0
-    if not span or span > 4 * ranks.size + 64:
-        return np.unique(ranks, return_inverse=True)[1].reshape(-1).astype(np.int64)
-    table = np.cumsum(np.bincount(shifted, minlength=span) > 0, dtype=np.int64) - 1
-    return table[shifted]
+    """Ranks renumbered 0, 1, 2... in the same order (so lexicographic products cannot overflow)."""
+    return np.zeros(size, dtype=np.int64) if ranks is None else dense_ranks(ranks)
 
 
 def _content(ranks: np.ndarray | None) -> bytes | None:

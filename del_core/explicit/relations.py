@@ -30,7 +30,7 @@ if TYPE_CHECKING:  # scipy.sparse is imported where a sparse matrix is built: a 
     from scipy import sparse
 
 __all__ = ["Relation", "BlockRelation", "EdgeRelation", "FrameProperties", "union_reachability", "product_relation",
-           "dense_matrix", "dense_union", "dense_closure"]
+           "dense_matrix", "dense_union", "dense_closure", "dense_ranks"]
 
 Mask = np.ndarray  # bool vector over worlds
 Index = np.ndarray  # int64 vector
@@ -520,6 +520,23 @@ def dense_closure(adjacency: np.ndarray, start: Mask) -> Mask:
         if np.array_equal(grown, reached):
             return reached
         reached = grown
+
+
+def dense_ranks(values: Index) -> Index:
+    """Integers renumbered 0, 1, 2... in the same order: ``np.unique(values, return_inverse=True)[1]``,
+    through a table of the values present (no sort) when they span a short range.
+
+    >>> dense_ranks(np.array([7, 3, 7, 9])).tolist()
+    [1, 0, 1, 2]
+    """
+    if values.size:
+        low = int(values.min())
+        span = int(values.max()) - low + 1
+        if span <= 4 * values.size + 64:
+            shifted = values - low
+            table = np.cumsum(np.bincount(shifted, minlength=span) > 0, dtype=np.int64) - 1
+            return table[shifted]
+    return np.unique(values, return_inverse=True)[1].reshape(-1).astype(np.int64)
 
 
 def _dense_reachability(relations: list[Relation], bad: Mask, alive: Mask | None) -> Mask:

@@ -79,3 +79,22 @@ def test_dense_bisimulation_refinement_equals_the_hashed_one(model):
     assert len(dense) == len(hashed)
     for a, b in zip(dense, hashed, strict=True):  # one bijection between block ids per round
         assert len(set(zip(a.tolist(), b.tolist(), strict=True))) == len(set(a.tolist())) == len(set(b.tolist()))
+
+
+@given(st.lists(st.integers(-5, 5) | st.integers(-2**40, 2**40), max_size=12))
+def test_dense_ranks_equal_the_inverse_of_unique(values):
+    array = np.array(values, dtype=np.int64)
+    expected = np.unique(array, return_inverse=True)[1].reshape(-1)
+    assert relations.dense_ranks(array).tolist() == expected.tolist()
+
+
+@settings(max_examples=100, deadline=None)
+@given(kripke_models(max_worlds=9))
+def test_valuation_kinds_equal_unique_rows(model):
+    from del_core.explicit.pointed import _valuation_kinds
+
+    atoms = sorted(model.atoms, key=str)
+    table = np.stack([model.truth(a) for a in atoms], axis=1)
+    _, first, kind = np.unique(table, axis=0, return_index=True, return_inverse=True)
+    got_first, got_kind = _valuation_kinds(model, atoms)
+    assert got_first.tolist() == first.tolist() and got_kind.tolist() == kind.reshape(-1).tolist()
