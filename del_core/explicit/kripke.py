@@ -97,10 +97,10 @@ class KripkeStructure:
             self._require_agent(agent, "plausibility")
             if agent in self._belief:
                 raise ModelError(f"agent {agent!r} has both plausibility ranks and a belief relation")
-            vec = np.asarray(ranks)
-            if vec.shape != (n,) or not np.issubdtype(vec.dtype, np.integer):
-                raise ModelError(f"plausibility of {agent!r} must be one integer per world")
-            if id(ranks) not in converted:
+            if id(ranks) not in converted:  # (a shared array is checked once)
+                vec = np.asarray(ranks)
+                if vec.shape != (n,) or not (vec.dtype.kind in "iu" or np.issubdtype(vec.dtype, np.integer)):
+                    raise ModelError(f"plausibility of {agent!r} must be one integer per world")
                 vec = vec.astype(np.int64)
                 vec.setflags(write=False)
                 converted[id(ranks)] = vec

@@ -110,6 +110,15 @@ def full_product(model: M, action: ActionStructure, truth: Mapping[Formula, np.n
     belief = {}
     plausibility = {}
     ranks_made: dict[tuple[bytes | None, bytes | None], np.ndarray] = {}  # by content: agents often agree
+    densified: dict[tuple[bytes | None, int], np.ndarray] = {}
+
+    def dense(ranks: np.ndarray | None, size: int) -> np.ndarray:
+        key = (_content(ranks), size)
+        found = densified.get(key)
+        if found is None:
+            found = densified[key] = _dense(ranks, size)
+        return found
+
     for agent in model.agents:
         explicit = model.explicit_belief(agent)
         world_ranks = model.plausibility(agent)
@@ -120,8 +129,8 @@ def full_product(model: M, action: ActionStructure, truth: Mapping[Formula, np.n
             key = (_content(world_ranks), _content(event_ranks))
             made = ranks_made.get(key)
             if made is None:
-                wr = _dense(world_ranks, n)
-                er = _dense(event_ranks, m)
+                wr = dense(world_ranks, n)
+                er = dense(event_ranks, m)
                 made = ranks_made[key] = er[event_of] * (int(wr.max()) + 1) + wr[world_of]  # action priority
             plausibility[agent] = made
 
