@@ -99,7 +99,7 @@ def test_s5_updated_with_s5_stays_s5(model, action):
 
 @given(kripke_models(max_worlds=6), formulas(max_leaves=6))
 def test_contraction_preserves_truth_and_is_idempotent(model, formula):
-    ids = bisimulation_classes(model)
+    ids = bisimulation_classes(model, equal_ranks=True)  # the contraction's classes (finer with ranks off partitions)
     small = bisimulation_contraction(model)
     vector = model.truth_vector(formula)
     small_vector = small.truth_vector(formula)
