@@ -50,7 +50,7 @@ from del_core.explicit.relations import BlockRelation
 from del_core.explicit.update import product_update
 from del_core.language.parsing import as_formula
 from del_core.language.syntax import BOTTOM, TOP, Atom, Formula, Not, conjunction
-from robotics_adapter.epistemic.atoms import STATUSES, done, present, status, track
+from robotics_adapter.epistemic.atoms import STATUSES, done, present
 from robotics_adapter.epistemic.vocabulary import Fact, GroundingError, UnknownAtomError, Vocabulary, is_task
 
 __all__ = ["TeamModel", "TeamSnapshot", "Answers", "prior", "FLATTEN_ABOVE"]
@@ -219,8 +219,8 @@ class TeamModel(Vocabulary):
             if statuses[robot] not in STATUSES:
                 raise UnknownAtomError(f"unknown status {statuses[robot]!r}: one of {', '.join(STATUSES)}")
             b = tracks.get(robot, 1)
-            valuation = {status(robot, s): np.array([s == statuses[robot]]) for s in STATUSES}
-            valuation.update({track(robot, k): np.array([k == b]) for k in range(1, self.n_particles + 1)})
+            valuation = {self._status(robot, s): np.array([s == statuses[robot]]) for s in STATUSES}
+            valuation.update({self._track(robot, k): np.array([k == b]) for k in range(1, self.n_particles + 1)})
             components[robot] = KripkeModel([robot], self.robots, valuation, blocks, [0])
         finished = set(done_tasks)
         for task in dict.fromkeys([*present_tasks, *finished]):
@@ -325,8 +325,8 @@ class TeamModel(Vocabulary):
     def _lose_sight(self, robot: str, watchers: Sequence[str], first: int) -> ActionModel:
         n = self.n_particles
         outcomes: list[dict[Atom, Formula]] = [
-            {track(robot, k): TOP if k == b else BOTTOM for k in range(1, n + 1)} for b in range(first, n + 1)]
-        outcomes.append({track(robot, k): BOTTOM for k in range(1, n + 1)})
+            {self._track(robot, k): TOP if k == b else BOTTOM for k in range(1, n + 1)} for b in range(first, n + 1)]
+        outcomes.append({self._track(robot, k): BOTTOM for k in range(1, n + 1)})
         return lose_sight(watchers, outcomes, keepers=[robot], name="lose_contact")
 
     def _require_true(self, key: str, literals: Sequence[tuple[Atom, bool]], what: str) -> None:

@@ -58,6 +58,8 @@ class Vocabulary:
         self.robots: tuple[str, ...] = names
         self.n_particles = n_particles
         self._keys_of: dict[Formula, tuple[str, ...]] = {}  # formula -> the components it mentions
+        self._atoms: dict[tuple[str, str, object, type], Atom] = {}  # one node per robot atom: equal atoms met
+        # in models and actions are then one object (dict lookups stop at identity; no node built again)
 
     def component_of(self, atom: Atom) -> str:
         """The component ``atom`` belongs to: a robot's or a task's name."""
@@ -88,10 +90,18 @@ class Vocabulary:
         raise UnknownAtomError(f"unknown atom {atom}: {self._vocabulary()}")
 
     def _track(self, robot: str, b: int) -> Atom:
-        return track(robot, b)
+        key = ("track", robot, b, type(b))
+        found = self._atoms.get(key)
+        if found is None:
+            found = self._atoms[key] = track(robot, b)
+        return found
 
     def _status(self, robot: str, status: str) -> Atom:
-        return Atom("status", (robot, status))
+        key = ("status", robot, status, type(status))
+        found = self._atoms.get(key)
+        if found is None:
+            found = self._atoms[key] = Atom("status", (robot, status))
+        return found
 
     def _literal(self, fact: Fact) -> tuple[str, Atom, bool]:
         """``(component, atom, positive)`` of a literal ``atom`` or ``~atom``."""
