@@ -97,10 +97,10 @@ class KripkeStructure:
             self._require_agent(agent, "plausibility")
             if agent in self._belief:
                 raise ModelError(f"agent {agent!r} has both plausibility ranks and a belief relation")
-            vec = np.asarray(ranks)
-            if vec.shape != (n,) or not np.issubdtype(vec.dtype, np.integer):
-                raise ModelError(f"plausibility of {agent!r} must be one integer per world")
-            if id(ranks) not in converted:
+            if id(ranks) not in converted:  # (a shared array is checked once)
+                vec = np.asarray(ranks)
+                if vec.shape != (n,) or not (vec.dtype.kind in "iu" or np.issubdtype(vec.dtype, np.integer)):
+                    raise ModelError(f"plausibility of {agent!r} must be one integer per world")
                 vec = vec.astype(np.int64)
                 vec.setflags(write=False)
                 converted[id(ranks)] = vec
@@ -298,7 +298,9 @@ class KripkeStructure:
             return self
         seed = np.zeros(self.size, dtype=bool)
         seed[origin] = True
-        relations = list(self._knowledge.values()) + [self.belief(a) for a in self._agents]
+        # belief derived from ranks is part of knowledge and adds no step; agents sharing a relation share it
+        steps = [*self._knowledge.values(), *self._belief.values()]
+        relations = list({id(r): r for r in steps}.values())
         if self.size <= DENSE_LIMIT:  # small models: a dense fixed point beats building sparse graphs
             reached = dense_closure(dense_union(relations, self.size), seed)
             return self if reached.all() else self.restrict(reached)
