@@ -20,6 +20,7 @@ from del_core.errors import ConfigError
 from robotics_adapter import MissionResult, load_scenario, run_mission
 from robotics_adapter.config import scenario_from_dict
 from robotics_adapter.controller import Event
+from tests.robotics.stories import story
 
 MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
 
@@ -32,15 +33,11 @@ def reading(request: pytest.FixtureRequest) -> str:
     return str(request.param)
 
 
-_RUNS: dict[str, MissionResult] = {}
-
-
 def _story(name: str, reading: str) -> MissionResult:
-    """The story run once (the sound reading), asked in ``reading``; ``test_both_readings_give_the_same_mission``
-    runs one story in the paper's reading too (``benchmarks/readings_agree.py`` runs 60 missions both ways)."""
-    if name not in _RUNS:
-        _RUNS[name] = run_mission(load_scenario(MISSIONS / f"{name}.toml"), "proposed")
-    return _RUNS[name].in_reading(reading)
+    """The story run once per session (the sound reading, :func:`tests.robotics.stories.story`), asked in
+    ``reading``; ``test_both_readings_give_the_same_mission`` runs one story in the paper's reading too
+    (``benchmarks/readings_agree.py`` runs 60 missions both ways)."""
+    return story(name).in_reading(reading)
 
 
 @pytest.fixture(scope="module")
@@ -299,6 +296,6 @@ def test_asking_bad_questions_is_a_clear_error(one_task: MissionResult) -> None:
         one_task.ask("uav1", 1.0, "K[uav1] flying(uav1)")
 
 
-def test_same_seed_same_story_byte_for_byte(one_task: MissionResult) -> None:
+def test_same_seed_same_story_byte_for_byte() -> None:
     again = run_mission(load_scenario(MISSIONS / "one_task.toml"), "proposed")
-    assert again.to_json(reproducible=True) == one_task.to_json(reproducible=True)
+    assert again.to_json(reproducible=True) == story("one_task").to_json(reproducible=True)

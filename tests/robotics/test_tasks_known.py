@@ -4,7 +4,6 @@ done it stops exploring and goes home, in every method; a wrong count is refused
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import pytest
 
@@ -12,8 +11,9 @@ from del_core.errors import ConfigError
 from epiplan.cli import main
 from robotics_adapter import run_mission
 from robotics_adapter.config import load_scenario, scenario_from_dict
+from tests.robotics.stories import MISSIONS, story
 
-ONE_TASK = Path(__file__).resolve().parents[2] / "examples" / "missions" / "one_task.toml"
+ONE_TASK = MISSIONS / "one_task.toml"
 
 
 def test_a_count_that_is_not_the_scenarios_is_refused_naming_the_key():
@@ -32,7 +32,7 @@ def test_the_command_line_says_which_option_is_wrong(capsys):
 def test_the_one_task_story_ends_soon_after_its_task():
     scenario = load_scenario(ONE_TASK)
     assert scenario.tasks_known == 1
-    known = run_mission(scenario, "proposed")
+    known = story("one_task")  # the same scenario file, run once per session
     unknown = run_mission(dataclasses.replace(scenario, tasks_known=None), "proposed")
     (task,) = known.tasks
     assert known.completed and task.completed_at_s is not None

@@ -1,7 +1,8 @@
 """The robot team on the symbolic backend: the joint state of all components, one belief structure,
 answers every question of the story missions exactly as the factored explicit state does.
 
-The three stories run once with the proposed method (shared with ``test_missions_scripted.py``).
+The three stories run once per session with the proposed method (``tests/robotics/stories.py``, shared with
+``test_missions_scripted.py``).
 Asked are the README's one-task questions, the questions the story tests ask, in both readings of
 ``K``, and random
 belief questions (every operator, announcements and upgrades inside, over three components) at random
@@ -22,16 +23,16 @@ from robotics_adapter.epistemic.atoms import done, present, status, track
 from robotics_adapter.epistemic.symbolic import TeamStructure, mission_structure, team_structure
 from robotics_adapter.epistemic.team import TeamModel
 from robotics_adapter.epistemic.vocabulary import UnknownAtomError
+from tests.robotics.stories import story
 from tests.robotics.test_missions_scripted import _events, _first
-from tests.robotics.test_missions_scripted import _story as _scripted_story
 from tests.strategies import formulas
 
 Question = tuple[str, float, str]
 
 
 def _story(name: str) -> MissionResult:
-    """The story as ``test_missions_scripted.py`` runs it (once per session, shared with those tests)."""
-    return _scripted_story(name, "sound")
+    """The story as ``test_missions_scripted.py`` asks it (run once per session, shared with those tests)."""
+    return story(name)
 
 
 def _one_task(r: MissionResult) -> Iterator[Question]:
