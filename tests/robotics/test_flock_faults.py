@@ -5,29 +5,57 @@ stall in complete."""
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import networkx as nx
 import pytest
 
 from epiplan.sim import why_not_completed
 from robotics_adapter import run_mission
+from robotics_adapter.comms import edges
 from robotics_adapter.config import Scenario, load_scenario
+from robotics_adapter.controller import Command
 from robotics_adapter.methods import make_controller, method_scenario
 from robotics_adapter.results import MissionResult
-from robotics_adapter.simulator import Frame, Simulator
+from robotics_adapter.simulator import Simulator, StepResult
 
 MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
 LEAVE_BELOW = 0.5  # FlockController's default
 
 
-def _flock(scenario: Scenario) -> tuple[MissionResult, list[Frame]]:
-    """The flock's mission and a frame of every step."""
-    simulator = Simulator(method_scenario("flock", scenario), frame_every_s=scenario.dt_s)
-    return simulator.run(make_controller("flock")), simulator.frames
+class Links(NamedTuple):
+    """Of a frame, what these tests look at: the time, the communication links and the speed factors."""
+
+    time_s: float
+    links: tuple[tuple[int, int], ...]
+    speed_factors: tuple[float, ...]
 
 
-def _members_connected_on_every_step(frames: list[Frame]) -> bool:
+def _flock(scenario: Scenario) -> tuple[MissionResult, list[Links]]:
+    """The flock's mission and its links at the start and after every step (what a simulator ``Frame`` of every
+    step holds of them, without a frame's frontier, Voronoi cells and routes)."""
+    simulator = Simulator(method_scenario("flock", scenario))
+    frames: list[Links] = []
+
+    def record() -> None:
+        frames.append(Links(simulator.time_s, tuple(edges(simulator.adjacency)),
+                            tuple(float(f) for f in simulator.speed_factor)))
+
+    step = simulator.step
+
+    def step_and_record(commands: Sequence[Command]) -> StepResult:
+        outcome = step(commands)
+        record()
+        return outcome
+
+    record()
+    simulator.step = step_and_record  # type: ignore[method-assign]
+    return simulator.run(make_controller("flock")), frames
+
+
+def _members_connected_on_every_step(frames: list[Links]) -> bool:
     """Whether, at every step, the robots still at LEAVE_BELOW of their speed or more are connected by links
     among themselves."""
     for frame in frames:
