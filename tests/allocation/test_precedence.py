@@ -22,6 +22,7 @@ from robotics_adapter.allocation import (
     random_problem,
     solve_exact,
 )
+from robotics_adapter.allocation.branch_bound import solve_branch_bound
 from robotics_adapter.allocation.compiled import compile_problem, plans_of
 from robotics_adapter.allocation.cpsat import cpsat_available, solve_cpsat
 from robotics_adapter.allocation.objective import simulate
@@ -95,10 +96,15 @@ def test_solvers_against_brute_force(seed):
     best = brute_force(problem)
     assert best < problem.penalty
     assert solve_exact(problem).cost == pytest.approx(best)
-    assert solve_exact(problem, method="branch-and-bound").cost == pytest.approx(best)
-    for found in (allocate(problem, seed=seed), allocate_paper_ga(problem, seed=seed)):
+    ga = allocate(problem, seed=seed)
+    for found in (ga, allocate_paper_ga(problem, seed=seed)):
         assert found.feasible and found.cost >= best - 1e-9
         assert reference(problem, found.steps()) == (pytest.approx(found.cost), 0)
+    # the branch and bound from the GA's plan, as solve_exact starts it (which runs the GA again: a few seeds)
+    searched = solve_branch_bound(problem, initial=ga)
+    assert searched.proven and searched.allocation.cost == pytest.approx(best)
+    if seed % 10 == 0:
+        assert solve_exact(problem, method="branch-and-bound").cost == pytest.approx(best)
     if cpsat_available() and seed % 5 == 0:
         assert solve_cpsat(problem).allocation.cost == pytest.approx(best, abs=1e-2)
 
