@@ -23,7 +23,8 @@ def test_evaluate_agrees_with_the_reference_on_arbitrary_plans(data):
 
 
 @given(problems(), seeds)
-def test_allocation_is_feasible_when_possible_scored_right_and_the_same_for_a_seed(problem, seed):
+def test_allocation_is_feasible_when_possible_scored_right_the_same_for_a_seed_and_never_beats_the_exact(
+        problem, seed):
     a = allocate(problem, seed=seed)
     assert allocate(problem, seed=seed).to_json() == a.to_json()  # (nan-safe)
     cost, violations = reference(problem, a.steps())
@@ -32,6 +33,11 @@ def test_allocation_is_feasible_when_possible_scored_right_and_the_same_for_a_se
     assert bool(a.reasons) == (not a.feasible)
     assert a.cost <= a.warm_start_cost
     assert sum(a.makespans.values()) == pytest.approx(a.cost - problem.penalty * a.violations)
+    if len(problem.robots) <= 3 and len(problem.tasks) <= 3:  # small enough to enumerate: the optimum
+        exact = solve_exact(problem)
+        assert exact.cost == pytest.approx(reference(problem, exact.steps())[0])
+        assert exact.feasible == (not problem.infeasibility_reasons())
+        assert exact.cost <= a.cost + 1e-9 * max(1.0, exact.cost)
 
 
 @given(problems(feasible=True), seeds)
@@ -41,11 +47,3 @@ def test_algorithm_1_always_builds_feasible_plans(problem, seed):
         columns = feasible_solution(compiled, rng)
         steps = {r.id: [compiled.column_step(c) for c in cols] for r, cols in zip(problem.robots, columns, strict=True)}
         assert reference(problem, steps)[1] == 0
-
-
-@given(problems(max_robots=3, max_tasks=3), seeds)
-def test_exact_solver_is_never_beaten_by_the_ga(problem, seed):
-    exact = solve_exact(problem)
-    assert exact.cost == pytest.approx(reference(problem, exact.steps())[0])
-    assert exact.feasible == (not problem.infeasibility_reasons())
-    assert exact.cost <= allocate(problem, seed=seed).cost + 1e-9 * max(1.0, exact.cost)
