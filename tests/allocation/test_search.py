@@ -19,6 +19,7 @@ from robotics_adapter.allocation import (
     solve_exact,
 )
 from robotics_adapter.allocation.compiled import compile_problem, plans_of
+from robotics_adapter.allocation.cpsat import solve_cpsat
 from robotics_adapter.allocation.instances import mission_problem
 from robotics_adapter.allocation.local_search import costs_of, descend, kick, moves, neighbours
 from robotics_adapter.allocation.warmstart import feasible_solution
@@ -158,7 +159,9 @@ ortools = pytest.importorskip("ortools")
 @given(problems(max_robots=3, max_tasks=3, feasible=True))
 def test_cp_sat_agrees_with_enumeration(problem):
     enumerated = solve_exact(problem, method="enumerate")
-    constrained = solve_exact(problem, method="cp-sat")
+    found = solve_cpsat(problem, time_limit_s=60.0)  # (solve_exact's cp-sat route, from a GA plan: below)
+    assert found.proven
+    constrained = found.allocation
     tolerance = 1e-3 * (len(problem.tasks) + len(problem.robots)) * 4  # times are rounded to 1 ms
     assert constrained.cost == pytest.approx(enumerated.cost, abs=tolerance)
     assert constrained.cost == pytest.approx(reference(problem, constrained.steps())[0])
