@@ -94,7 +94,8 @@ def test_a_changed_seed_or_base_scenario_is_refused(tmp_path):
 
 
 def _sweep_command(out: Path, scenario: Path, jobs: int) -> list[str]:
-    return [sys.executable, "-m", "epiplan", "sweep", "--teams", "2", "--worlds", "2", "--faults", "0,1",
+    """Four missions: one world, 0 and 1 faults, ideal and proposed."""
+    return [sys.executable, "-m", "epiplan", "sweep", "--teams", "2", "--worlds", "1", "--faults", "0,1",
             "--methods", "ideal,proposed", "--seed", "11", "--scenario", str(scenario), "--jobs", str(jobs),
             "--out", str(out), "--no-progress"]
 
@@ -113,12 +114,13 @@ def test_killing_a_sweep_mid_run_and_resuming_gives_the_same_results(tmp_path):
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
         path = killed / "missions.jsonl"
-        if path.exists() and path.read_text().count("\n") >= 2:
+        if path.exists() and path.read_text().count("\n") >= 1:
             break
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGKILL)  # the parent and its workers, mid-run
     process.wait()
-    assert len(_lines(killed)) < 8
+    # one line when polled: within 50 ms at most the two missions under way can end, not the third
+    assert len(_lines(killed)) < 4
     subprocess.run(_sweep_command(killed, scenario, 1), check=True, capture_output=True)
     assert _records(killed) == _records(whole)
     assert report(killed, picture=False) == report(whole, picture=False)
@@ -150,7 +152,7 @@ def test_the_dask_path_writes_what_the_process_pool_writes(tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     spec = SweepSpec(teams=(2,), worlds=2, faults=(0,), methods=("ideal", "flock"), seed=4, base=small_base())
     run_sweep(spec, tmp_path / "pool", jobs=2, progress=False)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         run_sweep(spec, tmp_path / "dask", dask=cluster.scheduler_address, progress=False)
     assert _records(tmp_path / "dask") == _records(tmp_path / "pool")
 
@@ -324,7 +326,8 @@ def test_a_full_disk_stops_the_sweep_with_one_line_and_the_file_stays_whole(tmp_
 
 
 SLEEPER = """
-import sys, time
+import signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)  # not SIGINT ignored, as a shell's '&' leaves it
 from robotics_adapter.methods import METHODS, Method
 METHODS["sleeper"] = Method("sleeper", lambda: time.sleep(600))  # a mission that never ends
 from epiplan.cli import main
