@@ -113,7 +113,9 @@ def test_ctrl_c_during_a_mission_ends_it_with_one_line_and_status_130():
 
     process = subprocess.Popen([sys.executable, "-m", "epiplan", "sim", "run", "-v", "--no-progress", "--seed", "11",
                                 "--team", "uav,uav,uav,ugv,ugv,ugv,ugv,ugv"],  # several seconds of work
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               # SIGINT as a terminal leaves it (a shell's '&' leaves it ignored, for good)
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     assert process.stderr is not None
     first = process.stderr.readline()  # the first logged event: the mission is under way
     process.send_signal(signal.SIGINT)
