@@ -56,9 +56,11 @@ def formulas(atoms: tuple[s.Atom, ...], agents: tuple[str, ...], *, max_leaves: 
 
 
 @st.composite
-def knowledge_structures(draw: st.DrawFn, *, max_atoms: int = 8, agents: tuple[str, ...] = AGENTS):
-    """Random structures: a subset of ATOMS, a law with at least one state, random observables."""
-    k = draw(st.integers(1, max_atoms))
+def knowledge_structures(draw: st.DrawFn, *, min_atoms: int = 1, max_atoms: int = 8,
+                         agents: tuple[str, ...] = AGENTS):
+    """Random structures: a subset of ATOMS (``min_atoms`` to ``max_atoms`` of them), a law with at least one
+    state, random observables."""
+    k = draw(st.integers(min_atoms, max_atoms))
     vocabulary = tuple(draw(st.permutations(ATOMS))[:k])
     law = draw(boolean_formulas(vocabulary))
     witness = draw(st.lists(st.booleans(), min_size=k, max_size=k))

@@ -15,7 +15,14 @@ from del_core.symbolic import KnowledgeStructure
 from del_core.symbolic.conversion import world_name
 from tests.symbolic.strategies import action_sets, formulas, knowledge_structures, s5_models
 
-SETTINGS = settings(max_examples=int(os.environ.get("SYMBOLIC_EXAMPLES", "120")), deadline=None)
+CI = bool(os.environ.get("CI"))
+EXAMPLES = int(os.environ.get("SYMBOLIC_EXAMPLES", "40" if CI else "120"))
+"""Examples of each agreement property below: under CI a third as many, each larger (SIZES)."""
+SIZES = ({"min_atoms": 3, "leaves": 9, "worlds": 10, "action_leaves": 7} if CI else
+         {"min_atoms": 1, "leaves": 7, "worlds": 7, "action_leaves": 5})
+"""The fewest atoms of a structure, the most leaves of a formula, the most worlds of a model and the most
+leaves of the formula after an action (under CI: no structure of 1 or 2 atoms, larger formulas and models)."""
+SETTINGS = settings(max_examples=EXAMPLES, deadline=None)
 
 
 def symbolic_extension(ks: KnowledgeStructure, formula, actions=None) -> set[frozenset[str]]:
@@ -23,12 +30,12 @@ def symbolic_extension(ks: KnowledgeStructure, formula, actions=None) -> set[fro
 
 
 @SETTINGS
-@given(knowledge_structures(), st.data())
+@given(knowledge_structures(min_atoms=SIZES["min_atoms"]), st.data())
 def test_structure_agrees_with_its_explicit_model(ks, data):
     atoms = ks.vocabulary
     agents = ks.agents
     actions = data.draw(action_sets(atoms, agents))
-    formula = data.draw(formulas(atoms, agents, max_leaves=7, actions=("act", "pub", "semi"),
+    formula = data.draw(formulas(atoms, agents, max_leaves=SIZES["leaves"], actions=("act", "pub", "semi"),
                                  events=tuple(actions["act"].events)))
     model = ks.to_model()
     assert model.size == len(ks)
@@ -43,7 +50,7 @@ def test_structure_agrees_with_its_explicit_model(ks, data):
 
 
 @SETTINGS
-@given(s5_models(), st.data())
+@given(s5_models(max_worlds=SIZES["worlds"]), st.data())
 def test_model_agrees_with_its_structure(model, data):
     ks, states = KnowledgeStructure.from_model_states(model)
     assert len(ks) == model.size and len(set(states)) == model.size
@@ -54,7 +61,7 @@ def test_model_agrees_with_its_structure(model, data):
     leaves = atoms or None
     actions = data.draw(action_sets(atoms, agents)) if leaves else None
     names = ("act", "pub", "semi") if leaves else ()
-    formula = data.draw(formulas(atoms or (), agents, max_leaves=7, actions=names,
+    formula = data.draw(formulas(atoms or (), agents, max_leaves=SIZES["leaves"], actions=names,
                                  events=tuple(actions["act"].events) if actions else ())
                         if leaves else st.just(s.TOP))
     truth = model.truth_vector(formula, actions=actions)
@@ -74,13 +81,13 @@ def test_round_trip_structure_model_structure(ks):
     assert set(map(str, again.vocabulary)) >= set(map(str, ks.vocabulary))
 
 
-@settings(max_examples=int(os.environ.get("SYMBOLIC_EXAMPLES", "120")), deadline=None)
-@given(knowledge_structures(max_atoms=5), st.data())
+@SETTINGS
+@given(knowledge_structures(min_atoms=SIZES["min_atoms"], max_atoms=5), st.data())
 def test_actions_agree_with_the_product_update(ks, data):
     """Every formula starts with an action modality (of the random S5 action, with factual change)."""
     atoms, agents = ks.vocabulary, ks.agents
     actions = data.draw(action_sets(atoms, agents))
-    inner = data.draw(formulas(atoms, agents, max_leaves=5, actions=("act", "pub", "semi"),
+    inner = data.draw(formulas(atoms, agents, max_leaves=SIZES["action_leaves"], actions=("act", "pub", "semi"),
                                events=tuple(actions["act"].events)))
     event = data.draw(st.one_of(st.none(), st.sampled_from(actions["act"].events)))
     kind = data.draw(st.sampled_from([s.ActionBox, s.ActionDiamond]))
