@@ -18,7 +18,7 @@ def test_the_api_reference_builds_without_warnings(tmp_path):
     assert spec is not None and spec.loader is not None
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
-    assert tool.build(tmp_path) == []
+    assert tool.build(tmp_path, search=False) == []  # (the search index adds time, not warnings)
     pages = {p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.html")}
     assert {"del_core.html", "del_core/symbolic/pictures.html", "del_core/io/diagrams.html", "robotics_adapter.html",
             "epiplan/structures.html"} <= pages

@@ -40,12 +40,13 @@ def modules() -> list[str]:
     return sorted(set(found) - shown - walked)
 
 
-def build(out: Path) -> list[str]:
-    """Write the reference to ``out``; the warnings pdoc gave, one line each."""
+def build(out: Path, *, search: bool = True) -> list[str]:
+    """Write the reference to ``out``; the warnings pdoc gave, one line each. ``search=False`` leaves out
+    the search index (the pages and their warnings are the same)."""
     import pdoc
     import pdoc.render
 
-    pdoc.render.configure(docformat="numpy", search=True, show_source=False)
+    pdoc.render.configure(docformat="numpy", search=search, show_source=False)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         pdoc.pdoc(*modules(), "!del_core.language.parser_tables", output_directory=out)
