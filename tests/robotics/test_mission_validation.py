@@ -72,10 +72,12 @@ def test_the_cli_refuses_an_unstaffable_mission_in_one_line(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and str(path) in err and "tasks.placed[0].requires" in err
 
 
-def test_a_mission_that_does_not_complete_says_why(capsys):
-    assert main(["sim", "run", "--team", "ugv", "--method", "ideal", "--no-progress"]) == 1
+def test_a_mission_that_does_not_complete_says_why(tmp_path, capsys):
+    path = tmp_path / "short.toml"
+    path.write_text("time_limit_s = 60.0\n", encoding="utf-8")  # one UGV covers nowhere near the map in 60 s
+    assert main(["sim", "run", str(path), "--team", "ugv", "--method", "ideal", "--no-progress"]) == 1
     out = capsys.readouterr().out
-    assert "not completed: time limit 300 s reached" in out and "not at the base: ugv1" in out
+    assert "not completed: time limit 60 s reached" in out and "not at the base: ugv1" in out
 
 
 def test_simulator_logs_name_robots_and_tasks_as_the_events_do(caplog):
