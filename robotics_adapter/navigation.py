@@ -59,6 +59,8 @@ class Navigator:
         self.motion = motion
         self.radius_cells = motion.inflation_m / grid.cell_m + 0.5
         self._offsets = inflation_offsets(self.radius_cells)
+        self._flat_offsets = self._offsets[:, 0] * grid.cols + self._offsets[:, 1]
+        self._reach = int(np.abs(self._offsets).max(initial=0))  # how far the margin reaches from a cell
         self.goal: np.ndarray | None = None
         self.status = NAV_IDLE
         self.waypoints = np.zeros((0, 2))
@@ -91,6 +93,11 @@ class Navigator:
     def _set_cells(self, rows: np.ndarray, cols: np.ndarray) -> None:
         """The path's cells (rows and columns, each once, in any order), as the flat indices of every (cell,
         margin offset) pair (clipped to the grid), which :meth:`_margin_hits` counts every step."""
+        reach, grid = self._reach, self.grid
+        if len(rows) and reach <= rows.min() and rows.max() < grid.rows - reach \
+                and reach <= cols.min() and cols.max() < grid.cols - reach:  # nothing to clip
+            self._margin = ((rows * grid.cols + cols)[:, None] + self._flat_offsets[None, :]).reshape(-1)
+            return
         rows = np.minimum(np.maximum(rows[:, None] + self._offsets[None, :, 0], 0), self.grid.rows - 1)
         cols = np.minimum(np.maximum(cols[:, None] + self._offsets[None, :, 1], 0), self.grid.cols - 1)
         self._margin = (rows * self.grid.cols + cols).reshape(-1)

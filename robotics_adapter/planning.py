@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from functools import lru_cache
 
 import numpy as np
 from scipy import ndimage
@@ -66,14 +67,16 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
     g = (goal[0] + 1) * width + goal[1] + 1
     padded.flat[g] = False
     blk = bytearray(padded.ravel())  # (indexed as fast as a list of bools, built hundreds of times faster)
+    shut = bytearray(blk)  # blocked or closed: a neighbour is skipped on one lookup
+    row_of, col_of = _coordinates(rows + 2, width)
     gr, gc = divmod(g, width)
     straight = (1, -1, width, -width)
     diagonal = ((width + 1, 1, width), (width - 1, -1, width), (-width + 1, 1, -width), (-width - 1, -1, -width))
     n = len(blk)
     cost = [math.inf] * n
     came = [-1] * n
-    closed = bytearray(n)
     cost[s] = 0.0
+    shut[s] = 0
     heap = [(0.0, 0.0, s)]
     pop, push, k = heapq.heappop, heapq.heappush, _SQRT2 - 2.0
     while heap:
@@ -83,35 +86,48 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
             while path[-1] != s:
                 path.append(came[path[-1]])
             return [(q // width - 1, q % width - 1) for q in reversed(path)]
-        if closed[cur]:
+        if shut[cur]:
             continue
-        closed[cur] = 1
+        shut[cur] = 1
         base = cost[cur]
+        new = base + 1.0
         for move in straight:
             nxt = cur + move
-            if blk[nxt] or closed[nxt]:
+            if shut[nxt] or new >= cost[nxt]:
                 continue
-            new = base + 1.0
-            if new < cost[nxt]:
-                cost[nxt] = new
-                came[nxt] = cur
-                dy = abs(nxt // width - gr)
-                dx = abs(nxt % width - gc)
-                h = dx + dy + k * (dx if dx < dy else dy)
-                push(heap, (new + h, h, nxt))
+            cost[nxt] = new
+            came[nxt] = cur
+            dy = row_of[nxt] - gr
+            if dy < 0:
+                dy = -dy
+            dx = col_of[nxt] - gc
+            if dx < 0:
+                dx = -dx
+            h = dx + dy + k * (dx if dx < dy else dy)  # octile distance (the same sum as always)
+            push(heap, (new + h, h, nxt))
+        new = base + _SQRT2
         for move, side_a, side_b in diagonal:
             nxt = cur + move
-            if blk[nxt] or closed[nxt] or blk[cur + side_a] or blk[cur + side_b]:
+            if shut[nxt] or blk[cur + side_a] or blk[cur + side_b] or new >= cost[nxt]:
                 continue
-            new = base + _SQRT2
-            if new < cost[nxt]:
-                cost[nxt] = new
-                came[nxt] = cur
-                dy = abs(nxt // width - gr)
-                dx = abs(nxt % width - gc)
-                h = dx + dy + k * (dx if dx < dy else dy)
-                push(heap, (new + h, h, nxt))
+            cost[nxt] = new
+            came[nxt] = cur
+            dy = row_of[nxt] - gr
+            if dy < 0:
+                dy = -dy
+            dx = col_of[nxt] - gc
+            if dx < 0:
+                dx = -dx
+            h = dx + dy + k * (dx if dx < dy else dy)
+            push(heap, (new + h, h, nxt))
     return None
+
+
+@lru_cache(maxsize=4)
+def _coordinates(rows: int, cols: int) -> tuple[list[int], list[int]]:
+    """The row and the column of every flat index of a ``rows x cols`` grid, as lists (read per push)."""
+    row, col = np.divmod(np.arange(rows * cols), cols)
+    return row.tolist(), col.tolist()
 
 
 def joined(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> bool:
