@@ -55,8 +55,22 @@ def astar(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) ->
 
     Costs 1 straight and sqrt(2) diagonal, octile heuristic (consistent, so the path is optimal).
     The start cell may be blocked (a robot inside the inflation margin can still leave it), and so
-    may the goal. The search runs on flat indices of the grid padded with a blocked border.
+    may the goal. The last searches are remembered: asked again, the same path comes back at once.
     """
+    found = _remembered(blocked.shape, np.ascontiguousarray(blocked, dtype=bool).tobytes(),
+                        (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1])))
+    return None if found is None else list(found)
+
+
+@lru_cache(maxsize=128)  # a mission repeats about a fifth of its searches exactly (map, start and goal)
+def _remembered(shape: tuple[int, ...], blocked: bytes, start: tuple[int, int],
+                goal: tuple[int, int]) -> tuple[tuple[int, int], ...] | None:
+    path = _search(np.frombuffer(blocked, dtype=bool).reshape(shape), start, goal)
+    return None if path is None else tuple(path)
+
+
+def _search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> list[tuple[int, int]] | None:
+    """:func:`astar` itself, on flat indices of the grid padded with a blocked border."""
     if not joined(blocked, start, goal):  # settled in C: a failing search would visit the whole component
         return None
     rows, cols = blocked.shape

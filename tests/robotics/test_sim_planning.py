@@ -49,6 +49,17 @@ def test_astar_is_optimal_against_networkx(seed):
         assert g.has_edge(a, b)
 
 
+def test_a_repeated_search_gives_the_same_path_as_a_fresh_list():
+    blocked = np.zeros((12, 12), dtype=bool)
+    blocked[2:10, 6] = True
+    first = astar(blocked, (5, 1), (5, 10))
+    first.append((0, 0))  # the caller's list is its own
+    again = astar(blocked.copy(), (5, 1), (5, 10))
+    assert again == first[:-1] and again[0] == (5, 1) and again[-1] == (5, 10)
+    blocked[:, 6] = True  # another map: searched afresh
+    assert astar(blocked, (5, 1), (5, 10)) is None
+
+
 def test_smoothing_keeps_line_of_sight_and_shortens():
     grid = GridSpec(30, 30, 0.5)
     blocked = np.zeros(grid.shape, dtype=bool)
