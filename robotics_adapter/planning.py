@@ -42,7 +42,14 @@ def inflate(occupied: np.ndarray, radius_cells: float) -> np.ndarray:
     """
     if radius_cells < 1:
         return occupied.copy()
-    return ndimage.binary_dilation(occupied, structure=disk(radius_cells))
+    return _inflated(occupied.shape, np.ascontiguousarray(occupied, dtype=bool).tobytes(), radius_cells).copy()
+
+
+@lru_cache(maxsize=32)  # a mission inflates few distinct maps many times (about 75 in 450 calls)
+def _inflated(shape: tuple[int, ...], occupied: bytes, radius_cells: float) -> np.ndarray:
+    grown = ndimage.binary_dilation(np.frombuffer(occupied, dtype=bool).reshape(shape), structure=disk(radius_cells))
+    grown.flags.writeable = False
+    return grown
 
 
 def path_length(path: list[tuple[int, int]]) -> float:
