@@ -156,12 +156,13 @@ class Navigator:
         self.waypoints = polyline[1:].copy()
         self._next = 0
         self._best_gap, self._stalled = np.inf, 0
-        rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
         if len(polyline) == 2:  # a straight path's samples are monotone: each cell's form one run
+            rows, cols = self.grid.cells_of(*_straight_samples(polyline[0], polyline[1], 0.5 * self.grid.cell_m))
             first = np.ones(len(rows), dtype=bool)
             first[1:] = (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])
             self._set_cells(rows[first], cols[first])
         else:
+            rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
             flat = np.unique(rows * self.grid.cols + cols)
             self._set_cells(flat // self.grid.cols, flat % self.grid.cols)
         self._hits = self._margin_hits(occupied)
@@ -215,11 +216,7 @@ def _samples(polyline: np.ndarray, step_m: float) -> np.ndarray:
     [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.0, 0.0], [1.0, 0.5]]
     """
     if len(polyline) == 2:  # a straight path (most plans): the same points without the bookkeeping
-        delta = polyline[1] - polyline[0]
-        steps = max(int(np.ceil(np.hypot(delta[0], delta[1]) / step_m)), 1)
-        t = np.arange(steps + 1) * (1.0 / steps)
-        t[steps] = 1.0
-        return polyline[0] + t[:, None] * delta
+        return np.stack(_straight_samples(polyline[0], polyline[1], step_m), axis=-1)
     starts, delta = polyline[:-1], np.diff(polyline, axis=0)
     n = np.maximum(np.ceil(np.hypot(delta[:, 0], delta[:, 1]) / step_m).astype(np.intp), 1)
     segment = np.repeat(np.arange(len(n)), n + 1)
@@ -228,6 +225,19 @@ def _samples(polyline: np.ndarray, step_m: float) -> np.ndarray:
     t = k * (1.0 / n[segment])
     t[k == n[segment]] = 1.0
     return starts[segment] + t[:, None] * delta[segment]
+
+
+def _straight_samples(a: np.ndarray, z: np.ndarray, step_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """The x and the y of :func:`_samples` of the segment from ``a`` to ``z`` (the same numbers).
+
+    >>> [v.tolist() for v in _straight_samples(np.array([0.0, 0.0]), np.array([1.0, 0.5]), 0.5)]
+    [[0.0, 0.3333333333333333, 0.6666666666666666, 1.0], [0.0, 0.16666666666666666, 0.3333333333333333, 0.5]]
+    """
+    dx, dy = z[0] - a[0], z[1] - a[1]
+    steps = max(int(np.ceil(np.hypot(dx, dy) / step_m)), 1)
+    t = np.arange(steps + 1) * (1.0 / steps)
+    t[steps] = 1.0
+    return a[0] + t * dx, a[1] + t * dy
 
 
 def retire_goal(grid: GridSpec, goal: np.ndarray | None, status: str, dead: np.ndarray, *,
