@@ -90,17 +90,23 @@ class Navigator:
         """How many (path cell, margin offset) pairs fall on a known obstacle."""
         return int(np.count_nonzero(occupied.reshape(-1)[self._margin])) if len(self._margin) else 0
 
-    def _set_cells(self, rows: np.ndarray, cols: np.ndarray) -> None:
+    def _set_cells(self, rows: np.ndarray, cols: np.ndarray, inside: bool = False) -> None:
         """The path's cells (rows and columns, each once, in any order), as the flat indices of every (cell,
-        margin offset) pair (clipped to the grid), which :meth:`_margin_hits` counts every step."""
-        reach, grid = self._reach, self.grid
-        if len(rows) and reach <= rows.min() and rows.max() < grid.rows - reach \
-                and reach <= cols.min() and cols.max() < grid.cols - reach:  # nothing to clip
-            self._margin = ((rows * grid.cols + cols)[:, None] + self._flat_offsets[None, :]).reshape(-1)
+        margin offset) pair (clipped to the grid), which :meth:`_margin_hits` counts every step.
+        ``inside``: every cell is known to lie farther than the margin from the border (nothing to clip)."""
+        if inside:
+            self._margin = ((rows * self.grid.cols + cols)[:, None] + self._flat_offsets[None, :]).reshape(-1)
             return
         rows = np.minimum(np.maximum(rows[:, None] + self._offsets[None, :, 0], 0), self.grid.rows - 1)
         cols = np.minimum(np.maximum(cols[:, None] + self._offsets[None, :, 1], 0), self.grid.cols - 1)
         self._margin = (rows * self.grid.cols + cols).reshape(-1)
+
+    def _inside(self, low: tuple[float, float], high: tuple[float, float]) -> bool:
+        """Whether every point within the box from ``low`` to ``high`` (metres, x then y) lies in a cell
+        farther than the margin from the border, with a cell to spare (so rounding cannot matter)."""
+        edge = (self._reach + 1) * self.grid.cell_m
+        width, height = self.grid.size_m
+        return edge <= low[0] and high[0] < width - edge and edge <= low[1] and high[1] < height - edge
 
     def plan(self, position: np.ndarray, omap: OccupancyGrid) -> str:
         """(Re)plan if needed and return the status."""
@@ -160,11 +166,14 @@ class Navigator:
             rows, cols = self.grid.cells_of(*_straight_samples(polyline[0], polyline[1], 0.5 * self.grid.cell_m))
             first = np.ones(len(rows), dtype=bool)
             first[1:] = (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])
-            self._set_cells(rows[first], cols[first])
+            (x0, y0), (x1, y1) = polyline.tolist()
+            self._set_cells(rows[first], cols[first], self._inside((min(x0, x1), min(y0, y1)),
+                                                                    (max(x0, x1), max(y0, y1))))
         else:
             rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
             flat = np.unique(rows * self.grid.cols + cols)
-            self._set_cells(flat // self.grid.cols, flat % self.grid.cols)
+            low, high = polyline.min(axis=0).tolist(), polyline.max(axis=0).tolist()
+            self._set_cells(flat // self.grid.cols, flat % self.grid.cols, self._inside(low, high))
         self._hits = self._margin_hits(occupied)
 
     def route(self, position: np.ndarray) -> np.ndarray:
