@@ -19,7 +19,7 @@ import numpy as np
 
 from robotics_adapter.geometry import GridSpec, segment_clear
 
-__all__ = ["apf_velocity", "obstacle_points", "step_dynamics"]
+__all__ = ["apf_velocity", "obstacle_points", "step_dynamics", "step_team"]
 
 _TURNS = (0.0, np.pi / 6, -np.pi / 6, np.pi / 3, -np.pi / 3, np.pi / 2, -np.pi / 2)
 _TURN_COS_SIN = tuple((float(np.cos(turn)), float(np.sin(turn))) for turn in _TURNS)  # once: _guard runs every step
@@ -101,14 +101,27 @@ def step_dynamics(position: np.ndarray, u: np.ndarray, dt: float, speed_limit: f
     ...               np.random.default_rng(0), occ, grid).tolist()
     [1.5, 0.5]
     """
+    return step_team(np.asarray(position, dtype=float)[None], np.asarray(u, dtype=float)[None], dt,
+                     np.array([speed_limit], dtype=float), noise_std, rng, true_occupied, grid)[0]
+
+
+def step_team(positions: np.ndarray, u: np.ndarray, dt: float, speed_limits: np.ndarray, noise_std: float,
+              rng: np.random.Generator, true_occupied: np.ndarray, grid: GridSpec) -> np.ndarray:
+    """:func:`step_dynamics` for every robot at once: row ``r`` of the new positions ``(R, 2)`` is robot
+    ``r``'s step from ``positions[r]`` with ``u[r]`` and ``speed_limits[r]``, the same numbers (the
+    noise is drawn for the moving robots in their order, as one call per robot would draw it)."""
+    new = np.array(positions, dtype=float)
     u = np.asarray(u, dtype=float)
-    if speed_limit <= 0 or not u.any():
-        return np.asarray(position, dtype=float).copy()
-    v = u + (rng.normal(0.0, noise_std, size=2) if noise_std > 0 else 0.0)
-    norm = float(np.hypot(*v))
-    if norm > speed_limit:
-        v = v * (speed_limit / norm)
-    end = position + v * dt
-    if not grid.contains(end) or not segment_clear(true_occupied, grid, position, end):
-        return np.asarray(position, dtype=float).copy()
-    return end
+    moving = np.flatnonzero((speed_limits > 0) & u.any(axis=1))
+    if not len(moving):
+        return new
+    v = u[moving] + (rng.normal(0.0, noise_std, size=(len(moving), 2)) if noise_std > 0 else 0.0)
+    norm = np.hypot(v[:, 0], v[:, 1])
+    limits = speed_limits[moving]
+    over = norm > limits
+    v[over] *= (limits[over] / norm[over])[:, None]
+    ends = new[moving] + v * dt
+    for r, end in zip(moving.tolist(), ends.tolist(), strict=True):
+        if grid.contains(end) and segment_clear(true_occupied, grid, new[r], end):
+            new[r] = end
+    return new

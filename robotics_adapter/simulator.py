@@ -40,7 +40,7 @@ from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.bounds import WorkBounds, work_bounds
 from robotics_adapter.comms import comm_adjacency, components, edges
 from robotics_adapter.config import Scenario, robot_names
-from robotics_adapter.control import step_dynamics
+from robotics_adapter.control import step_team
 from robotics_adapter.controller import (
     Command,
     Controller,
@@ -232,32 +232,37 @@ class Simulator:
         return StepResult(self._step_views or self.views(), terminated, truncated)
 
     def _move(self, commands: Sequence[Command], dt: float) -> None:
-        grid = self.world.grid
-        motion = self.scenario.motion
+        """Every robot's velocity from its command (navigation), then one dynamics step for the team."""
+        limits = self.speeds * self.speed_factor
+        velocities = np.array([self._velocity(r, command, float(limits[r]), dt) for r, command in enumerate(commands)],
+                              dtype=float).reshape(-1, 2)
+        t0 = time.perf_counter()
+        new = step_team(self.positions, velocities, dt, limits, self.scenario.motion.noise_std_mps, self._motion_rng,
+                        self.world.occupied, self.world.grid)
+        moved = new - self.positions
+        self.distance += np.hypot(moved[:, 0], moved[:, 1])
+        self.positions[:] = new
+        if self.frame_every_s is not None:
+            for trail, p in zip(self._trail, new, strict=True):
+                trail.append(p.copy())
+        self.timings["control"] += time.perf_counter() - t0
+
+    def _velocity(self, r: int, command: Command, speed: float, dt: float) -> np.ndarray | tuple[float, float]:
+        """Robot ``r``'s commanded velocity: the raw one, or its navigator's towards the goal."""
+        nav = self.navigators[r]
+        if command.velocity is not None:
+            nav.set_goal(None)
+            return command.velocity
         clock = time.perf_counter
-        for r, command in enumerate(commands):
-            nav = self.navigators[r]
-            speed = float(self.speeds[r] * self.speed_factor[r])
-            omap = self.maps.view(r)
-            t0 = clock()
-            if command.velocity is not None:
-                nav.set_goal(None)
-                u = np.asarray(command.velocity, dtype=float)
-                t1 = t0
-            else:
-                nav.set_goal(command.goal)
-                nav.plan(self.positions[r], omap)
-                t1 = clock()
-                u = nav.velocity(self.positions[r], omap, speed, dt)
-            new = step_dynamics(self.positions[r], u, dt, speed, motion.noise_std_mps, self._motion_rng,
-                                self.world.occupied, grid)
-            self.distance[r] += float(np.hypot(*(new - self.positions[r])))
-            self.positions[r] = new
-            if self.frame_every_s is not None:
-                self._trail[r].append(new.copy())
-            t2 = clock()
-            self.timings["planning"] += t1 - t0
-            self.timings["control"] += t2 - t1
+        omap = self.maps.view(r)
+        t0 = clock()
+        nav.set_goal(command.goal)
+        nav.plan(self.positions[r], omap)
+        t1 = clock()
+        u = nav.velocity(self.positions[r], omap, speed, dt)
+        self.timings["planning"] += t1 - t0
+        self.timings["control"] += clock() - t1
+        return u
 
     def _sense(self) -> None:
         clock = time.perf_counter

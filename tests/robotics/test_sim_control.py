@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from robotics_adapter.config import MappingConfig, MotionConfig
-from robotics_adapter.control import apf_velocity, step_dynamics
-from robotics_adapter.geometry import GridSpec
+from robotics_adapter.control import apf_velocity, step_dynamics, step_team
+from robotics_adapter.geometry import GridSpec, segment_clear
 from robotics_adapter.mapping import TeamMaps
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_MOVING, Navigator
 
@@ -73,3 +73,33 @@ def test_dynamics_noise_is_zero_mean():
     assert np.allclose(moves.std(axis=0), [0.1, 0.1], atol=0.01)
     held = step_dynamics(np.array([10.0, 10.0]), np.zeros(2), 0.2, 5.0, 0.5, rng, nothing, GRID)
     assert held.tolist() == [10.0, 10.0]
+
+
+
+def _one_step(position, u, dt, speed_limit, noise_std, rng, true_occupied, grid):
+    """One robot's step, written out (the reference for the team's)."""
+    if speed_limit <= 0 or not u.any():
+        return position.copy()
+    v = u + rng.normal(0.0, noise_std, size=2)
+    norm = float(np.hypot(*v))
+    if norm > speed_limit:
+        v = v * (speed_limit / norm)
+    end = position + v * dt
+    if not grid.contains(end) or not segment_clear(true_occupied, grid, position, end):
+        return position.copy()
+    return end
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_team_dynamics_are_each_robots_step_in_turn(seed):
+    rng = np.random.default_rng(seed)
+    occupied = _random_obstacles(rng)
+    positions = rng.uniform(0.5, 19.5, size=(7, 2))
+    u = rng.normal(0.0, 3.0, size=(7, 2))
+    u[2] = 0.0  # holds
+    limits = rng.uniform(0.0, 3.0, size=7)
+    limits[4] = 0.0  # stopped by a fault
+    one, team = np.random.default_rng(seed), np.random.default_rng(seed)
+    expected = [_one_step(p, v, 0.2, s, 0.3, one, occupied, GRID) for p, v, s in zip(positions, u, limits, strict=True)]
+    assert step_team(positions, u, 0.2, limits, 0.3, team, occupied, GRID).tolist() == np.array(expected).tolist()
+    assert one.normal() == team.normal()  # (the same draws were used up)
