@@ -15,6 +15,8 @@ faulty) limit, and stop a robot rather than let it enter a true obstacle.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from robotics_adapter.geometry import GridSpec, segment_clear
@@ -31,7 +33,7 @@ def obstacle_points(occupied_or_log_odds: np.ndarray, grid: GridSpec, position: 
 
     Pass a boolean grid, or a log-odds grid with the ``threshold`` above which a cell is an obstacle.
     """
-    r = int(np.ceil(radius_m / grid.cell_m))
+    r = math.ceil(radius_m / grid.cell_m)
     iy, ix = grid.to_cell(position)
     y0, y1 = max(iy - r, 0), min(iy + r + 1, grid.rows)
     x0, x1 = max(ix - r, 0), min(ix + r + 1, grid.cols)
@@ -49,28 +51,40 @@ def apf_velocity(position: np.ndarray, target: np.ndarray, occupied: np.ndarray,
     """Velocity command towards ``target`` through the potential field, guarded against known obstacles.
 
     ``obstacles`` (cell centres) defaults to the occupied cells of ``occupied`` near ``position``;
-    the returned step ``v * dt`` never ends in, nor crosses, an ``occupied`` cell.
+    the returned step ``v * dt`` never ends in, nor crosses, an ``occupied`` cell. (Two-vectors are
+    plain floats here: the same doubles as numpy's, without its overhead on a pair of numbers.)
     """
-    position = np.asarray(position, dtype=float)
-    to_target = np.asarray(target, dtype=float) - position
-    dist = float(np.hypot(*to_target))
+    px, py = float(position[0]), float(position[1])
+    tx, ty = float(target[0]) - px, float(target[1]) - py
+    dist = float(np.hypot(tx, ty))
     if dist < 1e-9 or speed <= 0:
         return np.zeros(2)
     if obstacles is None:
         obstacles = obstacle_points(occupied, grid, position, influence_m)
-    force = to_target / dist
+    fx, fy = tx / dist, ty / dist
     if len(obstacles):
-        away = position - obstacles
-        d = np.maximum(np.hypot(away[:, 0], away[:, 1]), 1e-3)
-        near = d < influence_m
-        gain = repulsion * (1.0 / d[near] - 1.0 / influence_m) / d[near] ** 2
-        force = force + (gain[:, None] * away[near] / d[near, None]).sum(axis=0)
-    fx, fy = float(force[0]), float(force[1])
+        rx, ry = _repulsion((px, py), obstacles, repulsion, influence_m)
+        fx, fy = fx + rx, fy + ry
     norm = float(np.hypot(fx, fy))
     if norm < 1e-9:
         return np.zeros(2)
     pace = min(speed, dist / dt)
-    return _guard((float(position[0]), float(position[1])), fx / norm * pace, fy / norm * pace, occupied, grid, dt)
+    return _guard((px, py), fx / norm * pace, fy / norm * pace, occupied, grid, dt)
+
+
+def _repulsion(position: tuple[float, float], obstacles: np.ndarray, repulsion: float,
+               influence_m: float) -> tuple[float, float]:
+    """The sum of the obstacles' pushes ``repulsion * (1/d - 1/influence) / d^2`` (away from each, those
+    closer than ``influence_m``), added up obstacle by obstacle in their order."""
+    away = np.array(position) - obstacles
+    d = np.hypot(away[:, 0], away[:, 1])
+    np.maximum(d, 1e-3, out=d)
+    near = d < influence_m
+    if not near.all():
+        away, d = away[near], d[near]
+    gain = repulsion * (1.0 / d - 1.0 / influence_m) / (d * d)
+    push = (gain[:, None] * away / d[:, None]).sum(axis=0)  # ((k, 2) rows summed in turn, as numpy does)
+    return float(push[0]), float(push[1])
 
 
 def _guard(position: tuple[float, float], vx: float, vy: float, occupied: np.ndarray, grid: GridSpec,

@@ -40,9 +40,8 @@ class GridSpec:
 
     def to_cell(self, xy: tuple[float, float] | np.ndarray) -> tuple[int, int]:
         """The cell containing a point (clipped to the grid)."""
-        ix = min(max(int(math.floor(xy[0] / self.cell_m)), 0), self.cols - 1)
-        iy = min(max(int(math.floor(xy[1] / self.cell_m)), 0), self.rows - 1)
-        return (iy, ix)
+        ix, iy = math.floor(float(xy[0]) / self.cell_m), math.floor(float(xy[1]) / self.cell_m)
+        return (0 if iy < 0 else min(iy, self.rows - 1), 0 if ix < 0 else min(ix, self.cols - 1))
 
     def to_cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Rows and columns of many points ``(..., 2)``, clipped to the grid."""
@@ -108,6 +107,12 @@ def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray | tuple[flo
     n = max(int(math.ceil(math.hypot(dx, dy) / (cell * step_cells))), 1)
     inv = 1.0 / n
     if n <= _SHORT_SAMPLES:  # a robot's step or a guard's try: a loop stops at the first blocked sample
+        if _well_inside(grid, ax, ay, ax + dx, ay + dy):  # (every sample's cell is then in the grid)
+            for k in range(n + 1):
+                t = k * inv
+                if blocked[int((ay + t * dy) / cell), int((ax + t * dx) / cell)]:
+                    return False
+            return True
         last_col, last_row = grid.cols - 1, grid.rows - 1  # (the same doubles, truncated as astype does)
         for k in range(n + 1):
             t = k * inv
@@ -120,6 +125,16 @@ def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray | tuple[flo
     rows = np.minimum(np.maximum(((ay + s * dy) / cell).astype(np.intp), 0), grid.rows - 1)
     return not bool(blocked[rows, cols].any())
 
+
+def _well_inside(grid: GridSpec, ax: float, ay: float, bx: float, by: float) -> bool:
+    """Whether both ends lie in the grid's area, short of its far edges by more than rounding: then every
+    sample ``a + t * (b - a)`` (``0 <= t <= 1``) falls in a cell of the grid without clipping."""
+    w, h = grid.cols * grid.cell_m - _EDGE_M, grid.rows * grid.cell_m - _EDGE_M
+    return 0.0 <= ax < w and 0.0 <= bx < w and 0.0 <= ay < h and 0.0 <= by < h
+
+
+_EDGE_M = 1e-6
+"""How far inside the far edges :func:`_well_inside` asks the ends to be (rounding moves a sample by far less)."""
 
 _SHORT_SAMPLES = 24
 """Segments of at most this many samples are walked in Python (faster than numpy's set-up for them)."""
