@@ -16,13 +16,14 @@ free, the stopping cell is observed occupied.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from robotics_adapter.geometry import GridSpec
 
-__all__ = ["Scan", "cast_rays", "visible"]
+__all__ = ["Scan", "Lidar", "cast_rays", "visible"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,31 +56,69 @@ def _ray_table(max_range: float, n_rays: int, cell_m: float, step_cells: float
 def cast_rays(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, max_range: float, n_rays: int,
               step_cells: float = 0.5) -> Scan:
     """Cast ``n_rays`` evenly spaced rays (angle 0 = +x, counter-clockwise) from each origin ``(R, 2)``."""
-    origins = np.asarray(origins, dtype=float).reshape(-1, 2)
-    dists, dx, dy = _ray_table(float(max_range), int(n_rays), float(grid.cell_m), float(step_cells))
-    cells = grid.rows * grid.cols
-    ix = np.floor((origins[:, 0, None, None] + dx[None]) / grid.cell_m).astype(np.intp)
-    iy = np.floor((origins[:, 1, None, None] + dy[None]) / grid.cell_m).astype(np.intp)
-    inside = (ix.astype(np.uintp) < grid.cols) & (iy.astype(np.uintp) < grid.rows)  # negatives wrap round
-    flat = np.where(inside, iy * grid.cols + ix, 0)  # samples outside are blocked, never marked
-    blocked = occupied.reshape(-1)[flat]
-    blocked |= ~inside
-    any_hit = blocked.any(axis=2)
-    first = np.where(any_hit, blocked.argmax(axis=2), len(dists))
-    flat += (np.arange(len(origins)) * cells)[:, None, None]
-    samples = np.arange(len(dists))
-    before = samples < first[:, :, None]
-    at_hit = (samples == first[:, :, None]) & inside
-    rows, cols = grid.to_cells(origins)  # (clipped to the grid)
-    own = np.arange(len(origins)) * cells + rows * grid.cols + cols
-    seen = np.zeros(len(origins) * cells, dtype=np.int8)
-    seen[flat[before]] = 1
-    seen[own] = 1
-    seen[flat[at_hit]] = 2
-    free = np.flatnonzero(seen == 1)
-    hit = np.flatnonzero(seen == 2)
-    ranges = np.where(any_hit, dists[np.minimum(first, len(dists) - 1)], max_range)
-    return Scan(free=free, hit=hit, ranges=ranges)
+    return Lidar(occupied, grid, max_range, n_rays, step_cells).scan(origins)
+
+
+class Lidar:
+    """:func:`cast_rays` over one occupancy grid (the world's, which never changes): the grid is kept inside a
+    blocked border as wide as the range, so that no sample needs a bounds check."""
+
+    def __init__(self, occupied: np.ndarray, grid: GridSpec, max_range: float, n_rays: int,
+                 step_cells: float = 0.5) -> None:
+        self.grid = grid
+        self.max_range = float(max_range)
+        self._dists, self._dx, self._dy = _ray_table(self.max_range, int(n_rays), float(grid.cell_m),
+                                                     float(step_cells))
+        self._reach = np.append(self._dists, self.max_range)  # a ray's range by its first blocked sample (or none)
+        self._occupied = occupied
+        self._border = math.ceil(self.max_range / grid.cell_m) + 2
+        self._walled, self._on_grid = _bordered(occupied, self._border)
+
+    def scan(self, origins: np.ndarray) -> Scan:
+        """One scan from every origin ``(R, 2)``."""
+        grid = self.grid
+        origins = np.asarray(origins, dtype=float).reshape(-1, 2)
+        border, walled, on_grid = self._border, self._walled, self._on_grid
+        if not _on(grid, origins):  # (an origin off the grid: a border reaching its samples)
+            border += math.ceil(float(np.abs(origins).max()) / grid.cell_m)
+            walled, on_grid = _bordered(self._occupied, border)
+        n, samples = len(origins), len(self._dists)
+        cells, wide = grid.rows * grid.cols, grid.cols + 2 * border
+        ix = np.floor((origins[:, 0, None, None] + self._dx[None]) / grid.cell_m).astype(np.intp)
+        iy = np.floor((origins[:, 1, None, None] + self._dy[None]) / grid.cell_m).astype(np.intp)
+        flat = iy * grid.cols
+        flat += ix  # (samples off the grid get wrong numbers here, but they are blocked: never marked free)
+        inner = iy * (2 * border)
+        inner += flat
+        inner += border * wide + border  # the sample's cell in the bordered grid
+        blocked = walled.reshape(-1)[inner]
+        first = blocked.argmax(axis=2)  # (0 also when nothing blocks the ray: told apart next)
+        stops = blocked.reshape(-1)[np.arange(0, blocked.size, samples).reshape(first.shape) + first]
+        first[~stops] = samples
+        flat += (np.arange(n) * cells)[:, None, None]
+        seen = np.zeros(n * cells, dtype=np.int8)
+        seen[flat[np.arange(samples) < first[:, :, None]]] = 1
+        rows, cols = grid.to_cells(origins)  # (clipped to the grid)
+        seen[np.arange(n) * cells + rows * grid.cols + cols] = 1
+        at = (*stops.nonzero(), first[stops])  # each ray's stopping sample: a hit, unless off the grid
+        seen[flat[at][on_grid.reshape(-1)[inner[at]]]] = 2
+        marked = np.flatnonzero(seen != 0)
+        kind = seen[marked]
+        return Scan(free=marked[kind == 1], hit=marked[kind == 2], ranges=self._reach[first])
+
+
+def _on(grid: GridSpec, points: np.ndarray) -> bool:
+    """Whether every point ``(k, 2)`` lies in the grid's area."""
+    width, height = grid.size_m
+    return not len(points) or (bool(points.min() >= 0.0) and bool(points[:, 0].max() < width)
+                               and bool(points[:, 1].max() < height))
+
+
+def _bordered(occupied: np.ndarray, border: int) -> tuple[np.ndarray, np.ndarray]:
+    """``occupied`` inside a blocked border of ``border`` cells, and the mask of the grid's own cells in it."""
+    walled = np.pad(np.asarray(occupied, dtype=bool), border, constant_values=True)
+    on_grid = np.pad(np.ones(occupied.shape, dtype=bool), border, constant_values=False)
+    return walled, on_grid
 
 
 def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: np.ndarray, max_range: float,

@@ -56,7 +56,7 @@ from robotics_adapter.coverage import weighted_voronoi
 from robotics_adapter.mapping import TeamMaps, frontier_mask, merge_log_odds
 from robotics_adapter.navigation import Navigator
 from robotics_adapter.results import COVERED, FaultPlan, FaultRecord, MissionResult, RobotRecord, TaskRecord
-from robotics_adapter.sensing import cast_rays, visible
+from robotics_adapter.sensing import Lidar, visible
 from robotics_adapter.tasks import Fault, TaskTracker, plan_faults
 from robotics_adapter.world import World, generate_world
 
@@ -163,6 +163,8 @@ class Simulator:
         self.positions = self.world.starts.copy()
         self.distance = np.zeros(n)
         self.maps = TeamMaps(grid, n, sc.mapping)
+        self._lidar = Lidar(self.world.occupied, grid, sc.sensing.lidar_range_m, sc.sensing.rays,
+                            sc.sensing.sample_step_cells)
         self.covered_by = np.full(grid.shape, -1, dtype=np.int32)
         self.navigators = [Navigator(grid, sc.motion) for _ in range(n)]
         self.tracker = TaskTracker(self.world.tasks, sc.tasks.radius_m)
@@ -267,22 +269,22 @@ class Simulator:
     def _sense(self) -> None:
         clock = time.perf_counter
         t0 = clock()
-        sc = self.scenario
-        grid = self.world.grid
-        scan = cast_rays(self.world.occupied, grid, self.positions, sc.sensing.lidar_range_m, sc.sensing.rays,
-                         sc.sensing.sample_step_cells)
+        scan = self._lidar.scan(self.positions)
         t1 = clock()
         self.maps.update(scan.free, scan.hit)
-        cells = grid.rows * grid.cols
-        seen = np.concatenate([scan.free, scan.hit])
-        robot, cell = np.divmod(seen, cells)
-        flat = self.covered_by.reshape(-1)
-        fresh = flat[cell] < 0
-        order = np.argsort(robot[fresh], kind="stable")[::-1]  # lowest robot index written last, so it wins
-        flat[cell[fresh][order]] = robot[fresh][order]
+        self._mark_covered(np.concatenate([scan.free, scan.hit]))
         t2 = clock()
         self.timings["sensing"] += t1 - t0
         self.timings["mapping"] += t2 - t1
+
+    def _mark_covered(self, seen: np.ndarray) -> None:
+        """Give the cells first seen now (flat indices as in a scan) to the lowest robot that saw them."""
+        cells = self.covered_by.size
+        flat = self.covered_by.reshape(-1)
+        fresh = seen[flat[seen % cells] < 0]
+        robot, cell = np.divmod(fresh, cells)
+        order = np.argsort(robot, kind="stable")[::-1]  # lowest robot index written last, so it wins
+        flat[cell[order]] = robot[order]
 
     def _task_label(self, k: int) -> str:
         """A task's name in the logs: ``tau1``... in order of discovery, ``task k`` before it is found."""

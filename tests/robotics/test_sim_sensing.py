@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from robotics_adapter.geometry import GridSpec
-from robotics_adapter.sensing import cast_rays, visible
+from robotics_adapter.sensing import Lidar, cast_rays, visible
 
 GRID = GridSpec(10, 10, 1.0)
 
@@ -64,3 +64,42 @@ def test_visibility_needs_range_and_line_of_sight():
     targets = np.array([[8.5, 5.0], [2.5, 9.5], [2.5, 1.0], [4.5, 5.0]])
     assert visible(occupied, GRID, origins, targets, max_range=5.0).tolist() == [[False, True, True, True]]
     assert visible(occupied, GRID, origins, targets, max_range=3.0).tolist() == [[False, False, False, True]]
+
+
+def _reference_scan(occupied, grid, origins, max_range, n_rays, step_cells=0.5):
+    """The scan written out with a bounds check per sample (the reference for the bordered grid's)."""
+    step = grid.cell_m * step_cells
+    dists = np.arange(step, max_range + 1e-9, step)
+    angles = np.linspace(0.0, 2 * np.pi, n_rays, endpoint=False)
+    dx, dy = dists[None, :] * np.cos(angles)[:, None], dists[None, :] * np.sin(angles)[:, None]
+    cells = grid.rows * grid.cols
+    ix = np.floor((origins[:, 0, None, None] + dx[None]) / grid.cell_m).astype(np.intp)
+    iy = np.floor((origins[:, 1, None, None] + dy[None]) / grid.cell_m).astype(np.intp)
+    inside = (ix >= 0) & (ix < grid.cols) & (iy >= 0) & (iy < grid.rows)
+    flat = np.where(inside, iy * grid.cols + ix, 0)
+    blocked = occupied.reshape(-1)[flat] | ~inside
+    first = np.where(blocked.any(axis=2), blocked.argmax(axis=2), len(dists))
+    flat += (np.arange(len(origins)) * cells)[:, None, None]
+    samples = np.arange(len(dists))
+    seen = np.zeros(len(origins) * cells, dtype=np.int8)
+    seen[flat[samples < first[:, :, None]]] = 1
+    rows, cols = grid.to_cells(origins)
+    seen[np.arange(len(origins)) * cells + rows * grid.cols + cols] = 1
+    seen[flat[(samples == first[:, :, None]) & inside]] = 2
+    ranges = np.where(first < len(dists), dists[np.minimum(first, len(dists) - 1)], max_range)
+    return np.flatnonzero(seen == 1), np.flatnonzero(seen == 2), ranges
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_bordered_grid_scans_as_bounds_checks_would(seed):
+    """Samples off the grid block the ray and are never marked, also from origins near or off the edges."""
+    rng = np.random.default_rng(seed)
+    occupied = rng.random(GRID.shape) < 0.1
+    origins = np.vstack([rng.uniform(0, 10, size=(4, 2)), [[0.0, 9.99], [9.999, 0.0]],
+                         rng.uniform(-3, 13, size=(2, 2)) if seed % 2 else np.zeros((0, 2))])
+    lidar = Lidar(occupied, GRID, max_range=4.0, n_rays=48)
+    for batch in (origins, origins[::-1]):
+        scan = lidar.scan(batch)
+        free, hit, ranges = _reference_scan(occupied, GRID, batch, 4.0, 48)
+        assert scan.free.tolist() == free.tolist() and scan.hit.tolist() == hit.tolist()
+        assert scan.ranges.tolist() == ranges.tolist()
