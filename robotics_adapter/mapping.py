@@ -77,10 +77,8 @@ def merge_log_odds(stack: np.ndarray) -> np.ndarray:
     >>> merge_log_odds(np.array([[0.0, -2.0, 1.0], [0.5, 1.0, -1.0]])).tolist()
     [0.5, -2.0, 1.0]
     """
-    pick = np.abs(stack)
-    best = pick.max(axis=0)
-    candidates = np.where(pick == best[None], stack, -np.inf)
-    return candidates.max(axis=0)
+    high, low = stack.max(axis=0), stack.min(axis=0)  # (the most confident is one of the two)
+    return np.where(high >= -low, high, low)
 
 
 def frontier_mask(free: np.ndarray, unknown: np.ndarray) -> np.ndarray:
@@ -126,4 +124,5 @@ class TeamMaps:
         if len(members) < 2:
             return
         idx = list(members)
-        self.log_odds[idx] = merge_log_odds(self.log_odds[idx])[None]
+        rows = slice(idx[0], idx[-1] + 1) if idx == list(range(idx[0], idx[-1] + 1)) else idx  # (a run: no copy)
+        self.log_odds[rows] = merge_log_odds(self.log_odds[rows])[None]

@@ -95,3 +95,15 @@ def test_frontier_matches_its_definition(seed):
             near = any(0 <= r + dr < 7 and 0 <= c + dc < 9 and unknown[r + dr, c + dc]
                        for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0)))
             assert got[r, c] == (free[r, c] and near)
+
+
+def test_merge_keeps_the_most_confident_value_ties_to_the_larger():
+    """The merge by its definition: the value of largest magnitude, of two opposite ones the positive."""
+    rng = np.random.default_rng(3)
+    stack = rng.choice(np.float32([-6.0, -0.8473, 0.0, 0.8473, 6.0, 2.5, -2.5]), size=(5, 40, 40))
+    stack[2:] += rng.normal(0.0, 1.0, size=(3, 40, 40)).astype(np.float32)
+    pick = np.abs(stack)
+    for k in range(1, 6):
+        merged = merge_log_odds(stack[:k])
+        assert merged.dtype == np.float32
+        assert np.array_equal(merged, np.where(pick[:k] == pick[:k].max(axis=0), stack[:k], -np.inf).max(axis=0))
