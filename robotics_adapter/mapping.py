@@ -67,6 +67,16 @@ class OccupancyGrid:
         """Boolean mask of frontier cells (known free, next to an unknown cell)."""
         return frontier_mask(self.free, self.unknown)
 
+    def is_frontier(self, cell: tuple[int, int]) -> bool:
+        """Whether ``cell`` is a frontier cell (:meth:`frontiers` at one cell, without the whole grid)."""
+        iy, ix = cell
+        odds, known = self.log_odds, self.known_threshold
+        if not odds[iy, ix] <= -known:
+            return False
+        rows, cols = odds.shape
+        return any(abs(odds[y, x]) < known for y, x in ((iy - 1, ix), (iy + 1, ix), (iy, ix - 1), (iy, ix + 1))
+                   if 0 <= y < rows and 0 <= x < cols)
+
 
 def merge_log_odds(stack: np.ndarray) -> np.ndarray:
     """Merge maps ``(k, rows, cols)`` cell-wise, keeping the most confident estimate.

@@ -121,6 +121,14 @@ def _bordered(occupied: np.ndarray, border: int) -> tuple[np.ndarray, np.ndarray
     return walled, on_grid
 
 
+@functools.lru_cache(maxsize=16)
+def _fractions(n: int) -> np.ndarray:
+    """``linspace(0, 1, n + 1)``, read-only (the sample positions along a line of sight)."""
+    s = np.linspace(0.0, 1.0, n + 1)
+    s.flags.writeable = False
+    return s
+
+
 def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: np.ndarray, max_range: float,
             step_cells: float = 0.5) -> np.ndarray:
     """``(R, T)``: target ``t`` is within ``max_range`` of origin ``r`` and no occupied cell lies between.
@@ -137,8 +145,7 @@ def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: 
         return np.zeros((len(origins), len(targets)), dtype=bool)
     delta = targets[None, :, :] - origins[:, None, :]
     dist = np.hypot(delta[..., 0], delta[..., 1])
-    n = max(int(np.ceil(max_range / (grid.cell_m * step_cells))), 1)
-    s = np.linspace(0.0, 1.0, n + 1)
+    s = _fractions(max(math.ceil(max_range / (grid.cell_m * step_cells)), 1))
     rows, cols = grid.cells_of(origins[:, None, None, 0] + s * delta[:, :, None, 0],
                                origins[:, None, None, 1] + s * delta[:, :, None, 1])
     clear = ~occupied[rows, cols].any(axis=2)

@@ -136,16 +136,15 @@ class FlockController(Controller):
         elif self.tight and len(components(comm_adjacency(positions, reach - self.hysteresis_m))) == 1:
             self.tight = False  # (hysteresis: no flicker at the edge)
         tight = self.tight
-        straggler = max((group[k].position for k in members),
-                        key=lambda p: float(np.hypot(*(p - view.position))))  # the leader fetches it if need be
         if self.anchor is None or float(np.hypot(*(view.position - self.anchor))) > self.spacing_m:
             self.anchor = view.position.copy()  # the ring moves in steps: followers re-plan less often
         commands: dict[int, Command] = {}
         for k in group:
             member = group[k]
             if k == leader:
+                wait = time_s - self.tight_since < self.regroup_s  # (then the leader fetches the straggler)
                 commands[k] = _goal(target) if not tight else (
-                    Command() if time_s - self.tight_since < self.regroup_s else _goal(straggler))
+                    Command() if wait else _goal(_farthest(positions, view.position)))
             elif task is not None and k in self.crews.get(task.name, set()) and not tight:
                 commands[k] = _goal(np.asarray(task.position))
             elif going_home and float(np.hypot(*(view.position - view.home))) <= self.info.base_radius_m:
@@ -249,11 +248,11 @@ class FlockController(Controller):
         """The leader's frontier goal on the shared map (kept until reached, dead or stale)."""
         grid = self.info.grid
         self.goal = retire_goal(grid, self.goal, view.nav_status, self.dead, nav_goal=view.nav_goal)
-        frontier = view.map.frontiers() & ~self.dead
-        if self.goal is not None and frontier[grid.to_cell(self.goal)] and \
-                time_s - self.goal_time < self.reassign_s:
-            return self.goal
-        cells = np.argwhere(frontier)
+        if self.goal is not None and time_s - self.goal_time < self.reassign_s:
+            cell = grid.to_cell(self.goal)
+            if not self.dead[cell] and view.map.is_frontier(cell):
+                return self.goal
+        cells = np.argwhere(view.map.frontiers() & ~self.dead)
         if len(cells) == 0:
             self.goal = None
             return None
@@ -262,6 +261,15 @@ class FlockController(Controller):
         self.goal = points[pick] if pick is not None else None
         self.goal_time = time_s
         return self.goal
+
+
+def _farthest(positions: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """The first of the positions ``(k, 2)`` farthest from ``origin`` (the straggler the leader fetches).
+
+    >>> _farthest(np.array([[0.0, 0.0], [3.0, 4.0], [0.0, -5.0]]), np.zeros(2)).tolist()
+    [3.0, 4.0]
+    """
+    return positions[int(np.argmax(np.hypot(positions[:, 0] - origin[0], positions[:, 1] - origin[1])))]
 
 
 def _goal(xy: np.ndarray) -> Command:

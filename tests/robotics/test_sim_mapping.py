@@ -107,3 +107,15 @@ def test_merge_keeps_the_most_confident_value_ties_to_the_larger():
         merged = merge_log_odds(stack[:k])
         assert merged.dtype == np.float32
         assert np.array_equal(merged, np.where(pick[:k] == pick[:k].max(axis=0), stack[:k], -np.inf).max(axis=0))
+
+
+def test_one_cell_is_a_frontier_as_the_whole_mask_says():
+    rng = np.random.default_rng(4)
+    threshold = logit(CONFIG.p_known)
+    values = np.float32([-6.0, -threshold, -0.4, 0.0, threshold, 2.0])
+    grid = GridSpec(9, 11, 1.0)
+    for _ in range(20):
+        omap = TeamMaps(grid, 1, CONFIG).view(0)
+        omap.log_odds[:] = rng.choice(values, size=grid.shape)
+        mask = omap.frontiers()
+        assert [omap.is_frontier((r, c)) for r in range(9) for c in range(11)] == mask.reshape(-1).tolist()
