@@ -59,8 +59,13 @@ class GridSpec:
         return ((cell[1] + 0.5) * self.cell_m, (cell[0] + 0.5) * self.cell_m)
 
     def centers(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-        """Centres ``(n, 2)`` of many cells."""
-        return np.stack([(np.asarray(cols) + 0.5) * self.cell_m, (np.asarray(rows) + 0.5) * self.cell_m], axis=-1)
+        """Centres ``(n, 2)`` of many cells (``(index + 0.5) * cell_m``, filled in place: no stacking)."""
+        out = np.empty((*np.shape(cols), 2))
+        out[..., 0] = cols
+        out[..., 1] = rows
+        out += 0.5
+        out *= self.cell_m
+        return out
 
     def cells_within(self, point: tuple[float, float] | np.ndarray, radius_m: float) -> np.ndarray:
         """Boolean grid: the cells whose centre lies within ``radius_m`` of ``point``.
