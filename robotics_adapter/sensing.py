@@ -98,8 +98,8 @@ class Lidar:
         flat += (np.arange(n) * cells)[:, None, None]
         seen = np.zeros(n * cells, dtype=np.int8)
         seen[flat[np.arange(samples) < first[:, :, None]]] = 1
-        rows, cols = grid.to_cells(origins)  # (clipped to the grid)
-        seen[np.arange(n) * cells + rows * grid.cols + cols] = 1
+        seen[[r * cells + iy * grid.cols + ix  # each origin's own cell (clipped to the grid)
+              for r, (iy, ix) in enumerate(map(grid.to_cell, origins.tolist()))]] = 1
         at = (*stops.nonzero(), first[stops])  # each ray's stopping sample: a hit, unless off the grid
         seen[flat[at][on_grid.reshape(-1)[inner[at]]]] = 2
         marked = np.flatnonzero(seen != 0)
@@ -108,10 +108,9 @@ class Lidar:
 
 
 def _on(grid: GridSpec, points: np.ndarray) -> bool:
-    """Whether every point ``(k, 2)`` lies in the grid's area."""
+    """Whether every point ``(k, 2)`` lies in the grid's area (a few points: faster in Python)."""
     width, height = grid.size_m
-    return not len(points) or (bool(points.min() >= 0.0) and bool(points[:, 0].max() < width)
-                               and bool(points[:, 1].max() < height))
+    return all(0.0 <= x < width and 0.0 <= y < height for x, y in points.tolist())
 
 
 def _bordered(occupied: np.ndarray, border: int) -> tuple[np.ndarray, np.ndarray]:
