@@ -123,19 +123,22 @@ def step_team(positions: np.ndarray, u: np.ndarray, dt: float, speed_limits: np.
               rng: np.random.Generator, true_occupied: np.ndarray, grid: GridSpec) -> np.ndarray:
     """:func:`step_dynamics` for every robot at once: row ``r`` of the new positions ``(R, 2)`` is robot
     ``r``'s step from ``positions[r]`` with ``u[r]`` and ``speed_limits[r]``, the same numbers (the
-    noise is drawn for the moving robots in their order, as one call per robot would draw it)."""
+    noise is drawn for the moving robots in their order, as one call per robot would draw it; the
+    arithmetic is on plain floats, the same doubles as numpy's on two-vectors)."""
     new = np.array(positions, dtype=float)
-    u = np.asarray(u, dtype=float)
-    moving = np.flatnonzero((speed_limits > 0) & u.any(axis=1))
-    if not len(moving):
-        return new
-    v = u[moving] + (rng.normal(0.0, noise_std, size=(len(moving), 2)) if noise_std > 0 else 0.0)
-    norm = np.hypot(v[:, 0], v[:, 1])
-    limits = speed_limits[moving]
-    over = norm > limits
-    v[over] *= (limits[over] / norm[over])[:, None]
-    ends = new[moving] + v * dt
-    for r, end in zip(moving.tolist(), ends.tolist(), strict=True):
-        if grid.contains(end) and segment_clear(true_occupied, grid, new[r], end):
+    limits = np.asarray(speed_limits, dtype=float).tolist()
+    commands = np.asarray(u, dtype=float).reshape(-1, 2).tolist()
+    moving = [r for r, ((ux, uy), limit) in enumerate(zip(commands, limits, strict=True)) if limit > 0 and (ux or uy)]
+    noise = rng.normal(0.0, noise_std, size=(len(moving), 2)).tolist() if noise_std > 0 and moving else \
+        [(0.0, 0.0)] * len(moving)
+    for r, (nx, ny) in zip(moving, noise, strict=True):
+        vx, vy = commands[r][0] + nx, commands[r][1] + ny
+        norm = float(np.hypot(vx, vy))
+        if norm > limits[r]:
+            scale = limits[r] / norm
+            vx, vy = vx * scale, vy * scale
+        px, py = float(new[r, 0]), float(new[r, 1])
+        end = (px + vx * dt, py + vy * dt)
+        if grid.contains(end) and segment_clear(true_occupied, grid, (px, py), end):
             new[r] = end
     return new

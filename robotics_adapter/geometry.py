@@ -41,7 +41,8 @@ class GridSpec:
     def to_cell(self, xy: tuple[float, float] | np.ndarray) -> tuple[int, int]:
         """The cell containing a point (clipped to the grid)."""
         ix, iy = math.floor(float(xy[0]) / self.cell_m), math.floor(float(xy[1]) / self.cell_m)
-        return (0 if iy < 0 else min(iy, self.rows - 1), 0 if ix < 0 else min(ix, self.cols - 1))
+        rows, cols = self.rows, self.cols
+        return (0 if iy < 0 else iy if iy < rows else rows - 1, 0 if ix < 0 else ix if ix < cols else cols - 1)
 
     def to_cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Rows and columns of many points ``(..., 2)``, clipped to the grid."""

@@ -320,8 +320,8 @@ class Simulator:
         self.adjacency = comm_adjacency(self.positions, reach, *los)
         self.components = components(self.adjacency)
         now = self.time_s
-        for r in range(len(sc.team)):
-            self.knowledge[r].teammates[r] = Sighting(_xy(self.positions[r]), now)
+        for r, (x, y) in enumerate(self.positions.tolist()):
+            self.knowledge[r].teammates[r] = Sighting((x, y), now)
         t1 = time.perf_counter()
         for members in self.components:
             if len(members) < 2:
@@ -495,10 +495,6 @@ def _check_seed(seed: object) -> int:
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ConfigError(f"seed must be a non-negative integer, got {seed!r}")
     return int(seed)
-
-
-def _xy(p: np.ndarray) -> tuple[float, float]:
-    return (float(p[0]), float(p[1]))
 
 
 def _completed(task: KnownTask) -> KnownTask:
