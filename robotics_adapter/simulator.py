@@ -502,6 +502,8 @@ def _completed(task: KnownTask) -> KnownTask:
 
 
 def _merge_knowledge(group: list[_Knowledge]) -> None:
+    """Give every member the union of the group's tasks (done if anyone saw it done) and the latest sighting
+    of every robot, both in id order."""
     tasks: dict[int, KnownTask] = {}
     mates: dict[int, Sighting] = {}
     for k in group:
@@ -512,10 +514,12 @@ def _merge_knowledge(group: list[_Knowledge]) -> None:
             elif task.completed and not old.completed:
                 tasks[tid] = _completed(old)
         for rid, seen in k.teammates.items():
-            if rid not in mates or seen.time_s > mates[rid].time_s:
+            latest = mates.get(rid)
+            if latest is None or seen.time_s > latest.time_s:
                 mates[rid] = seen
+    tasks, mates = dict(sorted(tasks.items())), dict(sorted(mates.items()))
     for k in group:
         k.tasks.clear()
-        k.tasks.update(sorted(tasks.items()))
+        k.tasks.update(tasks)
         k.teammates.clear()
-        k.teammates.update(sorted(mates.items()))
+        k.teammates.update(mates)
