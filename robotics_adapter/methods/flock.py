@@ -33,13 +33,13 @@ the plan's start times.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import networkx as nx
 import numpy as np
 
 from robotics_adapter.allocation import AllocationProblem, PerformTask, Planner, Robot, Solver
-from robotics_adapter.comms import comm_adjacency, components
+from robotics_adapter.comms import components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
 from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.travel import GridTravelTimes
@@ -84,6 +84,7 @@ class FlockController(Controller):
         self.goal: np.ndarray | None = None
         self.goal_time = -np.inf
         self.anchor: np.ndarray | None = None  # the leader's position the followers' ring is around
+        self.ring: list[list[float]] = []  # the followers' places on it, by robot
         self.tight = False          # someone is near the edge of the range: the flock regroups
         self.tight_since = -np.inf
         self.dead = np.zeros(info.grid.shape, dtype=bool)
@@ -128,16 +129,17 @@ class FlockController(Controller):
         target = np.asarray(task.position) if task is not None else (
             view.home if going_home else self.goal)
         assert target is not None
-        members = sorted(group)
-        positions = np.array([group[k].position for k in members])
+        positions = np.array([group[k].position for k in movable])
+        apart = _pairwise(positions)
         reach = self.info.comms_range_m - self.slack_m
-        if not self.tight and len(components(comm_adjacency(positions, reach))) > 1:
+        if not self.tight and not _connected(apart, reach):
             self.tight, self.tight_since = True, time_s
-        elif self.tight and len(components(comm_adjacency(positions, reach - self.hysteresis_m))) == 1:
+        elif self.tight and _connected(apart, reach - self.hysteresis_m):
             self.tight = False  # (hysteresis: no flicker at the edge)
         tight = self.tight
         if self.anchor is None or float(np.hypot(*(view.position - self.anchor))) > self.spacing_m:
             self.anchor = view.position.copy()  # the ring moves in steps: followers re-plan less often
+            self.ring = (self.anchor + self.offsets).tolist()
         commands: dict[int, Command] = {}
         for k in group:
             member = group[k]
@@ -152,12 +154,12 @@ class FlockController(Controller):
             else:
                 if member.nav_status == NAV_UNREACHABLE:  # its place on the ring is walled off: for a
                     self.follow_leader_until[k] = time_s + self.regroup_s  # while, drive to the leader
-                place = view.position if time_s < self.follow_leader_until.get(k, -np.inf) else \
-                    self.anchor + self.offsets[k]
+                place = view.position if time_s < self.follow_leader_until.get(k, -np.inf) else self.ring[k]
                 commands[k] = _goal(place)
-        return self._keep_connected(group, commands)
+        return self._keep_connected(group, commands, apart)
 
-    def _keep_connected(self, group: Group, commands: dict[int, Command]) -> dict[int, Command]:
+    def _keep_connected(self, group: Group, commands: dict[int, Command],
+                        apart: np.ndarray | None = None) -> dict[int, Command]:
         """Overrule the commands on the links of a spanning tree that one step could break.
 
         A robot moves at most ``speed * dt`` per step, and a robot told to hold stays put (see
@@ -167,15 +169,15 @@ class FlockController(Controller):
         the angle ``theta`` of the line to it with ``cos(theta) >= (s_i + s_j) * dt / (2 d)`` (then the
         two steps together shorten the link, or keep it), for every such link it has at once, and clear
         on its map; a robot with no such step holds. Every tree link stays within range, so the graph
-        stays connected.
+        stays connected. ``apart``: the members' distances (:func:`_pairwise`, in id order) if known.
         """
         members = sorted(group)
         if len(members) < 2:
             return commands
         positions = {k: group[k].position for k in members}
         speeds = {k: group[k].speed_mps * max(group[k].speed_factor, 0.0) for k in members}
-        xy = np.array([positions[k] for k in members])
-        apart = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])  # (all pairs at once)
+        if apart is None:
+            apart = _pairwise(np.array([positions[k] for k in members]))
         dt, limit = self.info.dt_s, self.info.comms_range_m - _GUARD_EPS_M
         if float(apart.max()) <= limit - 2 * max(speeds.values()) * dt:
             return commands  # (no link at all is long enough for one step to break it: the usual case)
@@ -263,6 +265,21 @@ class FlockController(Controller):
         return self.goal
 
 
+def _pairwise(xy: np.ndarray) -> np.ndarray:
+    """The distances ``(k, k)`` between all pairs of the points ``(k, 2)``."""
+    return np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1])
+
+
+def _connected(apart: np.ndarray, reach: float) -> bool:
+    """Whether the graph linking the points at most ``reach`` apart (their distances ``apart``) is connected.
+
+    >>> apart = _pairwise(np.array([[0.0, 0.0], [3.0, 0.0], [9.0, 0.0]]))
+    >>> _connected(apart, 5.0), _connected(apart, 6.0)
+    (False, True)
+    """
+    return len(components(apart <= reach)) == 1
+
+
 def _farthest(positions: np.ndarray, origin: np.ndarray) -> np.ndarray:
     """The first of the positions ``(k, 2)`` farthest from ``origin`` (the straggler the leader fetches).
 
@@ -272,5 +289,5 @@ def _farthest(positions: np.ndarray, origin: np.ndarray) -> np.ndarray:
     return positions[int(np.argmax(np.hypot(positions[:, 0] - origin[0], positions[:, 1] - origin[1])))]
 
 
-def _goal(xy: np.ndarray) -> Command:
+def _goal(xy: np.ndarray | Sequence[float]) -> Command:
     return Command(goal=(float(xy[0]), float(xy[1])))
