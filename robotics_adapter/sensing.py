@@ -143,9 +143,11 @@ def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: 
     if len(targets) == 0 or len(origins) == 0:
         return np.zeros((len(origins), len(targets)), dtype=bool)
     delta = targets[None, :, :] - origins[:, None, :]
-    dist = np.hypot(delta[..., 0], delta[..., 1])
-    s = _fractions(max(math.ceil(max_range / (grid.cell_m * step_cells)), 1))
-    rows, cols = grid.cells_of(origins[:, None, None, 0] + s * delta[:, :, None, 0],
-                               origins[:, None, None, 1] + s * delta[:, :, None, 1])
-    clear = ~occupied[rows, cols].any(axis=2)
-    return (dist <= max_range) & clear
+    sees = np.hypot(delta[..., 0], delta[..., 1]) <= max_range
+    o, t = np.nonzero(sees)  # (only the pairs in range need a line of sight: usually few or none)
+    if len(o):
+        s = _fractions(max(math.ceil(max_range / (grid.cell_m * step_cells)), 1))
+        gap = delta[o, t]
+        rows, cols = grid.cells_of(origins[o, 0, None] + s * gap[:, 0, None], origins[o, 1, None] + s * gap[:, 1, None])
+        sees[o, t] = ~occupied[rows, cols].any(axis=1)
+    return sees

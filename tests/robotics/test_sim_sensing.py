@@ -103,3 +103,17 @@ def test_the_bordered_grid_scans_as_bounds_checks_would(seed):
         free, hit, ranges = _reference_scan(occupied, GRID, batch, 4.0, 48)
         assert scan.free.tolist() == free.tolist() and scan.hit.tolist() == hit.tolist()
         assert scan.ranges.tolist() == ranges.tolist()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_visibility_is_range_and_every_sample_of_the_line_clear(seed):
+    """Only the pairs in range are sampled: the answer is that of sampling every pair."""
+    rng = np.random.default_rng(seed)
+    occupied = rng.random(GRID.shape) < 0.15
+    origins, targets = rng.uniform(0, 10, size=(6, 2)), rng.uniform(0, 10, size=(5, 2))
+    delta = targets[None] - origins[:, None]
+    s = np.linspace(0.0, 1.0, int(np.ceil(4.0 / 0.5)) + 1)
+    rows, cols = GRID.cells_of(origins[:, None, None, 0] + s * delta[:, :, None, 0],
+                               origins[:, None, None, 1] + s * delta[:, :, None, 1])
+    expected = (np.hypot(delta[..., 0], delta[..., 1]) <= 4.0) & ~occupied[rows, cols].any(axis=2)
+    assert visible(occupied, GRID, origins, targets, 4.0).tolist() == expected.tolist()
