@@ -41,7 +41,6 @@ import numpy as np
 from robotics_adapter.allocation import AllocationProblem, PerformTask, Planner, Robot, Solver
 from robotics_adapter.comms import components
 from robotics_adapter.controller import Command, Controller, Group, MissionInfo, RobotView
-from robotics_adapter.coverage import frontier_goal
 from robotics_adapter.epistemic.travel import GridTravelTimes
 from robotics_adapter.geometry import segment_clear
 from robotics_adapter.navigation import NAV_UNREACHABLE, retire_goal
@@ -259,10 +258,18 @@ class FlockController(Controller):
             self.goal = None
             return None
         points = grid.centers(cells[:, 0], cells[:, 1])
-        pick = frontier_goal(points, view.position[None], np.ones(1), 0, delta=0.0)
-        self.goal = points[pick] if pick is not None else None
+        self.goal = points[_nearest(points, view.position)]  # (a single generator's utility: the distance)
         self.goal_time = time_s
         return self.goal
+
+
+def _nearest(points: np.ndarray, position: np.ndarray) -> int:
+    """The first of the points ``(k, 2)``, ``k >= 1``, nearest to ``position``.
+
+    >>> _nearest(np.array([[5.0, 0.0], [0.0, 3.0], [3.0, 0.0]]), np.zeros(2))
+    1
+    """
+    return int(np.argmin(np.hypot(points[:, 0] - position[0], points[:, 1] - position[1])))
 
 
 def _pairwise(xy: np.ndarray) -> np.ndarray:
