@@ -225,8 +225,7 @@ class Simulator:
         # done: every task done, the map explored (COVERED of the free cells known, unless the team knows
         # how many tasks there are: then the tasks are the mission) and every robot that can still move back
         # at the base (a robot stopped by a fault never can)
-        home = self.at_base() | (self.speed_factor <= 0)
-        terminated = self.done_at is None and self.tracker.all_done and bool(home.all()) and self._explored()
+        terminated = self.done_at is None and self.tracker.all_done and self._all_home() and self._explored()
         if terminated:
             self.done_at = self.time_s
         truncated = not terminated and self.time_s >= sc.time_limit_s - 1e-9
@@ -384,6 +383,10 @@ class Simulator:
         return work_bounds(self.world.grid, ~self.world.occupied, self.world.base_xy, [t.speed_mps for t in types],
                            sc.sensing.lidar_range_m, covered=COVERED, tasks=self.world.tasks,
                            capabilities=[t.capabilities for t in types], task_radius_m=sc.tasks.radius_m)
+
+    def _all_home(self) -> bool:
+        """Whether every robot that can still move is at the base (a robot stopped by a fault never can)."""
+        return bool((self.at_base() | (self.speed_factor <= 0)).all())
 
     def _explored(self) -> bool:
         return self.scenario.tasks_known is not None or self.known_fraction() >= COVERED - 1e-9
