@@ -67,6 +67,16 @@ class OccupancyGrid:
         """Boolean mask of frontier cells (known free, next to an unknown cell)."""
         return frontier_mask(self.free, self.unknown)
 
+    def is_frontier(self, cell: tuple[int, int]) -> bool:
+        """Whether ``cell`` is a frontier cell (:meth:`frontiers` at one cell, without the whole grid)."""
+        iy, ix = cell
+        odds, known = self.log_odds, self.known_threshold
+        if not odds[iy, ix] <= -known:
+            return False
+        rows, cols = odds.shape
+        return any(abs(odds[y, x]) < known for y, x in ((iy - 1, ix), (iy + 1, ix), (iy, ix - 1), (iy, ix + 1))
+                   if 0 <= y < rows and 0 <= x < cols)
+
 
 def merge_log_odds(stack: np.ndarray) -> np.ndarray:
     """Merge maps ``(k, rows, cols)`` cell-wise, keeping the most confident estimate.
@@ -77,10 +87,8 @@ def merge_log_odds(stack: np.ndarray) -> np.ndarray:
     >>> merge_log_odds(np.array([[0.0, -2.0, 1.0], [0.5, 1.0, -1.0]])).tolist()
     [0.5, -2.0, 1.0]
     """
-    pick = np.abs(stack)
-    best = pick.max(axis=0)
-    candidates = np.where(pick == best[None], stack, -np.inf)
-    return candidates.max(axis=0)
+    high, low = stack.max(axis=0), stack.min(axis=0)  # (the most confident is one of the two)
+    return np.where(high >= -low, high, low)
 
 
 def frontier_mask(free: np.ndarray, unknown: np.ndarray) -> np.ndarray:
@@ -126,4 +134,5 @@ class TeamMaps:
         if len(members) < 2:
             return
         idx = list(members)
-        self.log_odds[idx] = merge_log_odds(self.log_odds[idx])[None]
+        rows = slice(idx[0], idx[-1] + 1) if idx == list(range(idx[0], idx[-1] + 1)) else idx  # (a run: no copy)
+        self.log_odds[rows] = merge_log_odds(self.log_odds[rows])[None]

@@ -40,7 +40,7 @@ from robotics_adapter.allocation.choice import Solver
 from robotics_adapter.bounds import WorkBounds, work_bounds
 from robotics_adapter.comms import comm_adjacency, components, edges
 from robotics_adapter.config import Scenario, robot_names
-from robotics_adapter.control import step_dynamics
+from robotics_adapter.control import step_team
 from robotics_adapter.controller import (
     Command,
     Controller,
@@ -56,7 +56,7 @@ from robotics_adapter.coverage import weighted_voronoi
 from robotics_adapter.mapping import TeamMaps, frontier_mask, merge_log_odds
 from robotics_adapter.navigation import Navigator
 from robotics_adapter.results import COVERED, FaultPlan, FaultRecord, MissionResult, RobotRecord, TaskRecord
-from robotics_adapter.sensing import cast_rays, visible
+from robotics_adapter.sensing import Lidar, visible
 from robotics_adapter.tasks import Fault, TaskTracker, plan_faults
 from robotics_adapter.world import World, generate_world
 
@@ -163,6 +163,8 @@ class Simulator:
         self.positions = self.world.starts.copy()
         self.distance = np.zeros(n)
         self.maps = TeamMaps(grid, n, sc.mapping)
+        self._lidar = Lidar(self.world.occupied, grid, sc.sensing.lidar_range_m, sc.sensing.rays,
+                            sc.sensing.sample_step_cells)
         self.covered_by = np.full(grid.shape, -1, dtype=np.int32)
         self.navigators = [Navigator(grid, sc.motion) for _ in range(n)]
         self.tracker = TaskTracker(self.world.tasks, sc.tasks.radius_m)
@@ -223,8 +225,7 @@ class Simulator:
         # done: every task done, the map explored (COVERED of the free cells known, unless the team knows
         # how many tasks there are: then the tasks are the mission) and every robot that can still move back
         # at the base (a robot stopped by a fault never can)
-        home = self.at_base() | (self.speed_factor <= 0)
-        terminated = self.done_at is None and self.tracker.all_done and bool(home.all()) and self._explored()
+        terminated = self.done_at is None and self.tracker.all_done and self._all_home() and self._explored()
         if terminated:
             self.done_at = self.time_s
         truncated = not terminated and self.time_s >= sc.time_limit_s - 1e-9
@@ -232,52 +233,57 @@ class Simulator:
         return StepResult(self._step_views or self.views(), terminated, truncated)
 
     def _move(self, commands: Sequence[Command], dt: float) -> None:
-        grid = self.world.grid
-        motion = self.scenario.motion
+        """Every robot's velocity from its command (navigation), then one dynamics step for the team."""
+        limits = self.speeds * self.speed_factor
+        velocities = np.array([self._velocity(r, command, float(limits[r]), dt) for r, command in enumerate(commands)],
+                              dtype=float).reshape(-1, 2)
+        t0 = time.perf_counter()
+        new = step_team(self.positions, velocities, dt, limits, self.scenario.motion.noise_std_mps, self._motion_rng,
+                        self.world.occupied, self.world.grid)
+        moved = new - self.positions
+        self.distance += np.hypot(moved[:, 0], moved[:, 1])
+        self.positions[:] = new
+        if self.frame_every_s is not None:
+            for trail, p in zip(self._trail, new, strict=True):
+                trail.append(p.copy())
+        self.timings["control"] += time.perf_counter() - t0
+
+    def _velocity(self, r: int, command: Command, speed: float, dt: float) -> np.ndarray | tuple[float, float]:
+        """Robot ``r``'s commanded velocity: the raw one, or its navigator's towards the goal."""
+        nav = self.navigators[r]
+        if command.velocity is not None:
+            nav.set_goal(None)
+            return command.velocity
         clock = time.perf_counter
-        for r, command in enumerate(commands):
-            nav = self.navigators[r]
-            speed = float(self.speeds[r] * self.speed_factor[r])
-            omap = self.maps.view(r)
-            t0 = clock()
-            if command.velocity is not None:
-                nav.set_goal(None)
-                u = np.asarray(command.velocity, dtype=float)
-                t1 = t0
-            else:
-                nav.set_goal(command.goal)
-                nav.plan(self.positions[r], omap)
-                t1 = clock()
-                u = nav.velocity(self.positions[r], omap, speed, dt)
-            new = step_dynamics(self.positions[r], u, dt, speed, motion.noise_std_mps, self._motion_rng,
-                                self.world.occupied, grid)
-            self.distance[r] += float(np.hypot(*(new - self.positions[r])))
-            self.positions[r] = new
-            if self.frame_every_s is not None:
-                self._trail[r].append(new.copy())
-            t2 = clock()
-            self.timings["planning"] += t1 - t0
-            self.timings["control"] += t2 - t1
+        omap = self.maps.view(r)
+        t0 = clock()
+        nav.set_goal(command.goal)
+        nav.plan(self.positions[r], omap)
+        t1 = clock()
+        u = nav.velocity(self.positions[r], omap, speed, dt)
+        self.timings["planning"] += t1 - t0
+        self.timings["control"] += clock() - t1
+        return u
 
     def _sense(self) -> None:
         clock = time.perf_counter
         t0 = clock()
-        sc = self.scenario
-        grid = self.world.grid
-        scan = cast_rays(self.world.occupied, grid, self.positions, sc.sensing.lidar_range_m, sc.sensing.rays,
-                         sc.sensing.sample_step_cells)
+        scan = self._lidar.scan(self.positions)
         t1 = clock()
         self.maps.update(scan.free, scan.hit)
-        cells = grid.rows * grid.cols
-        seen = np.concatenate([scan.free, scan.hit])
-        robot, cell = np.divmod(seen, cells)
-        flat = self.covered_by.reshape(-1)
-        fresh = flat[cell] < 0
-        order = np.argsort(robot[fresh], kind="stable")[::-1]  # lowest robot index written last, so it wins
-        flat[cell[fresh][order]] = robot[fresh][order]
+        self._mark_covered(np.concatenate([scan.free, scan.hit]))
         t2 = clock()
         self.timings["sensing"] += t1 - t0
         self.timings["mapping"] += t2 - t1
+
+    def _mark_covered(self, seen: np.ndarray) -> None:
+        """Give the cells first seen now (flat indices as in a scan) to the lowest robot that saw them."""
+        cells = self.covered_by.size
+        flat = self.covered_by.reshape(-1)
+        fresh = seen[flat[seen % cells] < 0]
+        robot, cell = np.divmod(fresh, cells)
+        order = np.argsort(robot, kind="stable")[::-1]  # lowest robot index written last, so it wins
+        flat[cell[order]] = robot[order]
 
     def _task_label(self, k: int) -> str:
         """A task's name in the logs: ``tau1``... in order of discovery, ``task k`` before it is found."""
@@ -313,8 +319,8 @@ class Simulator:
         self.adjacency = comm_adjacency(self.positions, reach, *los)
         self.components = components(self.adjacency)
         now = self.time_s
-        for r in range(len(sc.team)):
-            self.knowledge[r].teammates[r] = Sighting(_xy(self.positions[r]), now)
+        for r, (x, y) in enumerate(self.positions.tolist()):
+            self.knowledge[r].teammates[r] = Sighting((x, y), now)
         t1 = time.perf_counter()
         for members in self.components:
             if len(members) < 2:
@@ -377,6 +383,10 @@ class Simulator:
         return work_bounds(self.world.grid, ~self.world.occupied, self.world.base_xy, [t.speed_mps for t in types],
                            sc.sensing.lidar_range_m, covered=COVERED, tasks=self.world.tasks,
                            capabilities=[t.capabilities for t in types], task_radius_m=sc.tasks.radius_m)
+
+    def _all_home(self) -> bool:
+        """Whether every robot that can still move is at the base (a robot stopped by a fault never can)."""
+        return bool((self.at_base() | (self.speed_factor <= 0)).all())
 
     def _explored(self) -> bool:
         return self.scenario.tasks_known is not None or self.known_fraction() >= COVERED - 1e-9
@@ -490,15 +500,13 @@ def _check_seed(seed: object) -> int:
     return int(seed)
 
 
-def _xy(p: np.ndarray) -> tuple[float, float]:
-    return (float(p[0]), float(p[1]))
-
-
 def _completed(task: KnownTask) -> KnownTask:
     return dataclasses.replace(task, completed=True)
 
 
 def _merge_knowledge(group: list[_Knowledge]) -> None:
+    """Give every member the union of the group's tasks (done if anyone saw it done) and the latest sighting
+    of every robot, both in id order."""
     tasks: dict[int, KnownTask] = {}
     mates: dict[int, Sighting] = {}
     for k in group:
@@ -509,10 +517,12 @@ def _merge_knowledge(group: list[_Knowledge]) -> None:
             elif task.completed and not old.completed:
                 tasks[tid] = _completed(old)
         for rid, seen in k.teammates.items():
-            if rid not in mates or seen.time_s > mates[rid].time_s:
+            latest = mates.get(rid)
+            if latest is None or seen.time_s > latest.time_s:
                 mates[rid] = seen
+    tasks, mates = dict(sorted(tasks.items())), dict(sorted(mates.items()))
     for k in group:
         k.tasks.clear()
-        k.tasks.update(sorted(tasks.items()))
+        k.tasks.update(tasks)
         k.teammates.clear()
-        k.teammates.update(sorted(mates.items()))
+        k.teammates.update(mates)
