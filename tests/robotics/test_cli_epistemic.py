@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 from pathlib import Path
 
 import pytest
@@ -10,16 +12,31 @@ from epiplan.cli import main
 
 MISSIONS = Path(__file__).resolve().parents[2] / "examples" / "missions"
 ONE_TASK = str(MISSIONS / "one_task.toml")
+ASKED = ["ugv2@9: K[ugv2] track(ugv2, 2)", "uav1@9: K[uav1] track(ugv2, 2)",
+         "uav1@0: C[uav1,ugv1,ugv2] status(ugv2, exploring)", "ugv2@10.6: K[ugv2] B[uav1] track(ugv2, 1)"]
+TRUTHS = ["37: done(tau1)", "5: done(tau1)"]
 
 
-def test_questions_are_answered_in_order(capsys):
-    code = main(["sim", "run", ONE_TASK, "--no-progress", "--ask", "ugv2@9: K[ugv2] track(ugv2, 2)",
-                 "--ask", "uav1@9: K[uav1] track(ugv2, 2)",
-                 "--ask", "uav1@0: C[uav1,ugv1,ugv2] status(ugv2, exploring)"])
-    out = capsys.readouterr().out.splitlines()
+@pytest.fixture(scope="module")
+def one_task_run() -> tuple[int, list[str]]:
+    """One ``sim run`` of the one-task story in the sound reading, verbose, with every question and world
+    question the tests below ask (the same mission each of them would run): its exit code and stdout lines."""
+    argv = ["sim", "run", ONE_TASK, "--no-progress", "-v"]
+    for question in ASKED:
+        argv += ["--ask", question]
+    for truth in TRUTHS:
+        argv += ["--truth", truth]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        code = main(argv)
+    return code, out.getvalue().splitlines()
+
+
+def test_questions_are_answered_in_order(one_task_run):
+    code, out = one_task_run
     assert code == 0
-    assert out[-3:] == ["ugv2@9: K[ugv2] track(ugv2, 2): true", "uav1@9: K[uav1] track(ugv2, 2): false",
-                        "uav1@0: C[uav1,ugv1,ugv2] status(ugv2, exploring): true"]
+    assert out[-6:-3] == ["ugv2@9: K[ugv2] track(ugv2, 2): true", "uav1@9: K[uav1] track(ugv2, 2): false",
+                          "uav1@0: C[uav1,ugv1,ugv2] status(ugv2, exploring): true"]
 
 
 def test_an_unfinished_mission_exits_1(tmp_path, capsys):
@@ -56,10 +73,12 @@ def test_bad_epistemic_tables_exit_2(tmp_path, table, message, capsys):
     assert message in capsys.readouterr().err
 
 
-def test_verbose_prints_the_event_story(capsys):
-    assert main(["sim", "run", ONE_TASK, "--no-progress", "-v"]) == 0
-    out = capsys.readouterr().out
-    assert "perceive" in out and "~track(ugv2, 1)" in out and "allocate" in out
+def test_verbose_prints_the_event_story(one_task_run):
+    code, out = one_task_run
+    assert code == 0
+    events = "\n".join(line for line in out if line.startswith("  t="))  # (the answers come after them)
+    assert out[1].startswith("  t=") and out[-7].startswith("  t=")
+    assert "perceive" in events and "~track(ugv2, 1)" in events and "allocate" in events
 
 
 def test_a_robot_stopped_by_a_fault_does_not_keep_the_mission_from_ending(tmp_path, capsys):
@@ -78,11 +97,9 @@ def test_a_robot_stopped_by_a_fault_does_not_keep_the_mission_from_ending(tmp_pa
     assert not ugv1["at_base"] and data["completed"]
 
 
-def test_the_world_is_asked_beside_the_robots_and_the_reading_changes_only_k(capsys):
-    question = "ugv2@10.6: K[ugv2] B[uav1] track(ugv2, 1)"
-    code = main(["sim", "run", ONE_TASK, "--no-progress", "--ask", question, "--truth", "37: done(tau1)",
-                 "--truth", "5: done(tau1)"])
-    sound = capsys.readouterr().out.splitlines()
+def test_the_world_is_asked_beside_the_robots_and_the_reading_changes_only_k(one_task_run, capsys):
+    question = ASKED[-1]
+    code, sound = one_task_run
     assert code == 0
     assert sound[-3:] == [f"{question}: false", "world@37: done(tau1): true", "world@5: done(tau1): false"]
     assert main(["sim", "run", ONE_TASK, "--no-progress", "--knowledge", "paper", "--ask", question]) == 0
