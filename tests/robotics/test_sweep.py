@@ -104,11 +104,15 @@ def _records(out: Path) -> list[str]:
     return sorted(_lines(out))
 
 
-def test_killing_a_sweep_mid_run_and_resuming_gives_the_same_results(tmp_path):
+def test_killing_a_sweep_mid_run_and_resuming_gives_the_same_results(tmp_path, capsys):
+    """Only the sweep that is killed runs in a process of its own (the whole sweep and the resumption run
+    the same command in this process: ``main`` with the same arguments)."""
+    from epiplan.cli import main
+
     scenario = tmp_path / "small.toml"
     scenario.write_text(SMALL)
     whole, killed = tmp_path / "whole", tmp_path / "killed"
-    subprocess.run(_sweep_command(whole, scenario, 2), check=True, capture_output=True)
+    assert main(_sweep_command(whole, scenario, 2)[3:]) == 0
     process = subprocess.Popen(_sweep_command(killed, scenario, 2), stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
@@ -121,7 +125,8 @@ def test_killing_a_sweep_mid_run_and_resuming_gives_the_same_results(tmp_path):
     process.wait()
     # one line when polled: within 50 ms at most the two missions under way can end, not the third
     assert len(_lines(killed)) < 4
-    subprocess.run(_sweep_command(killed, scenario, 1), check=True, capture_output=True)
+    assert main(_sweep_command(killed, scenario, 1)[3:]) == 0
+    capsys.readouterr()
     assert _records(killed) == _records(whole)
     assert report(killed, picture=False) == report(whole, picture=False)
 
