@@ -16,6 +16,7 @@ the third-party packages listed below.
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import networkx as nx
@@ -104,13 +105,20 @@ def _read() -> tuple[nx.DiGraph, list[Local], list[Local]]:
     return graph, local, in_subpackages
 
 
-GRAPH, FUNCTION_LOCAL, SUBPACKAGE_LOCAL = _read()
+@functools.cache
+def _graph() -> tuple[nx.DiGraph, list[Local], list[Local]]:
+    """:func:`_read` once per process, when a test first asks (not while the tests are collected)."""
+    return _read()
+
+
+def graph() -> nx.DiGraph:
+    return _graph()[0]
 
 
 def _q(name: str) -> str:
     """The node a short name means: ``syntax`` is ``del_core.language.syntax``, ``symbolic.bdd`` itself."""
     for layer in LAYERS:
-        if f"del_core.{layer}.{name}" in GRAPH:
+        if f"del_core.{layer}.{name}" in graph():
             return f"del_core.{layer}.{name}"
     return f"del_core.{name}"
 
@@ -118,30 +126,31 @@ def _q(name: str) -> str:
 def test_subpackage_modules_are_nodes_of_their_own():
     for sub in ("symbolic", "smcdel"):
         assert sub in SUBPACKAGES
-        assert {f"del_core.{sub}", f"del_core.{sub}.syntax" if sub == "smcdel" else f"del_core.{sub}.bdd"} <= set(GRAPH)
+        assert {f"del_core.{sub}", f"del_core.{sub}.syntax" if sub == "smcdel" else f"del_core.{sub}.bdd"} \
+            <= set(graph())
 
 
 def test_the_module_level_imports_of_del_core_form_no_circle():
-    if not nx.is_directed_acyclic_graph(GRAPH):
-        circle = [source for source, _ in nx.find_cycle(GRAPH)]
+    if not nx.is_directed_acyclic_graph(graph()):
+        circle = [source for source, _ in nx.find_cycle(graph())]
         pytest.fail("an import circle: " + " -> ".join([*circle, circle[0]]))
 
 
 def test_function_local_imports_are_few_and_give_their_reason():
-    assert len(FUNCTION_LOCAL) <= MAX_FUNCTION_LOCAL, FUNCTION_LOCAL
-    for path, line, target, text in FUNCTION_LOCAL:
+    assert len(_graph()[1]) <= MAX_FUNCTION_LOCAL, _graph()[1]
+    for path, line, target, text in _graph()[1]:
         assert "#" in text, f"{path}:{line} imports {target} inside a function without saying why"
 
 
 def test_subpackages_import_inside_functions_only_heavy_third_party_packages_and_say_why():
-    assert len(SUBPACKAGE_LOCAL) <= MAX_SUBPACKAGE_LOCAL, SUBPACKAGE_LOCAL
-    for path, line, name, text in SUBPACKAGE_LOCAL:
+    assert len(_graph()[2]) <= MAX_SUBPACKAGE_LOCAL, _graph()[2]
+    for path, line, name, text in _graph()[2]:
         assert name in LAZY_THIRD_PARTY, f"{path}:{line} imports {name} inside a function: import it at the top"
         assert "#" in text, f"{path}:{line} imports {name} inside a function without saying why"
 
 
 def _reaches(module: str) -> set[str]:
-    return nx.descendants(GRAPH, _q(module))
+    return nx.descendants(graph(), _q(module))
 
 
 @pytest.mark.parametrize(("module", "allowed"), [
@@ -184,13 +193,13 @@ def test_the_libraries_never_import_the_program():
 
 
 def _inside(sub: str) -> set[str]:
-    return {node for node in GRAPH if node.startswith(f"del_core.{sub}.")}
+    return {node for node in graph() if node.startswith(f"del_core.{sub}.")}
 
 
 @pytest.mark.parametrize("sub", ["symbolic", "smcdel"])
 def test_the_subpackages_sit_on_the_explicit_engine(sub):
     package = {f"del_core.{sub}", *_inside(sub)}
-    users = {source for source in GRAPH if source not in package and set(GRAPH.successors(source)) & package}
+    users = {source for source in graph() if source not in package and set(graph().successors(source)) & package}
     # (the puzzles hold both forms of each)
     assert users <= {*_inside("examples"), "del_core.smcdel", *_inside("smcdel")}, users
 
