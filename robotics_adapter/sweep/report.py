@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
 from del_core.io.atomic import atomic_path, atomic_write_text
 from robotics_adapter.results import COVERED
@@ -36,6 +35,8 @@ ORDER = ("ideal", "proposed", "flock", "reference")
 def _interval(values: Sequence[float]) -> float:
     if len(values) < 2:
         return math.nan
+    from scipy import stats  # scipy.stats takes about 0.7 s to load: only when an interval is computed
+
     return float(stats.t.ppf(0.975, len(values) - 1) * np.std(values, ddof=1) / math.sqrt(len(values)))
 
 
