@@ -145,6 +145,75 @@ def moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> M
     >>> [plan[0].tolist() for plan in moves(c, np.array([[0]])).build()]  # drop t, replace by u, add u
     [[-1, -1], [1, -1], [1, 0], [0, 1]]
     """
+    return _lazy_moves(compiled, genes, feasible=feasible).all()
+
+
+class _Kind:
+    """One kind of move not yet built: the move count and the fields of each move's row edits, from which
+    :meth:`edits` makes the ``(K, 2, 7)`` edits of all of them or of some (the same rows either way)."""
+
+    __slots__ = ("count", "first", "second")
+
+    def __init__(self, first: tuple[np.ndarray | int, ...], second: tuple[np.ndarray | int, ...] | None = None,
+                 count: int | None = None) -> None:
+        self.first, self.second = first, second
+        self.count = int(np.size(first[0])) if count is None else count
+
+    def edits(self, chosen: np.ndarray | None = None) -> np.ndarray:
+        def fields(of: tuple[np.ndarray | int, ...]) -> tuple[np.ndarray | int, ...]:
+            if chosen is None:
+                return of
+            return tuple(f[chosen] if isinstance(f, np.ndarray) else f for f in of)
+
+        if self.second is None:
+            return _single(_edits(*fields(self.first)))
+        return _pair(_edits(*fields(self.first)), _edits(*fields(self.second)))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class _LazyMoves:
+    """Every move from one plan as kinds not yet built: :meth:`all` is :func:`moves`' :class:`Moves`;
+    :meth:`one` builds the plan of a single move (what :func:`kick` takes), the same plan as
+    ``all().build(np.array([k]))[0]`` without building the others' edits."""
+
+    plan: np.ndarray
+    source: np.ndarray
+    kinds: tuple[_Kind, ...]
+    reorder_kind: int  # the index of the reorder kind in ``kinds``
+    pairs: np.ndarray  # (its pairs of tasks)
+
+    @property
+    def count(self) -> int:
+        return sum(kind.count for kind in self.kinds)
+
+    def all(self) -> Moves:
+        edits = np.concatenate([kind.edits() if k != self.reorder_kind else
+                                np.full((kind.count, 2, 7), -1, dtype=np.int64) for k, kind in enumerate(self.kinds)])
+        reorder = np.full((len(edits), 2), -1, dtype=np.int64)
+        reorder_from = sum(kind.count for kind in self.kinds[: self.reorder_kind])
+        reorder[reorder_from : reorder_from + len(self.pairs)] = self.pairs
+        return Moves(self.plan, self.source, edits, reorder)
+
+    def one(self, index: int) -> np.ndarray:
+        """The plan ``(n, W')`` of move ``index`` (``0 <= index < count``), steps first, ``-1`` after."""
+        if not 0 <= index < self.count:
+            raise IndexError(f"no move {index} among {self.count}")
+        k = 0
+        while index >= self.kinds[k].count:
+            index -= self.kinds[k].count
+            k += 1
+        kind = self.kinds[k]
+        reorder = np.full((1, 2), -1, dtype=np.int64)
+        if k == self.reorder_kind:
+            edits = np.full((1, 2, 7), -1, dtype=np.int64)
+            reorder[0] = self.pairs[index]
+        else:
+            edits = kind.edits(np.array([index]))
+        return Moves(self.plan, self.source, edits, reorder).build()[0]
+
+
+def _lazy_moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> _LazyMoves:
+    """The moves of :func:`moves`, kind by kind, not yet built."""
     plan = _compact(genes)
     n, width = plan.shape
     m, columns = compiled.m, compiled.n_columns
@@ -162,43 +231,39 @@ def moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> M
     may_or_pad = np.concatenate([may, np.zeros((n, 1), dtype=bool)], axis=1)  # column C: a padding place
     takes = may_or_pad[:, np.where(valid, plan, columns)] & other[:, :, None]  # (k, i, p): k may take i's step p
     by_owner = takes.transpose(1, 2, 0)  # (i, p, k)
-    kinds: list[np.ndarray] = []  # (K, 2, 7) per kind, in the order of the module docstring
+    kinds: list[_Kind] = []  # in the order of the module docstring
 
     i, p = np.nonzero(valid)
-    kinds.append(_single(_edits(i, p, p + 1, 0, n, 0, 0)))  # drop
+    kinds.append(_Kind((i, p, p + 1, 0, n, 0, 0)))  # drop
     i, p, q = np.nonzero(valid[:, :, None] & (position[None, None, :width] < lengths[:, None, None])
                          & (position[:width, None] != position[None, :width])[None])
-    kinds.append(_single(_edits(i, p, p + 1, q, i, p, p + 1)))  # shift
+    kinds.append(_Kind((i, p, p + 1, q, i, p, p + 1)))  # shift
     replaces = valid[:, :, None] & may[:, None, :]
     if feasible:  # only another particle of the teammate the step gossips
         target = compiled.target
         replaces &= (np.r_[target, -1][np.where(valid, plan, columns)][:, :, None] == target[None, None, :]) \
             & (target >= 0)
     i, p, y = np.nonzero(replaces)
-    kinds.append(_single(_edits(i, p, p + 1, p, n, y, y + 1)))  # replace
+    kinds.append(_Kind((i, p, p + 1, p, n, y, y + 1)))  # replace
     i, p, k, q = np.nonzero(by_owner[:, :, :, None] & place[None, None])
-    kinds.append(_pair(_edits(i, p, p + 1, 0, n, 0, 0), _edits(k, 0, 0, q, i, p, p + 1)))  # hand over
+    kinds.append(_Kind((i, p, p + 1, 0, n, 0, 0), (k, 0, 0, q, i, p, p + 1)))  # hand over
     lower = (np.arange(n)[:, None] < np.arange(n)[None, :])[:, None, :, None]
     i, p, k, r = np.nonzero(by_owner[:, :, :, None] & takes[:, None] & lower)
-    kinds.append(_pair(_edits(i, p, p + 1, p, k, r, r + 1), _edits(k, r, r + 1, r, i, p, p + 1)))  # swap
+    kinds.append(_Kind((i, p, p + 1, p, k, r, r + 1), (k, r, r + 1, r, i, p, p + 1)))  # swap
     task_rows = does[:, :m].astype(np.int64)
     pairs = np.argwhere(np.triu(task_rows.T @ task_rows > 0, 1))  # two tasks some robot does both of
-    reorder_from = sum(len(kind) for kind in kinds)
-    kinds.append(np.full((len(pairs), 2, 7), -1, dtype=np.int64))  # reorder (its pairs are set below)
+    reorder_kind = len(kinds)
+    kinds.append(_Kind((), count=len(pairs)))  # reorder (its pairs are kept beside the kinds)
     blocked = np.concatenate([np.zeros((n, n, 1), dtype=np.int64),
                               np.cumsum(~takes.transpose(1, 0, 2), axis=2)], axis=2)  # (i, k, p + 1)
     run = (position[None, :, None] + 2 <= position[None, None, :]) & place[:, None, :]  # (i, p, q)
     clear = blocked[:, :, None, :] == blocked[:, :, :, None]  # (i, k, p, q): k may take all of i's p..q-1
     i, p, q, k, r = np.nonzero(run[:, :, :, None, None] & clear.transpose(0, 2, 3, 1)[..., None]
                                & other[:, None, None, :, None] & place[None, None, None])
-    kinds.append(_pair(_edits(i, p, q, 0, n, 0, 0), _edits(k, 0, 0, r, i, p, q)))  # hand over a run
+    kinds.append(_Kind((i, p, q, 0, n, 0, 0), (k, 0, 0, r, i, p, q)))  # hand over a run
     i, y, q = np.nonzero(may[:, :, None] & place[:, None, :] & (not feasible))
-    kinds.append(_single(_edits(i, 0, 0, q, n, y, y + 1)))  # add
-
-    edits = np.concatenate(kinds)
-    reorder = np.full((len(edits), 2), -1, dtype=np.int64)
-    reorder[reorder_from : reorder_from + len(pairs)] = pairs
-    return Moves(plan, source, edits, reorder)
+    kinds.append(_Kind((i, 0, 0, q, n, y, y + 1)))  # add
+    return _LazyMoves(plan, source, tuple(kinds), reorder_kind, pairs)
 
 
 def costs_of(compiled: Compiled, genes: np.ndarray) -> np.ndarray:
@@ -268,8 +333,8 @@ def kick(compiled: Compiled, genes: np.ndarray, rng: np.random.Generator, moves_
     """``moves_made`` random moves in a row from ``genes`` (the perturbation of iterated local search)."""
     plan = _compact(genes)
     for _ in range(moves_made):
-        options = moves(compiled, plan)
-        if not len(options):
+        options = _lazy_moves(compiled, plan)  # (only the drawn move is built)
+        if not options.count:
             break
-        plan = _compact(options.build(np.array([int(rng.integers(len(options)))]))[0])
+        plan = _compact(options.one(int(rng.integers(options.count))))
     return plan

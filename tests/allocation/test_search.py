@@ -21,7 +21,7 @@ from robotics_adapter.allocation import (
 from robotics_adapter.allocation.compiled import compile_problem, plans_of
 from robotics_adapter.allocation.cpsat import solve_cpsat
 from robotics_adapter.allocation.instances import mission_problem
-from robotics_adapter.allocation.local_search import costs_of, descend, kick, moves, neighbours
+from robotics_adapter.allocation.local_search import _lazy_moves, costs_of, descend, kick, moves, neighbours
 from robotics_adapter.allocation.warmstart import feasible_solution
 from tests.allocation.alloc_strategies import problems, reference
 from tests.allocation.reference_moves import all_moves
@@ -98,7 +98,14 @@ def test_the_numpy_moves_are_the_plain_python_moves(seed, n, m, spare):
     plan = [[int(x) for x in row if x >= 0] for row in genes]
     expected = sorted(tuple(tuple(row) for row in p) for p in all_moves(plan, _allowed_sets(compiled), compiled.m))
     assert _as_plans(neighbours(compiled, genes)) == expected
-    assert len(moves(compiled, genes)) == len(expected)
+    found = moves(compiled, genes)
+    assert len(found) == len(expected)
+    # the kick builds one move alone: the same plan as building it among all, at each kind's first and last
+    lazy = _lazy_moves(compiled, genes)
+    ends = np.cumsum([kind.count for kind in lazy.kinds])
+    for k in sorted({int(x) for x in np.r_[ends - np.array([kind.count for kind in lazy.kinds]), ends - 1]
+                     if 0 <= x < len(found)}):
+        assert np.array_equal(lazy.one(k), found.build(np.array([k]))[0]), k
 
 
 @settings(max_examples=60, deadline=None)
