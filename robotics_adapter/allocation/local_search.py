@@ -194,6 +194,40 @@ class _LazyMoves:
         reorder[reorder_from : reorder_from + len(self.pairs)] = self.pairs
         return Moves(self.plan, self.source, edits, reorder)
 
+    def one_compact(self, index: int) -> np.ndarray:
+        """``_compact(self.one(index))``, made in plain Python (a move is one or two row edits of a few
+        steps, or a swap of two tasks: numpy's set-up would cost more than the edit)."""
+        if not 0 <= index < self.count:
+            raise IndexError(f"no move {index} among {self.count}")
+        k = 0
+        while index >= self.kinds[k].count:
+            index -= self.kinds[k].count
+            k += 1
+        kind = self.kinds[k]
+        plan = self.plan.tolist()
+        rows = [[x for x in row if x >= 0] for row in plan]
+        if k == self.reorder_kind:
+            x, y = (int(v) for v in self.pairs[index])
+            for row in rows:
+                if x in row and y in row:
+                    at_x, at_y = row.index(x), row.index(y)
+                    row[at_x], row[at_y] = y, x
+        else:
+            # every edit reads the plan before the move, and row n: the columns (as ``source`` does)
+            before = [*rows, [x for x in self.source[-1].tolist() if x >= 0]]
+            for fields in (kind.first, kind.second):
+                if fields is None:
+                    continue
+                edited, cut_from, cut_to, at, src, src_from, src_to = (
+                    int(f[index]) if isinstance(f, np.ndarray) else int(f) for f in fields)
+                kept = before[edited][:cut_from] + before[edited][cut_to:]
+                rows[edited] = kept[:at] + before[src][src_from:src_to] + kept[at:]
+        width = max(1, max((len(row) for row in rows), default=0))
+        out = np.full((len(rows), width), -1, dtype=np.int64)
+        for i, row in enumerate(rows):
+            out[i, : len(row)] = row
+        return out
+
     def one(self, index: int) -> np.ndarray:
         """The plan ``(n, W')`` of move ``index`` (``0 <= index < count``), steps first, ``-1`` after."""
         if not 0 <= index < self.count:
@@ -336,5 +370,5 @@ def kick(compiled: Compiled, genes: np.ndarray, rng: np.random.Generator, moves_
         options = _lazy_moves(compiled, plan)  # (only the drawn move is built)
         if not options.count:
             break
-        plan = _compact(options.one(int(rng.integers(options.count))))
+        plan = options.one_compact(int(rng.integers(options.count)))
     return plan
