@@ -173,8 +173,8 @@ class _Kind:
 @dataclass(frozen=True, slots=True, eq=False)
 class _LazyMoves:
     """Every move from one plan as kinds not yet built: :meth:`all` is :func:`moves`' :class:`Moves`;
-    :meth:`one` builds the plan of a single move (what :func:`kick` takes), the same plan as
-    ``all().build(np.array([k]))[0]`` without building the others' edits."""
+    :meth:`one_compact` makes the plan of a single move (what :func:`kick` takes), the same plan as
+    ``_compact(all().build(np.array([k]))[0])`` without building the others' edits."""
 
     plan: np.ndarray
     source: np.ndarray
@@ -195,8 +195,8 @@ class _LazyMoves:
         return Moves(self.plan, self.source, edits, reorder)
 
     def one_compact(self, index: int) -> np.ndarray:
-        """``_compact(self.one(index))``, made in plain Python (a move is one or two row edits of a few
-        steps, or a swap of two tasks: numpy's set-up would cost more than the edit)."""
+        """The compacted plan of move ``index`` (``0 <= index < count``), made in plain Python (a move is
+        one or two row edits of a few steps, or a swap of two tasks: numpy's set-up would cost more)."""
         if not 0 <= index < self.count:
             raise IndexError(f"no move {index} among {self.count}")
         k = 0
@@ -227,23 +227,6 @@ class _LazyMoves:
         for i, row in enumerate(rows):
             out[i, : len(row)] = row
         return out
-
-    def one(self, index: int) -> np.ndarray:
-        """The plan ``(n, W')`` of move ``index`` (``0 <= index < count``), steps first, ``-1`` after."""
-        if not 0 <= index < self.count:
-            raise IndexError(f"no move {index} among {self.count}")
-        k = 0
-        while index >= self.kinds[k].count:
-            index -= self.kinds[k].count
-            k += 1
-        kind = self.kinds[k]
-        reorder = np.full((1, 2), -1, dtype=np.int64)
-        if k == self.reorder_kind:
-            edits = np.full((1, 2, 7), -1, dtype=np.int64)
-            reorder[0] = self.pairs[index]
-        else:
-            edits = kind.edits(np.array([index]))
-        return Moves(self.plan, self.source, edits, reorder).build()[0]
 
 
 def _lazy_moves(compiled: Compiled, genes: np.ndarray, *, feasible: bool = False) -> _LazyMoves:

@@ -21,7 +21,15 @@ from robotics_adapter.allocation import (
 from robotics_adapter.allocation.compiled import compile_problem, plans_of
 from robotics_adapter.allocation.cpsat import solve_cpsat
 from robotics_adapter.allocation.instances import mission_problem
-from robotics_adapter.allocation.local_search import _lazy_moves, costs_of, descend, kick, moves, neighbours
+from robotics_adapter.allocation.local_search import (
+    _compact,
+    _lazy_moves,
+    costs_of,
+    descend,
+    kick,
+    moves,
+    neighbours,
+)
 from robotics_adapter.allocation.warmstart import feasible_solution
 from tests.allocation.alloc_strategies import problems, reference
 from tests.allocation.reference_moves import all_moves
@@ -100,12 +108,12 @@ def test_the_numpy_moves_are_the_plain_python_moves(seed, n, m, spare):
     assert _as_plans(neighbours(compiled, genes)) == expected
     found = moves(compiled, genes)
     assert len(found) == len(expected)
-    # the kick builds one move alone: the same plan as building it among all, at each kind's first and last
+    # the kick makes one move alone, in plain Python: the same compacted plan as building it among all
     lazy = _lazy_moves(compiled, genes)
-    ends = np.cumsum([kind.count for kind in lazy.kinds])
-    for k in sorted({int(x) for x in np.r_[ends - np.array([kind.count for kind in lazy.kinds]), ends - 1]
-                     if 0 <= x < len(found)}):
-        assert np.array_equal(lazy.one(k), found.build(np.array([k]))[0]), k
+    assert lazy.count == len(found)
+    built = found.build()
+    for k in range(len(found)):
+        assert np.array_equal(lazy.one_compact(k), _compact(built[k])), k
 
 
 @settings(max_examples=60, deadline=None)
