@@ -97,8 +97,16 @@ class Frame:
 
 @dataclass(slots=True)
 class _Knowledge:
+    """One robot's task list and teammate sightings (updated in place), with read-only live views of both."""
+
     tasks: dict[int, KnownTask] = field(default_factory=dict)
     teammates: dict[int, Sighting] = field(default_factory=dict)
+    tasks_view: Mapping[int, KnownTask] = field(init=False)
+    teammates_view: Mapping[int, Sighting] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.tasks_view = MappingProxyType(self.tasks)
+        self.teammates_view = MappingProxyType(self.teammates)
 
 
 class Simulator:
@@ -161,6 +169,7 @@ class Simulator:
         self.weights = np.array([k.coverage_weight for k in kinds], dtype=float)
         self.speed_factor = np.ones(n)
         self.positions = self.world.starts.copy()
+        self._homes = [_read_only(p) for p in self.world.starts]
         self.distance = np.zeros(n)
         self.maps = TeamMaps(grid, n, sc.mapping)
         self._lidar = Lidar(self.world.occupied, grid, sc.sensing.lidar_range_m, sc.sensing.rays,
@@ -344,27 +353,15 @@ class Simulator:
     def views(self) -> list[RobotView]:
         """What each robot knows now."""
         component_of = {m: members for members in self.components for m in members}
-        sc = self.scenario
+        team, names, homes = self.scenario.team, self.names, self._homes
+        positions = self.positions.copy()  # (one copy for the team: each view gets its own row)
+        weights, speeds, factors = self.weights.tolist(), self.speeds.tolist(), self.speed_factor.tolist()
         return [
-            RobotView(
-                id=r,
-                type=sc.team[r],
-                capabilities=self.capabilities[r],
-                coverage_weight=float(self.weights[r]),
-                position=self.positions[r].copy(),
-                speed_mps=float(self.speeds[r]),
-                speed_factor=float(self.speed_factor[r]),
-                home=self.world.starts[r].copy(),
-                time_s=self.time_s,
-                map=self.maps.view(r),
-                tasks=MappingProxyType(self.knowledge[r].tasks),
-                teammates=MappingProxyType(self.knowledge[r].teammates),
-                component=component_of.get(r, (r,)),
-                nav_status=self.navigators[r].status,
-                name=self.names[r],
-                nav_goal=self.navigators[r].goal,  # (the navigator rebinds its goal, never writes into it)
-            )
-            for r in range(len(sc.team))
+            RobotView(r, team[r], self.capabilities[r], weights[r], positions[r], speeds[r], factors[r], homes[r],
+                      self.time_s, self.maps.view(r), knowledge.tasks_view, knowledge.teammates_view,
+                      component_of.get(r, (r,)), nav.status, names[r],
+                      nav.goal)  # (the navigator rebinds its goal, never writes into it)
+            for r, (knowledge, nav) in enumerate(zip(self.knowledge, self.navigators, strict=True))
         ]
 
     def at_base(self) -> np.ndarray:
@@ -498,6 +495,13 @@ def _check_seed(seed: object) -> int:
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ConfigError(f"seed must be a non-negative integer, got {seed!r}")
     return int(seed)
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    """A read-only copy of ``array`` (safe to hand to every view of a mission)."""
+    copy = array.copy()
+    copy.flags.writeable = False
+    return copy
 
 
 def _completed(task: KnownTask) -> KnownTask:
