@@ -30,25 +30,44 @@ def comm_adjacency(positions: np.ndarray, range_m: float, occupied: np.ndarray |
 
 
 def components(adjacency: np.ndarray) -> list[tuple[int, ...]]:
-    """Connected components, each a sorted tuple, ordered by their smallest member (depth-first search:
-    teams are small, so this beats building a sparse graph every step)."""
-    n = len(adjacency)
-    neighbours = [[j for j, linked in enumerate(row) if linked] for row in np.asarray(adjacency).tolist()]
-    label = [-1] * n
+    """Connected components, each a sorted tuple, ordered by their smallest member (a search from each
+    smallest robot not yet reached, along links to robots not yet reached; sets of robots as integer
+    bitsets: teams are small, so this beats building a sparse graph every step).
+
+    >>> components(np.array([[0, 0, 1], [0, 0, 0], [1, 0, 0]], dtype=bool))
+    [(0, 2), (1,)]
+    """
+    masks = _row_masks(np.asarray(adjacency, dtype=bool))
+    unseen = (1 << len(masks)) - 1
     groups: list[tuple[int, ...]] = []
-    for root in range(n):
-        if label[root] >= 0:
-            continue
-        label[root] = root
-        stack, members = [root], [root]
-        while stack:
-            for j in neighbours[stack.pop()]:
-                if label[j] < 0:
-                    label[j] = root
-                    stack.append(j)
-                    members.append(j)
-        groups.append(tuple(sorted(members)))
+    while unseen:
+        root = unseen & -unseen  # (the lowest robot not yet reached)
+        group = frontier = root
+        unseen ^= root
+        while frontier:
+            low = frontier & -frontier
+            frontier ^= low
+            new = masks[low.bit_length() - 1] & unseen
+            unseen ^= new
+            group |= new
+            frontier |= new
+        groups.append(_members(group))
     return groups
+
+
+def _row_masks(adjacency: np.ndarray) -> list[int]:
+    """Each row of a boolean ``(N, N)`` matrix as an integer, bit ``j`` for column ``j``."""
+    packed = np.packbits(adjacency, axis=1, bitorder="little")
+    if packed.shape[1] == 1:  # (up to 8 robots: one byte a row)
+        return packed.ravel().tolist()
+    return [int.from_bytes(row, "little") for row in packed.tolist()]
+
+
+def _members(bits: int) -> tuple[int, ...]:
+    """The set bits of ``bits``, in increasing order."""
+    if not bits & (bits - 1):
+        return (bits.bit_length() - 1,)
+    return tuple(i for i in range(bits.bit_length()) if bits >> i & 1)
 
 
 def edges(adjacency: np.ndarray) -> list[tuple[int, int]]:
