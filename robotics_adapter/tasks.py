@@ -12,6 +12,7 @@ True
 
 from __future__ import annotations
 
+import typing
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -89,7 +90,8 @@ class TaskTracker:
         self.radius_m = radius_m
         self.progress_s = [0.0] * len(self.tasks)
         self.completed_at: list[float | None] = [None] * len(self.tasks)
-        self._xy = np.array([t.position for t in self.tasks], dtype=float).reshape(-1, 2)
+        xy = np.array([t.position for t in self.tasks], dtype=float).reshape(-1, 2)
+        self._x, self._y = xy[:, 0, None].copy(), xy[:, 1, None].copy()  # (columns: one row per task)
 
     @property
     def all_done(self) -> bool:
@@ -99,15 +101,15 @@ class TaskTracker:
         """Advance every open task's clock by ``dt`` if staffed at time ``t``; return ids finished now."""
         if not self.tasks:
             return []
-        near = np.hypot(*(positions[None, :, :] - self._xy[:, None, :]).transpose(2, 0, 1)) <= self.radius_m
+        near = self._near(positions)
         done: list[int] = []
         ended = [c is not None for c in self.completed_at]  # before this step: a successor starts after it
         for k, task in enumerate(self.tasks):
             if ended[k]:
                 continue
-            if not all(ended[s] for s in task.after):
+            if task.after and not all(ended[s] for s in task.after):
                 continue  # its predecessors are not all done: nothing can start it yet
-            present = [capabilities[int(r)] for r in np.flatnonzero(near[k])]
+            present = [capabilities[r] for r, inside in enumerate(near[k]) if inside]
             if present and can_staff(task.requires, present):
                 self.progress_s[k] += dt
                 if self.progress_s[k] >= task.duration_s - 1e-9:
@@ -116,6 +118,12 @@ class TaskTracker:
             else:
                 self.progress_s[k] = 0.0
         return done
+
+    def _near(self, positions: np.ndarray) -> list[list[bool]]:
+        """Row ``k``: which robots (positions ``(R, 2)``) are within the radius of task ``k``."""
+        positions = np.asarray(positions, dtype=float)
+        gap_x, gap_y = positions[:, 0] - self._x, positions[:, 1] - self._y
+        return typing.cast(list[list[bool]], (np.hypot(gap_x, gap_y) <= self.radius_m).tolist())
 
 
 def draw_faults(config: FaultConfig, n_robots: int, rng: np.random.Generator) -> tuple[Fault, ...]:
