@@ -289,10 +289,9 @@ class Simulator:
         """Give the cells first seen now (flat indices as in a scan) to the lowest robot that saw them."""
         cells = self.covered_by.size
         flat = self.covered_by.reshape(-1)
-        fresh = seen[flat[seen % cells] < 0]
+        fresh = np.sort(seen[flat[seen % cells] < 0])[::-1]  # (robot-major: the lowest robot is written last, wins)
         robot, cell = np.divmod(fresh, cells)
-        order = np.argsort(robot, kind="stable")[::-1]  # lowest robot index written last, so it wins
-        flat[cell[order]] = robot[order]
+        flat[cell] = robot
 
     def _task_label(self, k: int) -> str:
         """A task's name in the logs: ``tau1``... in order of discovery, ``task k`` before it is found."""
