@@ -92,6 +92,20 @@ class GridSpec:
         x, y = float(xy[0]), float(xy[1])
         return 0 <= x < self.cols * self.cell_m and 0 <= y < self.rows * self.cell_m
 
+    def box_inside(self, a: tuple[float, float], b: tuple[float, float], margin_m: float = 0.0) -> bool:
+        """Whether the box with opposite corners ``a`` and ``b`` (metres) lies in the grid's area, at least
+        ``margin_m`` from every edge (every point of it then falls in a cell without clipping).
+
+        >>> g = GridSpec(4, 4, 1.0)
+        >>> g.box_inside((0.5, 3.5), (2.0, 1.0)), g.box_inside((0.5, 0.5), (3.5, 3.5), margin_m=1.0)
+        (True, False)
+        """
+        ax, ay, bx, by = float(a[0]), float(a[1]), float(b[0]), float(b[1])
+        low_x, high_x = (ax, bx) if ax <= bx else (bx, ax)
+        low_y, high_y = (ay, by) if ay <= by else (by, ay)
+        return margin_m <= low_x and high_x < self.cols * self.cell_m - margin_m \
+            and margin_m <= low_y and high_y < self.rows * self.cell_m - margin_m
+
 
 def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray | tuple[float, float],
                   b: np.ndarray | tuple[float, float], step_cells: float = 0.25) -> bool:
@@ -113,7 +127,7 @@ def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray | tuple[flo
     n = max(int(math.ceil(math.hypot(dx, dy) / (cell * step_cells))), 1)
     inv = 1.0 / n
     if n <= _SHORT_SAMPLES:  # a robot's step or a guard's try: a loop stops at the first blocked sample
-        if _well_inside(grid, ax, ay, ax + dx, ay + dy):  # (every sample's cell is then in the grid)
+        if grid.box_inside((ax, ay), (ax + dx, ay + dy), _EDGE_M):  # (every sample's cell is then in the grid)
             for k in range(n + 1):
                 t = k * inv
                 if blocked[int((ay + t * dy) / cell), int((ax + t * dx) / cell)]:
@@ -132,15 +146,9 @@ def segment_clear(blocked: np.ndarray, grid: GridSpec, a: np.ndarray | tuple[flo
     return not bool(blocked[rows, cols].any())
 
 
-def _well_inside(grid: GridSpec, ax: float, ay: float, bx: float, by: float) -> bool:
-    """Whether both ends lie in the grid's area, short of its far edges by more than rounding: then every
-    sample ``a + t * (b - a)`` (``0 <= t <= 1``) falls in a cell of the grid without clipping."""
-    w, h = grid.cols * grid.cell_m - _EDGE_M, grid.rows * grid.cell_m - _EDGE_M
-    return 0.0 <= ax < w and 0.0 <= bx < w and 0.0 <= ay < h and 0.0 <= by < h
-
-
 _EDGE_M = 1e-6
-"""How far inside the far edges :func:`_well_inside` asks the ends to be (rounding moves a sample by far less)."""
+"""How far inside the edges :func:`segment_clear` asks a short segment's ends to be for its walk without
+clipping (rounding moves a sample by far less)."""
 
 _SHORT_SAMPLES = 24
 """Segments of at most this many samples are walked in Python (faster than numpy's set-up for them)."""

@@ -60,7 +60,9 @@ class Navigator:
         self.radius_cells = motion.inflation_m / grid.cell_m + 0.5
         self._offsets = inflation_offsets(self.radius_cells)
         self._flat_offsets = self._offsets[:, 0] * grid.cols + self._offsets[:, 1]
-        self._reach = int(np.abs(self._offsets).max(initial=0))  # how far the margin reaches from a cell
+        # a path this far from the border (the margin's reach and a cell to spare against rounding) needs no
+        # clipping of its margin cells
+        self._clear_m = (int(np.abs(self._offsets).max(initial=0)) + 1) * grid.cell_m
         self.goal: np.ndarray | None = None
         self.status = NAV_IDLE
         self.waypoints = np.zeros((0, 2))
@@ -100,13 +102,6 @@ class Navigator:
         rows = np.minimum(np.maximum(rows[:, None] + self._offsets[None, :, 0], 0), self.grid.rows - 1)
         cols = np.minimum(np.maximum(cols[:, None] + self._offsets[None, :, 1], 0), self.grid.cols - 1)
         self._margin = (rows * self.grid.cols + cols).reshape(-1)
-
-    def _inside(self, low: tuple[float, float], high: tuple[float, float]) -> bool:
-        """Whether every point within the box from ``low`` to ``high`` (metres, x then y) lies in a cell
-        farther than the margin from the border, with a cell to spare (so rounding cannot matter)."""
-        edge = (self._reach + 1) * self.grid.cell_m
-        width, height = self.grid.size_m
-        return edge <= low[0] and high[0] < width - edge and edge <= low[1] and high[1] < height - edge
 
     def plan(self, position: np.ndarray, omap: OccupancyGrid) -> str:
         """(Re)plan if needed and return the status."""
@@ -166,14 +161,13 @@ class Navigator:
             rows, cols = self.grid.cells_of(*_straight_samples(polyline[0], polyline[1], 0.5 * self.grid.cell_m))
             first = np.ones(len(rows), dtype=bool)
             first[1:] = (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])
-            (x0, y0), (x1, y1) = polyline.tolist()
-            self._set_cells(rows[first], cols[first], self._inside((min(x0, x1), min(y0, y1)),
-                                                                    (max(x0, x1), max(y0, y1))))
+            a, z = polyline.tolist()
+            self._set_cells(rows[first], cols[first], self.grid.box_inside(a, z, self._clear_m))
         else:
             rows, cols = self.grid.to_cells(_samples(polyline, 0.5 * self.grid.cell_m))
             flat = np.unique(rows * self.grid.cols + cols)
-            low, high = polyline.min(axis=0).tolist(), polyline.max(axis=0).tolist()
-            self._set_cells(flat // self.grid.cols, flat % self.grid.cols, self._inside(low, high))
+            inside = self.grid.box_inside(polyline.min(axis=0).tolist(), polyline.max(axis=0).tolist(), self._clear_m)
+            self._set_cells(flat // self.grid.cols, flat % self.grid.cols, inside)
         self._hits = self._margin_hits(occupied)
 
     def route(self, position: np.ndarray) -> np.ndarray:

@@ -91,8 +91,10 @@ def _search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) 
     shut = bytearray(blk)  # blocked or closed: a neighbour is skipped on one lookup
     row_of, col_of = _coordinates(rows + 2, width)
     gr, gc = divmod(g, width)
-    straight = (1, -1, width, -width)
-    diagonal = ((width + 1, 1, width), (width - 1, -1, width), (-width + 1, 1, -width), (-width - 1, -1, -width))
+    # (offset, cost, the two cells a diagonal step must not cut: 0 for a straight step)
+    moves = ((1, 1.0, 0, 0), (-1, 1.0, 0, 0), (width, 1.0, 0, 0), (-width, 1.0, 0, 0),
+             (width + 1, _SQRT2, 1, width), (width - 1, _SQRT2, -1, width),
+             (-width + 1, _SQRT2, 1, -width), (-width - 1, _SQRT2, -1, -width))
     n = len(blk)
     cost = [math.inf] * n
     came = [-1] * n
@@ -111,10 +113,12 @@ def _search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) 
             continue
         shut[cur] = 1
         base = cost[cur]
-        new = base + 1.0
-        for move in straight:
+        for move, step, side_a, side_b in moves:
             nxt = cur + move
-            if shut[nxt] or new >= cost[nxt]:
+            if shut[nxt] or (side_a and (blk[cur + side_a] or blk[cur + side_b])):
+                continue
+            new = base + step
+            if new >= cost[nxt]:
                 continue
             cost[nxt] = new
             came[nxt] = cur
@@ -125,21 +129,6 @@ def _search(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) 
             if dx < 0:
                 dx = -dx
             h = dx + dy + k * (dx if dx < dy else dy)  # octile distance (the same sum as always)
-            push(heap, (new + h, h, nxt))
-        new = base + _SQRT2
-        for move, side_a, side_b in diagonal:
-            nxt = cur + move
-            if shut[nxt] or blk[cur + side_a] or blk[cur + side_b] or new >= cost[nxt]:
-                continue
-            cost[nxt] = new
-            came[nxt] = cur
-            dy = row_of[nxt] - gr
-            if dy < 0:
-                dy = -dy
-            dx = col_of[nxt] - gc
-            if dx < 0:
-                dx = -dx
-            h = dx + dy + k * (dx if dx < dy else dy)
             push(heap, (new + h, h, nxt))
     return None
 

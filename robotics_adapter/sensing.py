@@ -79,7 +79,7 @@ class Lidar:
         grid = self.grid
         origins = np.asarray(origins, dtype=float).reshape(-1, 2)
         border, walled, on_grid = self._border, self._walled, self._on_grid
-        if not _on(grid, origins):  # (an origin off the grid: a border reaching its samples)
+        if not all(map(grid.contains, origins.tolist())):  # (an origin off the grid: a border reaching its samples)
             border += math.ceil(float(np.abs(origins).max()) / grid.cell_m)
             walled, on_grid = _bordered(self._occupied, border)
         n, samples = len(origins), len(self._dists)
@@ -105,12 +105,6 @@ class Lidar:
         marked = np.flatnonzero(seen != 0)
         kind = seen[marked]
         return Scan(free=marked[kind == 1], hit=marked[kind == 2], ranges=self._reach[first])
-
-
-def _on(grid: GridSpec, points: np.ndarray) -> bool:
-    """Whether every point ``(k, 2)`` lies in the grid's area (a few points: faster in Python)."""
-    width, height = grid.size_m
-    return all(0.0 <= x < width and 0.0 <= y < height for x, y in points.tolist())
 
 
 def _bordered(occupied: np.ndarray, border: int) -> tuple[np.ndarray, np.ndarray]:
