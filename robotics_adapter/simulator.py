@@ -356,10 +356,12 @@ class Simulator:
         positions = self.positions.copy()  # (one copy for the team: each view gets its own row)
         weights, speeds, factors = self.weights.tolist(), self.speeds.tolist(), self.speed_factor.tolist()
         return [
-            RobotView(r, team[r], self.capabilities[r], weights[r], positions[r], speeds[r], factors[r], homes[r],
-                      self.time_s, self.maps.view(r), knowledge.tasks_view, knowledge.teammates_view,
-                      component_of.get(r, (r,)), nav.status, names[r],
-                      nav.goal)  # (the navigator rebinds its goal, never writes into it)
+            RobotView(id=r, type=team[r], capabilities=self.capabilities[r], coverage_weight=weights[r],
+                      position=positions[r], speed_mps=speeds[r], speed_factor=factors[r], home=homes[r],
+                      time_s=self.time_s, map=self.maps.view(r), tasks=knowledge.tasks_view,
+                      teammates=knowledge.teammates_view, component=component_of.get(r, (r,)),
+                      nav_status=nav.status, name=names[r],
+                      nav_goal=nav.goal)  # (the navigator rebinds its goal, never writes into it)
             for r, (knowledge, nav) in enumerate(zip(self.knowledge, self.navigators, strict=True))
         ]
 
