@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -246,6 +247,8 @@ def allocate(
     share = config.evaluations // phases  # local-search evaluations per phase
     children = config.population - config.elite
 
+    memo: dict[bytes, Any] = {}  # the descents' plans and rounds met so far (see descend)
+
     def adopt(genes: np.ndarray, cost: float) -> None:
         nonlocal current, current_cost, best_genes, best_cost
         current, current_cost = genes, cost
@@ -256,7 +259,7 @@ def allocate(
         """Descend from ``genes`` (ordered columns); adopt the result if it beats the incumbent."""
         nonlocal spent
         found, cost, scored = descend(compiled, genes, rng=rng, limit=config.neighbourhood, budget=share - spent,
-                                      chunk=config.chunk or None)
+                                      chunk=config.chunk or None, memo=memo)
         spent += scored
         if not cost < current_cost - 1e-9:
             return False

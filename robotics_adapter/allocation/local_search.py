@@ -37,6 +37,7 @@ that holds both.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -303,7 +304,7 @@ def neighbours(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generato
 
 def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator | None = None,
             limit: int | None = None, budget: int | None = None,
-            chunk: int | None = None) -> tuple[np.ndarray, float, int]:
+            chunk: int | None = None, memo: dict[bytes, Any] | None = None) -> tuple[np.ndarray, float, int]:
     """Descent from ``genes`` ``(n, T)``: the local optimum reached, its cost, and how many neighbours
     were scored.
 
@@ -313,18 +314,31 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
     optimum still needs the whole neighbourhood scored once). With ``rng`` and ``limit``, a
     neighbourhood larger than ``limit`` is sampled (``limit`` random moves per round; the descent stops
     after three rounds without a better one). It also stops once ``budget`` neighbours have been scored
-    (at a plan no worse than the start)."""
+    (at a plan no worse than the start).
+
+    ``memo`` (a dict kept by the caller for one ``compiled``) remembers each plan's moves, and the best
+    neighbour of every round that scores a whole neighbourhood without drawing from ``rng``: a plan
+    met again (iterated local search returns to the same optima) costs a lookup, with the same result."""
     current = _compact(genes)
     cost = float(costs_of(compiled, current[None])[0])
     misses = scored = 0
     while budget is None or scored < budget:
-        found = moves(compiled, current, feasible=cost < compiled.problem.penalty)
+        feasible = cost < compiled.problem.penalty
+        key = current.tobytes() + bytes([feasible])  # (a plan's row count is the problem's)
+        known = memo.get(key) if memo is not None else None
+        if known is None:
+            known = [moves(compiled, current, feasible=feasible), None]
+            if memo is not None:
+                memo[key] = known
+        found = known[0]
         chosen, sampled = np.arange(len(found)), False
         if limit is not None and rng is not None and len(found) > limit:
             chosen, sampled = np.sort(rng.choice(len(found), size=limit, replace=False)), True
         if not len(chosen):
             break
+        whole = not sampled  # this round scores the whole neighbourhood, drawing nothing
         if chunk and rng is not None and len(chosen) > chunk:  # build and score a chunk at a time
+            whole = False
             chosen = chosen[rng.permutation(len(chosen))]
             for lo in range(0, len(chosen), chunk):
                 candidates = found.build(chosen[lo : lo + chunk])
@@ -332,11 +346,20 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
                 scored += len(costs)
                 if costs.min() < cost - 1e-9:
                     break
+        elif whole and known[1] is not None:  # scored before: its best neighbour is known
+            best_plan, best_cost, size = known[1]
+            scored += size
+            if not best_cost < cost - 1e-9:
+                break
+            current, cost, misses = best_plan, best_cost, 0
+            continue
         else:
             candidates = found.build(chosen)
             costs = costs_of(compiled, candidates)
             scored += len(costs)
         best = int(np.argmin(costs))
+        if whole and known[1] is None:
+            known[1] = (_compact(candidates[best]), float(costs[best]), len(costs))
         if not costs[best] < cost - 1e-9:
             misses += 1
             if not sampled or misses >= 3:

@@ -148,6 +148,28 @@ def test_descent_never_makes_a_plan_worse_and_keeps_it_feasible(problem, seed):
     assert (violations == 0) or kicked_cost >= problem.penalty  # only an infeasible kick may stay infeasible
 
 
+@settings(max_examples=20, deadline=None)
+@given(problems(max_robots=4, max_tasks=4), st.integers(0, 2**16))
+def test_a_remembered_descent_is_the_descent_itself(problem, seed):
+    """Descents sharing a memo (as the GA's kicks do) end where fresh ones end, having scored as many,
+    and draw the same numbers: every start is met twice, so the second time reads what the first left."""
+    compiled = compile_problem(problem)
+    starts = [kick(compiled, _plan_genes(problem, seed), as_generator(seed + k), 3) for k in range(3)] * 2
+    memo: dict = {}
+    fresh_rng, remembered_rng = as_generator(seed), as_generator(seed)
+    for start in starts:
+        fresh = descend(compiled, start, rng=fresh_rng, limit=40, chunk=8)
+        remembered = descend(compiled, start, rng=remembered_rng, limit=40, chunk=8, memo=memo)
+        assert fresh[0].tolist() == remembered[0].tolist() and fresh[1:] == remembered[1:]
+    assert fresh_rng.integers(2**32) == remembered_rng.integers(2**32)
+    whole: dict = {}  # best improvement: every round scores its whole neighbourhood, so every round is kept
+    for start in starts:
+        fresh = descend(compiled, start)
+        remembered = descend(compiled, start, memo=whole)
+        assert fresh[0].tolist() == remembered[0].tolist() and fresh[1:] == remembered[1:]
+    assert any(best is not None for _, best in whole.values()) or not len(moves(compiled, starts[0]))
+
+
 def test_a_crew_reorders_its_tasks_together():
     """Two robots do t1 then t2 together, far side first: only swapping both orders at once helps."""
     team = [Robot("uav", ["aerial"], position=(0, 0)), Robot("ugv", ["ground"], position=(0, 1))]
