@@ -247,7 +247,7 @@ def allocate(
     share = config.evaluations // phases  # local-search evaluations per phase
     children = config.population - config.elite
 
-    memo: dict[bytes, Any] = {}  # the descents' plans and rounds met so far (see descend)
+    memo: dict[tuple[Any, ...], Any] = {}  # the descents' plans and rounds met so far (see descend)
 
     def adopt(genes: np.ndarray, cost: float) -> None:
         nonlocal current, current_cost, best_genes, best_cost
@@ -280,7 +280,7 @@ def allocate(
                 continue
             if searching and kicks > 0:  # iterated local search: perturb the local optimum, descend again
                 kicks -= 1
-                if polish(kick(compiled, decode(current[None])[0], rng, config.kick_moves)):
+                if polish(kick(compiled, decode(current[None])[0], rng, config.kick_moves, memo)):
                     kicks = config.kicks
                 continue
             phases -= 1

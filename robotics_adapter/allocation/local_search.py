@@ -36,7 +36,9 @@ that holds both.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -304,7 +306,7 @@ def neighbours(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generato
 
 def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator | None = None,
             limit: int | None = None, budget: int | None = None,
-            chunk: int | None = None, memo: dict[bytes, Any] | None = None) -> tuple[np.ndarray, float, int]:
+            chunk: int | None = None, memo: dict[tuple[Any, ...], Any] | None = None) -> tuple[np.ndarray, float, int]:
     """Descent from ``genes`` ``(n, T)``: the local optimum reached, its cost, and how many neighbours
     were scored.
 
@@ -324,7 +326,7 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
     misses = scored = 0
     while budget is None or scored < budget:
         feasible = cost < compiled.problem.penalty
-        key = current.tobytes() + bytes([feasible])  # (a plan's row count is the problem's)
+        key = ("round", feasible, current.tobytes())  # (a plan's row count is the problem's)
         known = memo.get(key) if memo is not None else None
         if known is None:
             known = [moves(compiled, current, feasible=feasible), None]
@@ -369,12 +371,23 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
     return current, cost, scored
 
 
-def kick(compiled: Compiled, genes: np.ndarray, rng: np.random.Generator, moves_made: int = 3) -> np.ndarray:
-    """``moves_made`` random moves in a row from ``genes`` (the perturbation of iterated local search)."""
+def kick(compiled: Compiled, genes: np.ndarray, rng: np.random.Generator, moves_made: int = 3,
+         memo: dict[tuple[Any, ...], Any] | None = None) -> np.ndarray:
+    """``moves_made`` random moves in a row from ``genes`` (the perturbation of iterated local search);
+    ``memo`` as in :func:`descend` (a kick mostly starts from the same local optimum)."""
     plan = _compact(genes)
     for _ in range(moves_made):
-        options = _lazy_moves(compiled, plan)  # (only the drawn move is built)
+        options = _remembered(memo, ("kick", plan.tobytes()), partial(_lazy_moves, compiled, plan))  # (not built)
         if not options.count:
             break
         plan = options.one_compact(int(rng.integers(options.count)))
     return plan
+
+
+def _remembered(memo: dict[tuple[Any, ...], Any] | None, key: tuple[Any, ...], compute: Callable[[], Any]) -> Any:
+    """``memo[key]``, computed by ``compute`` the first time (every time without a memo)."""
+    if memo is None:
+        return compute()
+    if key not in memo:
+        memo[key] = compute()
+    return memo[key]
