@@ -40,7 +40,7 @@ from robotics_adapter.coverage import frontier_goals, meeting_point
 from robotics_adapter.mapping import OccupancyGrid, frontier_mask, logit
 from robotics_adapter.navigation import NAV_ARRIVED, NAV_UNREACHABLE, Navigator
 from robotics_adapter.planning import inflate
-from robotics_adapter.sensing import cast_rays
+from robotics_adapter.sensing import Lidar
 
 __all__ = ["PlanLeg", "CommonEpoch"]
 
@@ -107,6 +107,8 @@ class CommonEpoch:
         self._progress = [(self.t0, p.copy()) for p in self.c]
         rows, cols = np.indices(info.grid.shape)
         self._centres = info.grid.centers(rows, cols)
+        self._lidar: Lidar | None = None  # the scans' LiDAR, built on the map's obstacles it was given
+        self._lidar_occupied = np.zeros(0, dtype=bool)
         self._scan()
 
     @classmethod
@@ -148,8 +150,10 @@ class CommonEpoch:
 
     def _scan(self) -> None:
         info = self.info
-        scan = cast_rays(self.map.occupied, info.grid, self.c, info.lidar_range_m, _RAYS,
-                         0.5)
+        occupied = self.map.occupied  # (scans stop at obstacles, so this rarely changes within an epoch)
+        if self._lidar is None or not np.array_equal(occupied, self._lidar_occupied):
+            self._lidar, self._lidar_occupied = Lidar(occupied, info.grid, info.lidar_range_m, _RAYS, 0.5), occupied
+        scan = self._lidar.scan(self.c)
         cells = info.grid.rows * info.grid.cols
         free = scan.free % cells  # (a cell seen by several robots: each copy assigns the same value)
         flat = self.log_odds.reshape(-1)
