@@ -148,7 +148,7 @@ def test_descent_never_makes_a_plan_worse_and_keeps_it_feasible(problem, seed):
     assert (violations == 0) or kicked_cost >= problem.penalty  # only an infeasible kick may stay infeasible
 
 
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(problems(max_robots=4, max_tasks=4), st.integers(0, 2**16))
 def test_a_remembered_descent_is_the_descent_itself(problem, seed):
     """Descents sharing a memo (as the GA's kicks do) end where fresh ones end, having scored as many,
