@@ -1,0 +1,52 @@
+"""Build hook: compile the C grid search (``robotics_adapter/_astar.c``) into ``robotics_adapter/_astar.so``.
+
+The library is plain C loaded with ctypes (no Python headers needed), built next to its source so that
+the source tree (tests, editable installs) and the wheel both have it. Without a C compiler the build
+goes on and ``robotics_adapter.planning`` uses its Python search, which gives the same paths.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+from hatchling.builders.hooks.plugin.interface import BuildHookInterface
+
+SOURCE = Path("robotics_adapter") / "_astar.c"
+LIBRARY = Path("robotics_adapter") / "_astar.so"
+FLAGS = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]  # no fused multiply-add: the same doubles as Python
+
+
+def compile_search(root: Path) -> Path | None:
+    """Compile the library under ``root``; its path, or ``None`` (with a warning) if it cannot be built."""
+    compiler = shlex.split(os.environ.get("CC", "cc"))
+    target = root / LIBRARY
+    partial = target.with_suffix(".so.part")
+    try:
+        subprocess.run([*compiler, *FLAGS, "-o", str(partial), str(root / SOURCE), "-lm"], check=True,
+                       capture_output=True, text=True, timeout=120)
+        partial.replace(target)  # (atomic: a reader never loads half a library)
+    except (OSError, subprocess.SubprocessError) as error:
+        detail = getattr(error, "stderr", "") or str(error)
+        print(f"epiplan: no compiled A* ({detail.strip().splitlines()[-1] if detail.strip() else error}); "
+              "the Python search is used (the same paths, slower)", file=sys.stderr)
+        partial.unlink(missing_ok=True)
+        return None
+    return target
+
+
+class CustomBuildHook(BuildHookInterface):  # type: ignore[misc]
+    def initialize(self, version: str, build_data: dict[str, Any]) -> None:
+        if self.target_name != "wheel":
+            return
+        built = compile_search(Path(self.root))
+        if built is None:
+            return
+        build_data["pure_python"] = False
+        build_data["infer_tag"] = True
+        if version != "editable":  # (an editable install reads it from the source tree)
+            build_data["force_include"][str(built)] = str(LIBRARY)
