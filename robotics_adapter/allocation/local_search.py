@@ -361,7 +361,9 @@ def descend(compiled: Compiled, genes: np.ndarray, *, rng: np.random.Generator |
             scored += len(costs)
         best = int(np.argmin(costs))
         if whole and known[1] is None:
-            known[1] = (_compact(candidates[best]), float(costs[best]), len(costs))
+            kept = _compact(candidates[best])
+            kept.flags.writeable = False  # (handed out again on every hit)
+            known[1] = (kept, float(costs[best]), len(costs))
         if not costs[best] < cost - 1e-9:
             misses += 1
             if not sampled or misses >= 3:

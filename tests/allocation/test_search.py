@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from unittest import mock
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -16,6 +18,7 @@ from robotics_adapter.allocation import (
     Task,
     allocate,
     as_generator,
+    local_search,
     solve_exact,
 )
 from robotics_adapter.allocation.compiled import compile_problem, plans_of
@@ -155,19 +158,32 @@ def test_a_remembered_descent_is_the_descent_itself(problem, seed):
     and draw the same numbers: every start is met twice, so the second time reads what the first left."""
     compiled = compile_problem(problem)
     starts = [kick(compiled, _plan_genes(problem, seed), as_generator(seed + k), 3) for k in range(3)] * 2
+    for search in ({"limit": 40, "chunk": 8}, {}):  # sampled and chunked rounds; best improvement (no rng)
+        memo: dict = {}
+        fresh_rng, remembered_rng = as_generator(seed), as_generator(seed)
+        enumerated = {"fresh": 0, "remembered": 0}
+        for start in starts:
+            for run, rng, kept in (("fresh", fresh_rng, None), ("remembered", remembered_rng, memo)):
+                with mock.patch.object(local_search, "moves", wraps=local_search.moves) as spy:
+                    found = descend(compiled, start, rng=rng if search else None, memo=kept, **search)
+                enumerated[run] += spy.call_count
+                if kept is None:
+                    fresh = found
+            assert fresh[0].tolist() == found[0].tolist() and fresh[1:] == found[1:]
+        assert fresh_rng.integers(2**32) == remembered_rng.integers(2**32)
+        assert enumerated["remembered"] < enumerated["fresh"]  # the second meeting of a plan is a lookup
+
+
+@settings(max_examples=12, deadline=None)
+@given(problems(max_robots=4, max_tasks=4), st.integers(0, 2**16))
+def test_a_remembered_kick_is_the_kick_itself(problem, seed):
+    compiled = compile_problem(problem)
+    start = _plan_genes(problem, seed)
     memo: dict = {}
     fresh_rng, remembered_rng = as_generator(seed), as_generator(seed)
-    for start in starts:
-        fresh = descend(compiled, start, rng=fresh_rng, limit=40, chunk=8)
-        remembered = descend(compiled, start, rng=remembered_rng, limit=40, chunk=8, memo=memo)
-        assert fresh[0].tolist() == remembered[0].tolist() and fresh[1:] == remembered[1:]
+    for _ in range(4):  # every kick starts from the same plan, as the GA's kicks from its incumbent do
+        assert (kick(compiled, start, fresh_rng, 4).tolist() == kick(compiled, start, remembered_rng, 4, memo).tolist())
     assert fresh_rng.integers(2**32) == remembered_rng.integers(2**32)
-    whole: dict = {}  # best improvement: every round scores its whole neighbourhood, so every round is kept
-    for start in starts:
-        fresh = descend(compiled, start)
-        remembered = descend(compiled, start, memo=whole)
-        assert fresh[0].tolist() == remembered[0].tolist() and fresh[1:] == remembered[1:]
-    assert any(best is not None for _, best in whole.values()) or not len(moves(compiled, starts[0]))
 
 
 def test_a_crew_reorders_its_tasks_together():
