@@ -1,7 +1,8 @@
-"""Build hook: compile the C grid search (``robotics_adapter/_astar.c``) into ``robotics_adapter/_astar.so``.
+"""Build hook: compile the C grid search (``robotics_adapter/_astar.c``) into ``robotics_adapter/_astar.clib``.
 
 The library is plain C loaded with ctypes (no Python headers needed), built next to its source so that
-the source tree (tests, editable installs) and the wheel both have it. Without a C compiler the build
+the source tree (tests, editable installs) and the wheel both have it. Its suffix is not ``.so``: the import
+system (and pdoc's walk of the package) would take it for an extension module. Without a C compiler the build
 goes on and ``robotics_adapter.planning`` uses its Python search, which gives the same paths.
 """
 
@@ -17,7 +18,7 @@ from typing import Any
 from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
 SOURCE = Path("robotics_adapter") / "_astar.c"
-LIBRARY = Path("robotics_adapter") / "_astar.so"
+LIBRARY = Path("robotics_adapter") / "_astar.clib"
 FLAGS = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]  # no fused multiply-add: the same doubles as Python
 
 
@@ -25,7 +26,7 @@ def compile_search(root: Path) -> Path | None:
     """Compile the library under ``root``; its path, or ``None`` (with a warning) if it cannot be built."""
     compiler = shlex.split(os.environ.get("CC", "cc"))
     target = root / LIBRARY
-    partial = target.with_suffix(".so.part")
+    partial = target.with_suffix(".clib.part")
     try:
         subprocess.run([*compiler, *FLAGS, "-o", str(partial), str(root / SOURCE), "-lm"], check=True,
                        capture_output=True, text=True, timeout=120)

@@ -89,7 +89,7 @@ def _remembered(shape: tuple[int, ...], blocked: bytes, start: tuple[int, int],
 
 def _load_compiled() -> ctypes.CDLL | None:
     """The C search built by the package's build hook (``_astar.c``), or ``None`` where it was not built."""
-    library = Path(__file__).with_name("_astar.so")
+    library = Path(__file__).with_name("_astar.clib")
     if not library.exists():
         return None
     try:
