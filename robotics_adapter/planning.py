@@ -77,8 +77,11 @@ def _remembered(shape: tuple[int, ...], blocked: bytes, start: tuple[int, int],
     rows, cols = shape
     inside = 0 <= start[0] < rows and 0 <= start[1] < cols and 0 <= goal[0] < rows and 0 <= goal[1] < cols
     if _COMPILED is not None and inside:
-        found = _compiled_search(blocked, shape, start, goal)
-        if found is not _OUT_OF_MEMORY:
+        try:
+            found = _compiled_search(blocked, shape, start, goal)
+        except MemoryError:  # (the Python search below needs less at once)
+            pass
+        else:
             return None if found is None else tuple(found)
     grid = np.frombuffer(blocked, dtype=bool).reshape(shape)
     if not joined(grid, start, goal):  # settled by scipy: a failing search would visit the whole component
@@ -105,23 +108,21 @@ _COMPILED = _load_compiled()
 
 
 def compiled_search_available() -> bool:
-    """Whether :func:`astar` runs the C search (the same paths as the Python one, about 20x faster)."""
+    """Whether :func:`astar` runs the C search (the same paths as the Python one, about 9x faster on a
+    mission's searches)."""
     return _COMPILED is not None
-
-
-_OUT_OF_MEMORY: list[tuple[int, int]] = []  # what _compiled_search returns when C could not allocate
 
 
 def _compiled_search(blocked: bytes, shape: tuple[int, ...], start: tuple[int, int],
                      goal: tuple[int, int]) -> list[tuple[int, int]] | None:
-    """:func:`joined` and :func:`_search` in C, for ``start`` and ``goal`` on the grid: the path, ``None``
-    if there is none, or ``_OUT_OF_MEMORY`` (the caller then searches in Python)."""
+    """:func:`joined` and :func:`_search` in C, for ``start`` and ``goal`` on the grid: the path, or ``None``
+    if there is none (:class:`MemoryError` if C could not allocate its arrays)."""
     assert _COMPILED is not None
     rows, cols = shape
     path = np.empty(rows * cols, dtype=np.int64)
     length = _COMPILED.astar_search(blocked, rows, cols, start[0], start[1], goal[0], goal[1], path.ctypes.data)
     if length == -2:
-        return _OUT_OF_MEMORY
+        raise MemoryError("the C grid search could not allocate its arrays")
     if length < 0:
         return None
     found = path[:length]
