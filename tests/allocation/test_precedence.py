@@ -77,17 +77,19 @@ def _ordered(seed: int) -> AllocationProblem:
 
 
 def brute_force(problem: AllocationProblem) -> float:
-    """The least cost over every crew (any set of robots) for every task and every order of each robot's tasks."""
+    """The least cost over every crew (any set of robots) for every task and every order of each robot's tasks
+    (every such plan is scored, a few thousand rows per :func:`simulate` call)."""
     c = compile_problem(problem)
     subsets = [s for k in range(1, c.n + 1) for s in itertools.combinations(range(c.n), k)]
-    best = np.inf
+    rows = []
     for crews in itertools.product(subsets, repeat=c.m):
         steps = [[t for t in range(c.m) if i in crews[t]] for i in range(c.n)]
-        orders = itertools.product(*(itertools.permutations(s) for s in steps))
-        genes = np.array([[list(o) + [-1] * (c.m - len(o)) for o in order] for order in orders], dtype=np.int64)
-        returns = np.full(genes.shape[:2], problem.return_to_base) & (genes >= 0).any(axis=2)
-        best = min(best, float(simulate(c, genes, returns).cost.min()))
-    return best
+        for order in itertools.product(*(itertools.permutations(s) for s in steps)):
+            rows.append([list(o) + [-1] * (c.m - len(o)) for o in order])
+    genes = np.array(rows, dtype=np.int64)
+    returns = np.full(genes.shape[:2], problem.return_to_base) & (genes >= 0).any(axis=2)
+    return min(float(simulate(c, genes[k:k + 4096], returns[k:k + 4096]).cost.min())
+               for k in range(0, len(genes), 4096))
 
 
 @pytest.mark.parametrize("seed", range(50))

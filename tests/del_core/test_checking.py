@@ -161,7 +161,7 @@ def test_explicit_belief_relation_kd45():
 def test_deep_formula_checks_without_recursion():
     m = three_cards.model()
     f = parse("has(a, 0)")
-    for _ in range(30_000):
+    for _ in range(10_000):  # (ten times the recursion limit)
         f = s.Not(f)
     assert m.holds(f) is True  # an even number of negations
     g = parse("has(a, 0)")

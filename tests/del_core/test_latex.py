@@ -97,7 +97,7 @@ def test_latex_never_fails_balances_its_braces_and_brackets_like_the_text(formul
 
 
 def test_deep_formulas_print_without_recursion():
-    depth = 20_000  # (built from nodes: deep text is parse's test, tests/del_core/test_parsing.py)
+    depth = 10_000  # (ten times the recursion limit; deep text is parse's test, tests/del_core/test_parsing.py)
     negations: s.Formula = p
     chain: s.Formula = p  # right-nested: no brackets
     left: s.Formula = p

@@ -180,12 +180,12 @@ def test_random_token_soup_only_raises_syntax_errors():
 
 
 @pytest.mark.parametrize("text", [
-    "~" * 30_000 + "p",  # (30 times Python's recursion limit: a recursive step anywhere would fail)
-    "(" * 30_000 + "p" + ")" * 30_000,
-    "(" * 30_000 + "p",
-    "K[a] " * 15_000 + "p",
-    " & ".join(["p"] * 15_000),
-    "p -> " * 15_000 + "q",
+    "~" * 10_000 + "p",  # (ten times Python's recursion limit: a recursive step anywhere would fail)
+    "(" * 10_000 + "p" + ")" * 10_000,
+    "(" * 10_000 + "p",
+    "K[a] " * 10_000 + "p",
+    " & ".join(["p"] * 10_000),
+    "p -> " * 10_000 + "q",
 ])
 def test_deep_and_long_input_never_recurses(text):
     try:

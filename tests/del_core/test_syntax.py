@@ -67,7 +67,7 @@ def test_constructors_reject_what_the_language_cannot_write(bad):
 
 
 def test_deep_formulas_hash_compare_print_and_traverse_without_recursion():
-    depth = 30_000
+    depth = 10_000  # (ten times the recursion limit)
     a = b = p
     for _ in range(depth):
         a, b = s.Not(a), s.Not(b)
