@@ -1,9 +1,10 @@
-"""Build hook: compile the C grid search (``robotics_adapter/_astar.c``) into ``robotics_adapter/_astar.clib``.
+"""Build hook: compile the C kernels (the grid search ``robotics_adapter/_astar.c`` and the LiDAR
+``robotics_adapter/_lidar.c``) into one library, ``robotics_adapter/_native.clib``.
 
-The library is plain C loaded with ctypes (no Python headers needed), built next to its source so that
-the source tree (tests, editable installs) and the wheel both have it. Its suffix is not ``.so``: the import
-system (and pdoc's walk of the package) would take it for an extension module. Without a C compiler the build
-goes on and ``robotics_adapter.planning`` uses its Python search, which gives the same paths.
+The library is plain C loaded with ctypes (``robotics_adapter.native``; no Python headers needed), built next
+to its sources so that the source tree (tests, editable installs) and the wheel both have it. Its suffix is not
+``.so``: the import system (and pdoc's walk of the package) would take it for an extension module. Without a C
+compiler the build goes on and the package runs the kernels' Python statements, which give the same answers.
 """
 
 from __future__ import annotations
@@ -17,24 +18,25 @@ from typing import Any
 
 from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
-SOURCE = Path("robotics_adapter") / "_astar.c"
-LIBRARY = Path("robotics_adapter") / "_astar.clib"
+SOURCES = [Path("robotics_adapter") / "_astar.c", Path("robotics_adapter") / "_lidar.c"]
+LIBRARY = Path("robotics_adapter") / "_native.clib"
 FLAGS = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]  # no fused multiply-add: the same doubles as Python
 
 
-def compile_search(root: Path) -> Path | None:
+def compile_kernels(root: Path) -> Path | None:
     """Compile the library under ``root``; its path, or ``None`` (with a warning) if it cannot be built."""
     compiler = shlex.split(os.environ.get("CC", "cc"))
     target = root / LIBRARY
     partial = target.with_suffix(".clib.part")
     try:
-        subprocess.run([*compiler, *FLAGS, "-o", str(partial), str(root / SOURCE), "-lm"], check=True,
-                       capture_output=True, text=True, timeout=120)
+        sources = [str(root / source) for source in SOURCES]
+        subprocess.run([*compiler, *FLAGS, "-o", str(partial), *sources, "-lm"], check=True, capture_output=True,
+                       text=True, timeout=120)
         partial.replace(target)  # (atomic: a reader never loads half a library)
     except (OSError, subprocess.SubprocessError) as error:
         detail = getattr(error, "stderr", "") or str(error)
-        print(f"epiplan: no compiled A* ({detail.strip().splitlines()[-1] if detail.strip() else error}); "
-              "the Python search is used (the same paths, slower)", file=sys.stderr)
+        print(f"epiplan: no C kernels ({detail.strip().splitlines()[-1] if detail.strip() else error}); "
+              "A* and the LiDAR run in Python (the same answers, slower)", file=sys.stderr)
         partial.unlink(missing_ok=True)
         return None
     return target
@@ -44,7 +46,7 @@ class CustomBuildHook(BuildHookInterface):  # type: ignore[misc]
     def initialize(self, version: str, build_data: dict[str, Any]) -> None:
         if self.target_name != "wheel":
             return
-        built = compile_search(Path(self.root))
+        built = compile_kernels(Path(self.root))
         if built is None:
             return
         build_data["pure_python"] = False

@@ -11,15 +11,14 @@ inflated, block. Diagonal moves may not cut the corner of a blocked cell.
 
 from __future__ import annotations
 
-import ctypes
 import heapq
 import math
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 from scipy import ndimage
 
+from robotics_adapter import native
 from robotics_adapter.geometry import GridSpec, disk
 
 __all__ = ["inflate", "inflation_offsets", "astar", "joined", "path_length", "smooth_path", "segments_clear"]
@@ -90,21 +89,7 @@ def _remembered(shape: tuple[int, ...], blocked: bytes, start: tuple[int, int],
     return None if path is None else tuple(path)
 
 
-def _load_compiled() -> ctypes.CDLL | None:
-    """The C search built by the package's build hook (``_astar.c``), or ``None`` where it was not built."""
-    library = Path(__file__).with_name("_astar.clib")
-    if not library.exists():
-        return None
-    try:
-        loaded = ctypes.CDLL(str(library))
-    except OSError:
-        return None
-    loaded.astar_search.restype = ctypes.c_int64
-    loaded.astar_search.argtypes = [ctypes.c_char_p] + [ctypes.c_int64] * 6 + [ctypes.c_void_p]
-    return loaded
-
-
-_COMPILED = _load_compiled()
+_COMPILED = native.LIBRARY
 
 
 def compiled_search_available() -> bool:

@@ -5,7 +5,8 @@ at its first occupied sample (the world's edge counts as a wall). Samples before
 free, the stopping cell is observed occupied.
 
 >>> import numpy as np
->>> from robotics_adapter.geometry import GridSpec
+>>> from robotics_adapter import native
+from robotics_adapter.geometry import GridSpec
 >>> grid = GridSpec(10, 10, 1.0)
 >>> occupied = np.zeros(grid.shape, dtype=bool); occupied[:, 7] = True
 >>> scan = cast_rays(occupied, grid, np.array([[2.5, 5.5]]), max_range=8.0, n_rays=4)
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robotics_adapter import native
 from robotics_adapter.geometry import GridSpec
 
 __all__ = ["Scan", "Lidar", "cast_rays", "visible"]
@@ -73,11 +75,42 @@ class Lidar:
         self._occupied = occupied
         self._border = math.ceil(self.max_range / grid.cell_m) + 2
         self._walled, self._on_grid = _bordered(occupied, self._border)
+        self._tables = tuple(a.ctypes.data for a in (self._walled, self._on_grid, self._dx, self._dy))  # (for C)
+        self._out: dict[int, tuple[tuple[np.ndarray, ...], tuple[int, ...]]] = {}
 
     def scan(self, origins: np.ndarray) -> Scan:
-        """One scan from every origin ``(R, 2)``."""
-        grid = self.grid
+        """One scan from every origin ``(R, 2)`` (cast in C where the package's kernels were built: the same
+        cells, :mod:`robotics_adapter.native`)."""
         origins = np.asarray(origins, dtype=float).reshape(-1, 2)
+        if native.LIBRARY is not None and all(map(self.grid.contains, origins.tolist())):
+            scan = self._cast_compiled(origins)
+            if scan is not None:
+                return scan
+        return self._cast(origins)
+
+    def _cast_compiled(self, origins: np.ndarray) -> Scan | None:
+        """:meth:`_cast` in C (``_lidar.c``) for origins on the grid; ``None`` if C declined."""
+        assert native.LIBRARY is not None
+        grid, n = self.grid, len(origins)
+        (rays, samples), (walled, on_grid, dx, dy) = self._dx.shape, self._tables
+        if n not in self._out:  # (the output arrays for n origins, and their addresses, made once)
+            arrays = (np.empty((n, 2)), np.empty((n, rays), dtype=np.int64),
+                      np.empty(n * (rays * samples + 1), dtype=np.int64),  # (room for every sample and origin)
+                      np.empty(n * rays, dtype=np.int64), np.zeros(2, dtype=np.int64))
+            self._out[n] = arrays, tuple(a.ctypes.data for a in arrays)
+        (at, first, free, hit, counts), pointers = self._out[n]
+        at[:] = origins
+        status = native.LIBRARY.lidar_cast(walled, on_grid, grid.rows, grid.cols, self._border, grid.cell_m, dx, dy,
+                                           rays, samples, pointers[0], n, *pointers[1:])
+        if status == -2:
+            raise MemoryError("the C LiDAR could not allocate its marks")
+        if status < 0:
+            return None
+        return Scan(free=free[:counts[0]].copy(), hit=hit[:counts[1]].copy(), ranges=self._reach[first])
+
+    def _cast(self, origins: np.ndarray) -> Scan:
+        """The scan in numpy (the C cast's statement, and the cast where it was not built)."""
+        grid = self.grid
         border, walled, on_grid = self._border, self._walled, self._on_grid
         if not all(map(grid.contains, origins.tolist())):  # (an origin off the grid: a border reaching its samples)
             border += math.ceil(float(np.abs(origins).max()) / grid.cell_m)
@@ -126,7 +159,8 @@ def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: 
             step_cells: float = 0.5) -> np.ndarray:
     """``(R, T)``: target ``t`` is within ``max_range`` of origin ``r`` and no occupied cell lies between.
 
-    >>> from robotics_adapter.geometry import GridSpec
+    >>> from robotics_adapter import native
+from robotics_adapter.geometry import GridSpec
     >>> grid = GridSpec(10, 10, 1.0)
     >>> occupied = np.zeros(grid.shape, dtype=bool); occupied[5, 3:7] = True
     >>> visible(occupied, grid, np.array([[5.0, 2.0]]), np.array([[5.0, 8.0], [1.0, 2.0]]), 7.0).tolist()

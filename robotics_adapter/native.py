@@ -1,0 +1,43 @@
+"""The package's C kernels, loaded with ctypes: the grid A* (``_astar.c``) and the LiDAR ray casting
+(``_lidar.c``), each a step-for-step replica of its Python statement (``planning._search``,
+``sensing.Lidar._cast``), giving the same answers.
+
+``hatch_build.py`` compiles both into one library, ``_native.clib`` (plain C, no Python headers; not ``.so``,
+which the import system would take for an extension module), at every wheel build. Where it was not built (no
+C compiler at install), :data:`LIBRARY` is ``None`` and the Python statements run instead.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from pathlib import Path
+
+__all__ = ["LIBRARY", "available"]
+
+_I64, _PTR, _BYTES = ctypes.c_int64, ctypes.c_void_p, ctypes.c_char_p
+
+
+def _load() -> ctypes.CDLL | None:
+    path = Path(__file__).with_name("_native.clib")
+    if not path.exists():
+        return None
+    try:
+        library = ctypes.CDLL(str(path))
+    except OSError:
+        return None
+    library.astar_search.restype = _I64
+    library.astar_search.argtypes = [_BYTES] + [_I64] * 6 + [_PTR]
+    library.lidar_cast.restype = _I64
+    library.lidar_cast.argtypes = [_PTR, _PTR, _I64, _I64, _I64, ctypes.c_double, _PTR, _PTR, _I64, _I64, _PTR,
+                                   _I64, _PTR, _PTR, _PTR, _PTR]
+    return library
+
+
+LIBRARY: ctypes.CDLL | None = _load()
+"""The loaded kernels, or ``None`` where they were not built."""
+
+
+def available() -> bool:
+    """Whether the C kernels were built (on a mission's work, A* about 9x and the LiDAR about 3x faster than
+    their Python statements)."""
+    return LIBRARY is not None

@@ -1,0 +1,65 @@
+"""The C LiDAR (``robotics_adapter/_lidar.c``, built by ``hatch_build.py``) marks the cells the numpy cast
+marks: the same free and hit cells, in the same order, and the same ranges, on every grid and cell size."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robotics_adapter import native
+from robotics_adapter.config import Scenario
+from robotics_adapter.geometry import GridSpec
+from robotics_adapter.sensing import Lidar, Scan
+from robotics_adapter.world import generate_world
+
+if not native.available():
+    if os.environ.get("CI"):  # CI builds it: its absence there is a broken build, not a skip
+        pytest.fail("the C kernels were not built (see hatch_build.py)", pytrace=False)
+    pytest.skip("the C kernels were not built (no C compiler when epiplan was installed)", allow_module_level=True)
+
+
+def _same(a: Scan, b: Scan) -> bool:
+    return all(np.array_equal(x, y) and x.dtype.kind == y.dtype.kind
+               for x, y in ((a.free, b.free), (a.hit, b.hit), (a.ranges, b.ranges)))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(1, 50), st.integers(1, 50), st.sampled_from([0.25, 0.5, 1.0, 0.3, 0.7]), st.floats(0.0, 0.6),
+       st.sampled_from([0.5, 0.25, 1.0, 0.37]), st.integers(4, 120), st.integers(1, 8), st.booleans(),
+       st.integers(0, 2**32 - 1), st.data())
+def test_the_c_cast_marks_the_numpy_casts_cells(rows, cols, cell_m, density, step, rays, robots, on_edges, seed,
+                                                 data):
+    rng = np.random.default_rng(seed)
+    grid = GridSpec(rows, cols, cell_m)
+    lidar = Lidar(rng.random((rows, cols)) < density, grid,
+                  data.draw(st.floats(step * cell_m, 8.0), label="range"), rays, step)
+    origins = rng.random((robots, 2)) * [cols * cell_m, rows * cell_m]
+    if on_edges:  # (samples on cell boundaries: the floor of an exact quotient)
+        origins = np.floor(origins / cell_m) * cell_m
+    compiled = lidar._cast_compiled(origins)
+    assert compiled is not None and _same(compiled, lidar._cast(origins))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_on_mission_worlds_every_scan_is_the_numpy_scan(seed):
+    scenario = Scenario(seed=seed)
+    world = generate_world(scenario, np.random.default_rng(seed), np.random.default_rng(seed + 1))
+    lidar = Lidar(world.occupied, world.grid, scenario.sensing.lidar_range_m, scenario.sensing.rays)
+    free = world.grid.centers(*np.nonzero(~world.occupied))
+    rng = np.random.default_rng(seed)
+    for _ in range(20):
+        origins = free[rng.choice(len(free), size=8)] + rng.uniform(-0.2, 0.2, (8, 2))
+        origins = np.clip(origins, 0.0, np.array(world.grid.size_m) - 1e-9)
+        assert _same(lidar.scan(origins), lidar._cast(origins))
+
+
+def test_an_origin_off_the_grid_is_cast_in_numpy():
+    grid = GridSpec(10, 10, 0.5)
+    lidar = Lidar(np.zeros(grid.shape, dtype=bool), grid, 3.0, 16)
+    origins = np.array([[2.0, 2.0], [-1.0, 6.0]])
+    assert _same(lidar.scan(origins), lidar._cast(origins))
+    assert lidar.scan(origins).hit.size == 0  # (the world's edge stops rays but is not a cell)
