@@ -1,5 +1,6 @@
-"""Build hook: compile the C kernels (the grid search ``robotics_adapter/_astar.c`` and the LiDAR
-``robotics_adapter/_lidar.c``) into one library, ``robotics_adapter/_native.clib``.
+"""Build hook: compile the C kernels (the grid search ``robotics_adapter/_astar.c``, the LiDAR
+``robotics_adapter/_lidar.c`` and the potential field ``robotics_adapter/_apf.c``) into one library,
+``robotics_adapter/_native.clib``.
 
 The library is plain C loaded with ctypes (``robotics_adapter.native``; no Python headers needed), built next
 to its sources so that the source tree (tests, editable installs) and the wheel both have it. Its suffix is not
@@ -18,7 +19,7 @@ from typing import Any
 
 from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
-SOURCES = [Path("robotics_adapter") / "_astar.c", Path("robotics_adapter") / "_lidar.c"]
+SOURCES = [Path("robotics_adapter") / name for name in ("_astar.c", "_lidar.c", "_apf.c")]
 LIBRARY = Path("robotics_adapter") / "_native.clib"
 FLAGS = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]  # no fused multiply-add: the same doubles as Python
 

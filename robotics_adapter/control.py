@@ -15,20 +15,23 @@ faulty) limit, and stop a robot rather than let it enter a true obstacle.
 
 from __future__ import annotations
 
+import ctypes
 import math
 
 import numpy as np
 
+from robotics_adapter import native
 from robotics_adapter.geometry import GridSpec, segment_clear
 
 __all__ = ["apf_velocity", "obstacle_points", "step_dynamics", "step_team"]
 
 _TURNS = (0.0, np.pi / 6, -np.pi / 6, np.pi / 3, -np.pi / 3, np.pi / 2, -np.pi / 2)
 _TURN_COS_SIN = tuple((float(np.cos(turn)), float(np.sin(turn))) for turn in _TURNS)  # once: _guard runs every step
+_TURNS_C = (ctypes.c_double * 14)(*(v for pair in _TURN_COS_SIN for v in pair))  # (the same, for the C field)
 
 
-def obstacle_points(occupied_or_log_odds: np.ndarray, grid: GridSpec, position: np.ndarray, radius_m: float,
-                    threshold: float | None = None) -> np.ndarray:
+def obstacle_points(occupied_or_log_odds: np.ndarray, grid: GridSpec, position: np.ndarray | tuple[float, float],
+                    radius_m: float, threshold: float | None = None) -> np.ndarray:
     """Centres ``(k, 2)`` of obstacle cells within a square window of ``radius_m`` around ``position``.
 
     Pass a boolean grid, or a log-odds grid with the ``threshold`` above which a cell is an obstacle.
@@ -52,15 +55,29 @@ def apf_velocity(position: np.ndarray, target: np.ndarray, occupied: np.ndarray,
 
     ``obstacles`` (cell centres) defaults to the occupied cells of ``occupied`` near ``position``;
     the returned step ``v * dt`` never ends in, nor crosses, an ``occupied`` cell. (Two-vectors are
-    plain floats here: the same doubles as numpy's, without its overhead on a pair of numbers.)
+    plain floats here: the same doubles as numpy's, without its overhead on a pair of numbers.) Without
+    ``obstacles``, the field is computed in C where the package's kernels were built (``_apf.c``: the same
+    doubles, :mod:`robotics_adapter.native`).
     """
     px, py = float(position[0]), float(position[1])
+    if obstacles is None and native.LIBRARY is not None and occupied.dtype == bool and occupied.flags.c_contiguous:
+        out = (ctypes.c_double * 2)()
+        if not native.LIBRARY.apf_velocity(occupied.ctypes.data, grid.rows, grid.cols, grid.cell_m, px, py,
+                                           float(target[0]), float(target[1]), float(speed), float(dt),
+                                           float(repulsion), float(influence_m), _TURNS_C, out):
+            return np.array([out[0], out[1]])
+    return _field(px, py, target, occupied, grid, speed, dt, repulsion, influence_m, obstacles)
+
+
+def _field(px: float, py: float, target: np.ndarray, occupied: np.ndarray, grid: GridSpec, speed: float, dt: float,
+           repulsion: float, influence_m: float, obstacles: np.ndarray | None) -> np.ndarray:
+    """:func:`apf_velocity` in Python (the C field's statement, and the field where it was not built)."""
     tx, ty = float(target[0]) - px, float(target[1]) - py
     dist = float(np.hypot(tx, ty))
     if dist < 1e-9 or speed <= 0:
         return np.zeros(2)
     if obstacles is None:
-        obstacles = obstacle_points(occupied, grid, position, influence_m)
+        obstacles = obstacle_points(occupied, grid, (px, py), influence_m)
     fx, fy = tx / dist, ty / dist
     if len(obstacles):
         rx, ry = _repulsion((px, py), obstacles, repulsion, influence_m)

@@ -1,8 +1,8 @@
-"""The package's C kernels, loaded with ctypes: the grid A* (``_astar.c``) and the LiDAR ray casting
-(``_lidar.c``), each a step-for-step replica of its Python statement (``planning._search``,
-``sensing.Lidar._cast``), giving the same answers.
+"""The package's C kernels, loaded with ctypes: the grid A* (``_astar.c``), the LiDAR ray casting
+(``_lidar.c``) and the potential field (``_apf.c``), each a step-for-step replica of its Python statement
+(``planning._search``, ``sensing.Lidar._cast``, ``control.apf_velocity``), giving the same answers.
 
-``hatch_build.py`` compiles both into one library, ``_native.clib`` (plain C, no Python headers; not ``.so``,
+``hatch_build.py`` compiles them into one library, ``_native.clib`` (plain C, no Python headers; not ``.so``,
 which the import system would take for an extension module), at every wheel build. Where it was not built (no
 C compiler at install), :data:`LIBRARY` is ``None`` and the Python statements run instead.
 """
@@ -14,7 +14,7 @@ from pathlib import Path
 
 __all__ = ["LIBRARY", "available"]
 
-_I64, _PTR, _BYTES = ctypes.c_int64, ctypes.c_void_p, ctypes.c_char_p
+_I64, _PTR, _BYTES, _F64 = ctypes.c_int64, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_double
 
 
 def _load() -> ctypes.CDLL | None:
@@ -27,8 +27,10 @@ def _load() -> ctypes.CDLL | None:
         return None
     library.astar_search.restype = _I64
     library.astar_search.argtypes = [_BYTES] + [_I64] * 6 + [_PTR]
+    library.apf_velocity.restype = _I64
+    library.apf_velocity.argtypes = [_PTR, _I64, _I64, *[_F64] * 9, _PTR, _PTR]
     library.lidar_cast.restype = _I64
-    library.lidar_cast.argtypes = [_PTR, _PTR, _I64, _I64, _I64, ctypes.c_double, _PTR, _PTR, _I64, _I64, _PTR,
+    library.lidar_cast.argtypes = [_PTR, _PTR, _I64, _I64, _I64, _F64, _PTR, _PTR, _I64, _I64, _PTR,
                                    _I64, _PTR, _PTR, _PTR, _PTR]
     return library
 

@@ -1,5 +1,7 @@
-"""The C LiDAR (``robotics_adapter/_lidar.c``, built by ``hatch_build.py``) marks the cells the numpy cast
-marks: the same free and hit cells, in the same order, and the same ranges, on every grid and cell size."""
+"""The C kernels (``robotics_adapter/_lidar.c`` and ``_apf.c``, built by ``hatch_build.py``) answer as their
+Python statements: the LiDAR marks the numpy cast's free and hit cells, in the same order, with the same ranges;
+the potential field gives the same velocity, to the bit, on every grid and cell size. (The A*:
+``test_compiled_search.py``.)"""
 
 from __future__ import annotations
 
@@ -10,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robotics_adapter import native
+from robotics_adapter import control, native
 from robotics_adapter.config import Scenario
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.sensing import Lidar, Scan
@@ -63,3 +65,40 @@ def test_an_origin_off_the_grid_is_cast_in_numpy():
     origins = np.array([[2.0, 2.0], [-1.0, 6.0]])
     assert _same(lidar.scan(origins), lidar._cast(origins))
     assert lidar.scan(origins).hit.size == 0  # (the world's edge stops rays but is not a cell)
+
+
+def _same_velocity(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(np.array_equal(a, b) and (np.signbit(a) == np.signbit(b)).all())
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.integers(1, 40), st.integers(1, 40), st.sampled_from([0.25, 0.5, 1.0, 0.3]), st.floats(0.0, 0.7),
+       st.sampled_from(["anywhere", "centre", "corner"]), st.floats(-4.0, 4.0), st.floats(-4.0, 4.0),
+       st.sampled_from([0.0, 0.5, 1.0, 2.0, 3.0]), st.sampled_from([0.1, 0.2, 0.5]), st.floats(0.0, 2.0),
+       st.floats(0.2, 3.0), st.integers(0, 2**32 - 1))
+def test_the_c_field_gives_the_python_fields_velocity(rows, cols, cell_m, density, where, ahead_x, ahead_y, speed,
+                                                      dt, repulsion, influence_m, seed):
+    rng = np.random.default_rng(seed)
+    grid = GridSpec(rows, cols, cell_m)
+    occupied = rng.random((rows, cols)) < density
+    position = rng.random(2) * [cols * cell_m, rows * cell_m]
+    if where != "anywhere":  # (obstacles straight across, samples on cell boundaries)
+        position = (np.floor(position / cell_m) + (0.5 if where == "centre" else 0.0)) * cell_m
+    target = position + [ahead_x, ahead_y]
+    compiled = control.apf_velocity(position, target, occupied, grid, speed, dt, repulsion=repulsion,
+                                    influence_m=influence_m)
+    python = control._field(float(position[0]), float(position[1]), target, occupied, grid, speed, dt, repulsion,
+                            influence_m, None)
+    assert _same_velocity(compiled, python)
+
+
+def test_where_a_step_is_a_whole_number_of_samples_the_c_field_leaves_it_to_python():
+    grid = GridSpec(8, 8, 0.5)
+    occupied = np.zeros(grid.shape, dtype=bool)
+    position, target = np.array([1.0, 1.0]), np.array([3.0, 1.0])  # a step of 0.25 m: two samples exactly
+    out = (control.ctypes.c_double * 2)()
+    assert native.LIBRARY is not None
+    assert native.LIBRARY.apf_velocity(occupied.ctypes.data, 8, 8, 0.5, 1.0, 1.0, 3.0, 1.0, 0.5, 0.5, 0.6, 1.2,
+                                       control._TURNS_C, out) == 1  # (math.hypot's last bit could count 3)
+    assert _same_velocity(control.apf_velocity(position, target, occupied, grid, 0.5, 0.5),
+                          control._field(1.0, 1.0, target, occupied, grid, 0.5, 0.5, 0.6, 1.2, None))
