@@ -1,6 +1,7 @@
 """The package's C kernels, loaded with ctypes: the grid A* (``_astar.c``), the LiDAR ray casting
-(``_lidar.c``) and the potential field (``_apf.c``), each a step-for-step replica of its Python statement
-(``planning._search``, ``sensing.Lidar._cast``, ``control.apf_velocity``), giving the same answers.
+(``_lidar.c``), the potential field (``_apf.c``) and a path's margin cells (``_margin.c``), each a step-for-step
+replica of its Python statement (``planning._search``, ``sensing.Lidar._cast``, ``control._field``,
+``navigation.Navigator._follow_python``), giving the same answers.
 
 ``hatch_build.py`` compiles them into one library, ``_native.clib`` (plain C, no Python headers; not ``.so``,
 which the import system would take for an extension module), at every wheel build. Where it was not built (no
@@ -29,6 +30,8 @@ def _load() -> ctypes.CDLL | None:
     library.astar_search.argtypes = [_BYTES] + [_I64] * 6 + [_PTR]
     library.apf_velocity.restype = _I64
     library.apf_velocity.argtypes = [_PTR, _I64, _I64, *[_F64] * 9, _PTR, _PTR]
+    library.path_margin.restype = _I64
+    library.path_margin.argtypes = [_PTR, _I64, _I64, _I64, _F64, _F64, _PTR, _I64, _PTR, _PTR, _I64, _PTR]
     library.lidar_cast.restype = _I64
     library.lidar_cast.argtypes = [_PTR, _PTR, _I64, _I64, _I64, _F64, _PTR, _PTR, _I64, _I64, _PTR,
                                    _I64, _PTR, _PTR, _PTR, _PTR]
@@ -40,6 +43,5 @@ LIBRARY: ctypes.CDLL | None = _load()
 
 
 def available() -> bool:
-    """Whether the C kernels were built (on a mission's work, A* about 9x and the LiDAR about 3x faster than
-    their Python statements)."""
+    """Whether the C kernels were built (on a mission's work, 3-9x faster than their Python statements)."""
     return LIBRARY is not None

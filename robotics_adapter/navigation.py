@@ -24,8 +24,11 @@ the APF towards the current waypoint) are separate so their costs can be measure
 
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
 
+from robotics_adapter import native
 from robotics_adapter.config import MotionConfig
 from robotics_adapter.control import apf_velocity
 from robotics_adapter.geometry import GridSpec, segment_clear
@@ -60,6 +63,9 @@ class Navigator:
         self.radius_cells = motion.inflation_m / grid.cell_m + 0.5
         self._offsets = inflation_offsets(self.radius_cells)
         self._flat_offsets = self._offsets[:, 0] * grid.cols + self._offsets[:, 1]
+        self._offsets_c = np.ascontiguousarray(self._offsets, dtype=np.int64)  # (for the C margin, with room
+        self._room = np.empty(4096, dtype=np.int64)  # for its answer; addresses read once: that costs microseconds)
+        self._addresses = (self._offsets_c.ctypes.data, self._room.ctypes.data)
         # a path this far from the border (the margin's reach and a cell to spare against rounding) needs no
         # clipping of its margin cells
         self._clear_m = (int(np.abs(self._offsets).max(initial=0)) + 1) * grid.cell_m
@@ -153,10 +159,36 @@ class Navigator:
         return self.status
 
     def _follow(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
-        """Take ``polyline`` (starting at the robot) as the path; remember the cells it crosses."""
+        """Take ``polyline`` (starting at the robot) as the path; remember the cells it crosses (in C where the
+        package's kernels were built, ``_margin.c``: the same cells)."""
         self.waypoints = polyline[1:].copy()
         self._next = 0
         self._best_gap, self._stalled = np.inf, 0
+        if native.LIBRARY is not None and occupied.dtype == bool and occupied.flags.c_contiguous:
+            self._follow_compiled(np.ascontiguousarray(polyline, dtype=float), occupied)
+        else:
+            self._follow_python(polyline, occupied)
+
+    def _follow_compiled(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
+        """:meth:`_follow_python` in C."""
+        assert native.LIBRARY is not None
+        hits = (ctypes.c_int64 * 1)()
+        while True:
+            written = native.LIBRARY.path_margin(
+                polyline.ctypes.data, len(polyline), self.grid.rows, self.grid.cols, self.grid.cell_m,
+                0.5 * self.grid.cell_m, self._addresses[0], len(self._offsets), occupied.ctypes.data,
+                self._addresses[1], len(self._room), hits)
+            if written >= 0:
+                break
+            self._room = np.empty(2 * -written, dtype=np.int64)  # (more room, once for a longer path)
+            self._addresses = (self._addresses[0], self._room.ctypes.data)
+        if hits[0] < 0:
+            raise MemoryError("the C path margin could not allocate its cells")
+        self._margin, self._hits = self._room[:written].copy(), int(hits[0])
+
+    def _follow_python(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
+        """The path's margin cells and their hits in numpy (the C code's statement, and the code where it was
+        not built)."""
         if len(polyline) == 2:  # a straight path's samples are monotone: each cell's form one run
             rows, cols = self.grid.cells_of(*_straight_samples(polyline[0], polyline[1], 0.5 * self.grid.cell_m))
             first = np.ones(len(rows), dtype=bool)

@@ -1,7 +1,7 @@
-"""The C kernels (``robotics_adapter/_lidar.c`` and ``_apf.c``, built by ``hatch_build.py``) answer as their
-Python statements: the LiDAR marks the numpy cast's free and hit cells, in the same order, with the same ranges;
-the potential field gives the same velocity, to the bit, on every grid and cell size. (The A*:
-``test_compiled_search.py``.)"""
+"""The C kernels (``robotics_adapter/_lidar.c``, ``_apf.c`` and ``_margin.c``, built by ``hatch_build.py``)
+answer as their Python statements: the LiDAR marks the numpy cast's free and hit cells, in the same order, with
+the same ranges; the potential field gives the same velocity, to the bit; a path's margin is the same cells with
+the same hits; on every grid and cell size. (The A*: ``test_compiled_search.py``.)"""
 
 from __future__ import annotations
 
@@ -13,8 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robotics_adapter import control, native
-from robotics_adapter.config import Scenario
+from robotics_adapter.config import MotionConfig, Scenario
 from robotics_adapter.geometry import GridSpec
+from robotics_adapter.navigation import Navigator
 from robotics_adapter.sensing import Lidar, Scan
 from robotics_adapter.world import generate_world
 
@@ -102,3 +103,31 @@ def test_where_a_step_is_a_whole_number_of_samples_the_c_field_leaves_it_to_pyth
                                        control._TURNS_C, out) == 1  # (math.hypot's last bit could count 3)
     assert _same_velocity(control.apf_velocity(position, target, occupied, grid, 0.5, 0.5),
                           control._field(1.0, 1.0, target, occupied, grid, 0.5, 0.5, 0.6, 1.2, None))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(2, 50), st.integers(2, 50), st.sampled_from([0.25, 0.5, 1.0, 0.3]), st.floats(0.0, 1.5),
+       st.floats(0.0, 0.4), st.integers(2, 7), st.booleans(), st.integers(0, 2**32 - 1))
+def test_the_c_margin_is_the_numpy_margin(rows, cols, cell_m, inflation_m, density, points, on_edges, seed):
+    rng = np.random.default_rng(seed)
+    navigator = Navigator(GridSpec(rows, cols, cell_m), MotionConfig(inflation_m=inflation_m))
+    occupied = rng.random((rows, cols)) < density
+    polyline = rng.random((points, 2)) * [cols * cell_m, rows * cell_m]
+    if on_edges:
+        polyline = np.floor(polyline / cell_m) * cell_m
+    navigator._follow_compiled(polyline, occupied)
+    compiled, compiled_hits = np.sort(navigator._margin), navigator._hits
+    navigator._follow_python(polyline, occupied)
+    assert np.array_equal(compiled, np.sort(navigator._margin)) and compiled_hits == navigator._hits
+
+
+def test_a_path_longer_than_the_margins_room_gets_more_room():
+    navigator = Navigator(GridSpec(400, 400, 0.25), MotionConfig(inflation_m=1.0))
+    occupied = np.zeros((400, 400), dtype=bool)
+    occupied[::7, ::5] = True
+    polyline = np.array([[0.1, 0.1], [99.9, 99.9], [0.1, 99.9], [99.9, 0.1]])
+    navigator._follow_compiled(polyline, occupied)
+    compiled, hits = np.sort(navigator._margin), navigator._hits
+    assert len(compiled) > 4096  # (the room it starts with)
+    navigator._follow_python(polyline, occupied)
+    assert np.array_equal(compiled, np.sort(navigator._margin)) and hits == navigator._hits > 0
