@@ -19,7 +19,7 @@ from typing import Any
 
 from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
-SOURCES = [Path("robotics_adapter") / name for name in ("_astar.c", "_lidar.c", "_apf.c", "_margin.c")]
+SOURCES = [Path("robotics_adapter") / name for name in ("_astar.c", "_lidar.c", "_apf.c", "_margin.c", "_smooth.c")]
 LIBRARY = Path("robotics_adapter") / "_native.clib"
 FLAGS = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]  # no fused multiply-add: the same doubles as Python
 

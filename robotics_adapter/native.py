@@ -1,7 +1,8 @@
 """The package's C kernels, loaded with ctypes: the grid A* (``_astar.c``), the LiDAR ray casting
-(``_lidar.c``), the potential field (``_apf.c``) and a path's margin cells (``_margin.c``), each a step-for-step
-replica of its Python statement (``planning._search``, ``sensing.Lidar._cast``, ``control._field``,
-``navigation.Navigator._follow_python``), giving the same answers.
+(``_lidar.c``), the potential field (``_apf.c``), a path's margin cells (``_margin.c``) and its smoothing
+(``_smooth.c``), each a step-for-step replica of its Python statement (``planning._search``,
+``sensing.Lidar._cast``, ``control._field``, ``navigation.Navigator._follow_python``,
+``planning._smooth_python``), giving the same answers.
 
 ``hatch_build.py`` compiles them into one library, ``_native.clib`` (plain C, no Python headers; not ``.so``,
 which the import system would take for an extension module), at every wheel build. Where it was not built (no
@@ -32,6 +33,8 @@ def _load() -> ctypes.CDLL | None:
     library.apf_velocity.argtypes = [_PTR, _I64, _I64, *[_F64] * 9, _PTR, _PTR]
     library.path_margin.restype = _I64
     library.path_margin.argtypes = [_PTR, _I64, _I64, _I64, _F64, _F64, _PTR, _I64, _PTR, _PTR, _I64, _PTR]
+    library.smooth_path.restype = _I64
+    library.smooth_path.argtypes = [_PTR, _I64, _PTR, _I64, _I64, _F64, _I64, _PTR]
     library.lidar_cast.restype = _I64
     library.lidar_cast.argtypes = [_PTR, _PTR, _I64, _I64, _I64, _F64, _PTR, _PTR, _I64, _I64, _PTR,
                                    _I64, _PTR, _PTR, _PTR, _PTR]

@@ -195,16 +195,29 @@ def joined(blocked: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -
 
 def smooth_path(path: list[tuple[int, int]], blocked: np.ndarray, grid: GridSpec, horizon: int = 60) -> np.ndarray:
     """Waypoints ``(k, 2)`` in metres: from each anchor, jump to the farthest of the next ``horizon``
-    path cells still in line of sight (all candidates are checked at once).
+    path cells still in line of sight (all candidates are checked at once; in C where the package's kernels
+    were built, ``_smooth.c``: the same samples, so the same waypoints).
 
     >>> g = GridSpec(5, 5, 1.0)
     >>> smooth_path([(0, 0), (1, 1), (2, 2), (2, 3)], np.zeros((5, 5), dtype=bool), g).tolist()
     [[0.5, 0.5], [3.5, 2.5]]
     """
-    centres = grid.centers(*np.array(path).reshape(-1, 2).T)
+    cells = np.array(path, dtype=np.int64).reshape(-1, 2)
+    centres = grid.centers(cells[:, 0], cells[:, 1])
+    if _COMPILED is not None and blocked.dtype == bool and blocked.flags.c_contiguous:  # (in C: _smooth.c)
+        kept = np.empty(len(cells), dtype=np.int64)
+        count = _COMPILED.smooth_path(cells.ctypes.data, len(cells), blocked.ctypes.data, grid.rows, grid.cols,
+                                      grid.cell_m, horizon, kept.ctypes.data)
+        return centres[kept[:count]]
+    return _smooth_python(centres, blocked, grid, horizon)
+
+
+def _smooth_python(centres: np.ndarray, blocked: np.ndarray, grid: GridSpec, horizon: int) -> np.ndarray:
+    """:func:`smooth_path` of the path cells' centres in numpy (the C code's statement, and the code where it
+    was not built)."""
     out = [centres[0]]
     i = 0
-    while i < len(path) - 1:
+    while i < len(centres) - 1:
         ahead = centres[i + 1 : i + 1 + horizon]
         clear = segments_clear(blocked, grid, centres[i], ahead)
         clear[0] = True  # neighbouring cells of a path are always joined

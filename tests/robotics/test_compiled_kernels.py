@@ -1,7 +1,8 @@
-"""The C kernels (``robotics_adapter/_lidar.c``, ``_apf.c`` and ``_margin.c``, built by ``hatch_build.py``)
-answer as their Python statements: the LiDAR marks the numpy cast's free and hit cells, in the same order, with
-the same ranges; the potential field gives the same velocity, to the bit; a path's margin is the same cells with
-the same hits; on every grid and cell size. (The A*: ``test_compiled_search.py``.)"""
+"""The C kernels (``robotics_adapter/_lidar.c``, ``_apf.c``, ``_margin.c`` and ``_smooth.c``, built by
+``hatch_build.py``) answer as their Python statements: the LiDAR marks the numpy cast's free and hit cells, in
+the same order, with the same ranges; the potential field gives the same velocity, to the bit; a path's margin
+is the same cells with the same hits; smoothing keeps the same waypoints; on every grid and cell size. (The A*:
+``test_compiled_search.py``.)"""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robotics_adapter import control, native
+from robotics_adapter import control, native, planning
 from robotics_adapter.config import MotionConfig, Scenario
 from robotics_adapter.geometry import GridSpec
 from robotics_adapter.navigation import Navigator
@@ -131,3 +132,17 @@ def test_a_path_longer_than_the_margins_room_gets_more_room():
     assert len(compiled) > 4096  # (the room it starts with)
     navigator._follow_python(polyline, occupied)
     assert np.array_equal(compiled, np.sort(navigator._margin)) and hits == navigator._hits > 0
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(2, 50), st.integers(2, 50), st.sampled_from([0.25, 0.5, 1.0, 0.3]), st.floats(0.0, 0.4),
+       st.sampled_from([60, 8, 2, 1]), st.integers(0, 2**32 - 1))
+def test_the_c_smoothing_keeps_the_numpy_smoothings_waypoints(rows, cols, cell_m, density, horizon, seed):
+    rng = np.random.default_rng(seed)
+    grid = GridSpec(rows, cols, cell_m)
+    blocked = rng.random((rows, cols)) < density
+    start, goal = (tuple(int(v) for v in rng.integers(0, [rows, cols])) for _ in range(2))
+    path = planning.astar(blocked, start, goal) or [start]
+    cells = np.array(path).reshape(-1, 2)
+    assert np.array_equal(planning.smooth_path(path, blocked, grid, horizon),
+                          planning._smooth_python(grid.centers(cells[:, 0], cells[:, 1]), blocked, grid, horizon))
