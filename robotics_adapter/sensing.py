@@ -5,8 +5,7 @@ at its first occupied sample (the world's edge counts as a wall). Samples before
 free, the stopping cell is observed occupied.
 
 >>> import numpy as np
->>> from robotics_adapter import native
-from robotics_adapter.geometry import GridSpec
+>>> from robotics_adapter.geometry import GridSpec
 >>> grid = GridSpec(10, 10, 1.0)
 >>> occupied = np.zeros(grid.shape, dtype=bool); occupied[:, 7] = True
 >>> scan = cast_rays(occupied, grid, np.array([[2.5, 5.5]]), max_range=8.0, n_rays=4)
@@ -159,8 +158,7 @@ def visible(occupied: np.ndarray, grid: GridSpec, origins: np.ndarray, targets: 
             step_cells: float = 0.5) -> np.ndarray:
     """``(R, T)``: target ``t`` is within ``max_range`` of origin ``r`` and no occupied cell lies between.
 
-    >>> from robotics_adapter import native
-from robotics_adapter.geometry import GridSpec
+    >>> from robotics_adapter.geometry import GridSpec
     >>> grid = GridSpec(10, 10, 1.0)
     >>> occupied = np.zeros(grid.shape, dtype=bool); occupied[5, 3:7] = True
     >>> visible(occupied, grid, np.array([[5.0, 2.0]]), np.array([[5.0, 8.0], [1.0, 2.0]]), 7.0).tolist()
