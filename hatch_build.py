@@ -1,6 +1,6 @@
-"""Build hook: compile the C kernels (the grid search ``robotics_adapter/_astar.c``, the LiDAR
-``robotics_adapter/_lidar.c`` and the potential field ``robotics_adapter/_apf.c``) into one library,
-``robotics_adapter/_native.clib``.
+"""Build hook: compile the simulator's C kernels (``robotics_adapter/_astar.c``, ``_lidar.c``, ``_apf.c``,
+``_margin.c``, ``_smooth.c``: A*, the LiDAR, the potential field, a path's margin and its smoothing) into one
+library, ``robotics_adapter/_native.clib``.
 
 The library is plain C loaded with ctypes (``robotics_adapter.native``; no Python headers needed), built next
 to its sources so that the source tree (tests, editable installs) and the wheel both have it. Its suffix is not
@@ -37,7 +37,7 @@ def compile_kernels(root: Path) -> Path | None:
     except (OSError, subprocess.SubprocessError) as error:
         detail = getattr(error, "stderr", "") or str(error)
         print(f"epiplan: no C kernels ({detail.strip().splitlines()[-1] if detail.strip() else error}); "
-              "A* and the LiDAR run in Python (the same answers, slower)", file=sys.stderr)
+              "the simulator runs its Python code (the same answers, slower)", file=sys.stderr)
         partial.unlink(missing_ok=True)
         return None
     return target

@@ -1,8 +1,8 @@
 /* The potential field of robotics_adapter.control.apf_velocity in C, operation for operation (ctypes).
  *
  * The same doubles as the Python code: the pull towards the target over its distance, the pushes of the
- * known obstacle cells within the influence window summed in row-major order (as numpy sums the rows of a
- * (k, 2) array: one after another), hypot from the C library (numpy's), and the guard's turned and shortened
+ * known obstacle cells within the influence window summed in row-major order from 0.0 (as numpy sums the
+ * rows of a (k, 2) array: one after another), hypot from the C library (numpy's), and the guard's turned and shortened
  * steps tried in the same order, each checked by the same sampled walk as geometry.segment_clear. Build with
  * -ffp-contract=off (a fused multiply-add would round differently). One number is not the Python code's own:
  * segment_clear counts its samples with math.hypot, which may differ from the C library's in the last bit, so
@@ -45,12 +45,13 @@ int64_t apf_velocity(const unsigned char *occupied, int64_t rows, int64_t cols, 
     }
     double fx = tx / dist, fy = ty / dist;
     /* control.obstacle_points: the window of ceil(influence / cell) cells around the robot's cell */
-    const int64_t r = (int64_t)ceil(influence / cell);
+    const double reach = ceil(influence / cell); /* (clamped: a window past the grid is the grid) */
+    const int64_t r = reach < (double)(rows + cols) ? (int64_t)reach : rows + cols;
     const int64_t iy = clip((int64_t)floor(py / cell), rows), ix = clip((int64_t)floor(px / cell), cols);
     const int64_t y0 = iy - r > 0 ? iy - r : 0, y1 = iy + r + 1 < rows ? iy + r + 1 : rows;
     const int64_t x0 = ix - r > 0 ? ix - r : 0, x1 = ix + r + 1 < cols ? ix + r + 1 : cols;
     double push_x = 0.0, push_y = 0.0;
-    int any = 0, pushed = 0;
+    int any = 0;
     for (int64_t y = y0; y < y1; y++) {
         for (int64_t x = x0; x < x1; x++) {
             if (!occupied[y * cols + x]) continue;
@@ -60,10 +61,8 @@ int64_t apf_velocity(const unsigned char *occupied, int64_t rows, int64_t cols, 
             any = 1;
             if (!(d < influence)) continue;
             const double gain = repulsion * (1.0 / d - 1.0 / influence) / (d * d);
-            const double ux = gain * away_x / d, uy = gain * away_y / d;
-            push_x = pushed ? push_x + ux : ux; /* (numpy's sum starts from the first row, not from 0.0) */
-            push_y = pushed ? push_y + uy : uy;
-            pushed = 1;
+            push_x = push_x + gain * away_x / d; /* (numpy's sum starts from 0.0 too: the same signed zeros) */
+            push_y = push_y + gain * away_y / d;
         }
     }
     if (any) {
@@ -73,7 +72,7 @@ int64_t apf_velocity(const unsigned char *occupied, int64_t rows, int64_t cols, 
     const double norm = hypot(fx, fy);
     out[0] = out[1] = 0.0;
     if (norm < 1e-9) return 0;
-    const double pace = speed < dist / dt ? speed : dist / dt;
+    const double pace = dist / dt < speed ? dist / dt : speed; /* (as Python's min(speed, dist / dt), NaN too) */
     const double vx = fx / norm * pace, vy = fy / norm * pace;
     const double scales[3] = {1.0, 0.5, 0.25};
     const double width = (double)cols * cell, height = (double)rows * cell;

@@ -159,3 +159,6 @@ done:
     free(heap);
     return found;
 }
+
+/* The kernels' version (robotics_adapter.native.VERSION): a library from an older build is not called. */
+int64_t native_version(void) { return 1; }

@@ -19,7 +19,7 @@ static int ascending(const void *a, const void *b) {
 /* polyline: points (x, y) pairs, the robot first; offsets: m (row, column) pairs; occupied: rows x cols bytes.
  * Writes the margin's flat indices to margin (room for capacity) and the number on an obstacle to hits[0];
  * returns how many it wrote, or -(how many it needs) when capacity is too small, or 0 with hits[0] = -1 when
- * out of memory. */
+ * out of memory, or 0 with hits[0] = -2 when a segment is too long or not finite (the caller's numpy code runs). */
 int64_t path_margin(const double *polyline, int64_t points, int64_t rows, int64_t cols, double cell, double step,
                     const int64_t *offsets, int64_t m, const unsigned char *occupied, int64_t *margin,
                     int64_t capacity, int64_t *hits) {
@@ -27,6 +27,10 @@ int64_t path_margin(const double *polyline, int64_t points, int64_t rows, int64_
     for (int64_t i = 0; i + 1 < points; i++) {
         const double dx = polyline[2 * i + 2] - polyline[2 * i], dy = polyline[2 * i + 3] - polyline[2 * i + 1];
         const double n = ceil(hypot(dx, dy) / step);
+        if (!(n < 1e9)) { /* (a segment of a billion samples, or not finite: left to the numpy code) */
+            hits[0] = -2;
+            return 0;
+        }
         samples += (n > 1.0 ? (int64_t)n : 1) + 1;
     }
     int64_t *cells = malloc((size_t)(samples > 0 ? samples : 1) * sizeof(int64_t));

@@ -15,10 +15,11 @@ static inline int64_t clip(int64_t v, int64_t high) { return v < 0 ? 0 : v < hig
 int64_t smooth_path(const int64_t *path, int64_t length, const unsigned char *blocked, int64_t rows, int64_t cols,
                     double cell, int64_t horizon, int64_t *kept) {
     int64_t count = 0, i = 0;
+    if (length < 1 || horizon < 1) return 0; /* (the caller asks neither) */
     kept[count++] = 0;
     while (i < length - 1) {
         const double ax = ((double)path[2 * i + 1] + 0.5) * cell, ay = ((double)path[2 * i] + 0.5) * cell;
-        const int64_t last = i + horizon < length - 1 ? i + horizon : length - 1;
+        const int64_t last = horizon < length - 1 - i ? i + horizon : length - 1; /* (no overflow) */
         double longest = 0.0;
         for (int64_t j = i + 1; j <= last; j++) {
             const double d = hypot(((double)path[2 * j + 1] + 0.5) * cell - ax, ((double)path[2 * j] + 0.5) * cell - ay);

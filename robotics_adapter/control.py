@@ -60,7 +60,8 @@ def apf_velocity(position: np.ndarray, target: np.ndarray, occupied: np.ndarray,
     doubles, :mod:`robotics_adapter.native`).
     """
     px, py = float(position[0]), float(position[1])
-    if obstacles is None and native.LIBRARY is not None and occupied.dtype == bool and occupied.flags.c_contiguous:
+    if obstacles is None and native.LIBRARY is not None and native.fits(occupied, grid) and \
+            math.isfinite(px) and math.isfinite(py) and math.isfinite(influence_m):
         out = (ctypes.c_double * 2)()
         if not native.LIBRARY.apf_velocity(occupied.ctypes.data, grid.rows, grid.cols, grid.cell_m, px, py,
                                            float(target[0]), float(target[1]), float(speed), float(dt),

@@ -14,9 +14,18 @@ from __future__ import annotations
 import ctypes
 from pathlib import Path
 
-__all__ = ["LIBRARY", "available"]
+import numpy as np
+
+from robotics_adapter.geometry import GridSpec
+
+__all__ = ["LIBRARY", "VERSION", "available", "fits"]
 
 _I64, _PTR, _BYTES, _F64 = ctypes.c_int64, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_double
+
+
+VERSION = 1
+"""What ``native_version()`` of the library must answer: raised whenever a kernel's signature or meaning
+changes, so that a library left from an older build is not called (the Python code runs instead)."""
 
 
 def _load() -> ctypes.CDLL | None:
@@ -25,7 +34,10 @@ def _load() -> ctypes.CDLL | None:
         return None
     try:
         library = ctypes.CDLL(str(path))
-    except OSError:
+        library.native_version.restype = _I64
+        if library.native_version() != VERSION:
+            return None
+    except (OSError, AttributeError):  # (not loadable, or from a build before the version)
         return None
     library.astar_search.restype = _I64
     library.astar_search.argtypes = [_BYTES] + [_I64] * 6 + [_PTR]
@@ -43,6 +55,11 @@ def _load() -> ctypes.CDLL | None:
 
 LIBRARY: ctypes.CDLL | None = _load()
 """The loaded kernels, or ``None`` where they were not built."""
+
+
+def fits(grid_array: np.ndarray, grid: GridSpec) -> bool:
+    """Whether a C kernel may read ``grid_array`` as ``grid``'s cells: a C-ordered boolean array of its shape."""
+    return grid_array.dtype == bool and grid_array.flags.c_contiguous and grid_array.shape == (grid.rows, grid.cols)
 
 
 def available() -> bool:

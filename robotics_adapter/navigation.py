@@ -160,17 +160,17 @@ class Navigator:
 
     def _follow(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
         """Take ``polyline`` (starting at the robot) as the path; remember the cells it crosses (in C where the
-        package's kernels were built, ``_margin.c``: the same cells)."""
+        package's kernels were built, ``_margin.c``: the same cells, as a multiset; only their hits are read).
+        A navigator belongs to one robot: it is not shared between threads."""
         self.waypoints = polyline[1:].copy()
         self._next = 0
         self._best_gap, self._stalled = np.inf, 0
-        if native.LIBRARY is not None and occupied.dtype == bool and occupied.flags.c_contiguous:
-            self._follow_compiled(np.ascontiguousarray(polyline, dtype=float), occupied)
-        else:
+        if native.LIBRARY is None or not native.fits(occupied, self.grid) or \
+                not self._follow_compiled(np.ascontiguousarray(polyline, dtype=float), occupied):
             self._follow_python(polyline, occupied)
 
-    def _follow_compiled(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
-        """:meth:`_follow_python` in C."""
+    def _follow_compiled(self, polyline: np.ndarray, occupied: np.ndarray) -> bool:
+        """:meth:`_follow_python` in C; ``False`` if C declined (a segment too long or not finite)."""
         assert native.LIBRARY is not None
         hits = (ctypes.c_int64 * 1)()
         while True:
@@ -182,9 +182,12 @@ class Navigator:
                 break
             self._room = np.empty(2 * -written, dtype=np.int64)  # (more room, once for a longer path)
             self._addresses = (self._addresses[0], self._room.ctypes.data)
-        if hits[0] < 0:
+        if hits[0] == -1:
             raise MemoryError("the C path margin could not allocate its cells")
+        if hits[0] < 0:
+            return False
         self._margin, self._hits = self._room[:written].copy(), int(hits[0])
+        return True
 
     def _follow_python(self, polyline: np.ndarray, occupied: np.ndarray) -> None:
         """The path's margin cells and their hits in numpy (the C code's statement, and the code where it was

@@ -75,7 +75,7 @@ def _remembered(shape: tuple[int, ...], blocked: bytes, start: tuple[int, int],
                 goal: tuple[int, int]) -> tuple[tuple[int, int], ...] | None:
     rows, cols = shape
     inside = 0 <= start[0] < rows and 0 <= start[1] < cols and 0 <= goal[0] < rows and 0 <= goal[1] < cols
-    if _COMPILED is not None and inside:
+    if native.LIBRARY is not None and inside:
         try:
             found = _compiled_search(blocked, shape, start, goal)
         except MemoryError:  # (the Python search below needs less at once)
@@ -89,23 +89,21 @@ def _remembered(shape: tuple[int, ...], blocked: bytes, start: tuple[int, int],
     return None if path is None else tuple(path)
 
 
-_COMPILED = native.LIBRARY
-
-
 def compiled_search_available() -> bool:
     """Whether :func:`astar` runs the C search (the same paths as the Python one, about 9x faster on a
     mission's searches)."""
-    return _COMPILED is not None
+    return native.LIBRARY is not None
 
 
 def _compiled_search(blocked: bytes, shape: tuple[int, ...], start: tuple[int, int],
                      goal: tuple[int, int]) -> list[tuple[int, int]] | None:
     """:func:`joined` and :func:`_search` in C, for ``start`` and ``goal`` on the grid: the path, or ``None``
     if there is none (:class:`MemoryError` if C could not allocate its arrays)."""
-    assert _COMPILED is not None
+    assert native.LIBRARY is not None
     rows, cols = shape
     path = np.empty(rows * cols, dtype=np.int64)
-    length = _COMPILED.astar_search(blocked, rows, cols, start[0], start[1], goal[0], goal[1], path.ctypes.data)
+    length = native.LIBRARY.astar_search(blocked, rows, cols, start[0], start[1], goal[0], goal[1],
+                                         path.ctypes.data)
     if length == -2:
         raise MemoryError("the C grid search could not allocate its arrays")
     if length < 0:
@@ -202,12 +200,14 @@ def smooth_path(path: list[tuple[int, int]], blocked: np.ndarray, grid: GridSpec
     >>> smooth_path([(0, 0), (1, 1), (2, 2), (2, 3)], np.zeros((5, 5), dtype=bool), g).tolist()
     [[0.5, 0.5], [3.5, 2.5]]
     """
-    cells = np.array(path, dtype=np.int64).reshape(-1, 2)
+    cells = np.array(path).reshape(-1, 2)
     centres = grid.centers(cells[:, 0], cells[:, 1])
-    if _COMPILED is not None and blocked.dtype == bool and blocked.flags.c_contiguous:  # (in C: _smooth.c)
+    if native.LIBRARY is not None and native.fits(blocked, grid) and len(cells) and horizon >= 1 and \
+            cells.dtype.kind in "iu":  # (in C: _smooth.c)
+        cells = np.ascontiguousarray(cells, dtype=np.int64)
         kept = np.empty(len(cells), dtype=np.int64)
-        count = _COMPILED.smooth_path(cells.ctypes.data, len(cells), blocked.ctypes.data, grid.rows, grid.cols,
-                                      grid.cell_m, horizon, kept.ctypes.data)
+        count = native.LIBRARY.smooth_path(cells.ctypes.data, len(cells), blocked.ctypes.data, grid.rows, grid.cols,
+                                           grid.cell_m, min(horizon, len(cells)), kept.ctypes.data)
         return centres[kept[:count]]
     return _smooth_python(centres, blocked, grid, horizon)
 

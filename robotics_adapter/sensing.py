@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import functools
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,13 +77,17 @@ class Lidar:
         self._walled, self._on_grid = _bordered(occupied, self._border)
         self._tables = tuple(a.ctypes.data for a in (self._walled, self._on_grid, self._dx, self._dy))  # (for C)
         self._out: dict[int, tuple[tuple[np.ndarray, ...], tuple[int, ...]]] = {}
+        self._lock = threading.Lock()
+        self._compiled = native.LIBRARY is not None and native.fits(np.asarray(occupied, dtype=bool), grid) and \
+            self._dx.shape[1] > 0  # (no samples at all: the numpy cast says so)
 
     def scan(self, origins: np.ndarray) -> Scan:
         """One scan from every origin ``(R, 2)`` (cast in C where the package's kernels were built: the same
         cells, :mod:`robotics_adapter.native`)."""
         origins = np.asarray(origins, dtype=float).reshape(-1, 2)
-        if native.LIBRARY is not None and all(map(self.grid.contains, origins.tolist())):
-            scan = self._cast_compiled(origins)
+        if self._compiled and all(map(self.grid.contains, origins.tolist())):
+            with self._lock:  # (the output arrays are the Lidar's own: one scan at a time)
+                scan = self._cast_compiled(origins)
             if scan is not None:
                 return scan
         return self._cast(origins)

@@ -146,3 +146,74 @@ def test_the_c_smoothing_keeps_the_numpy_smoothings_waypoints(rows, cols, cell_m
     cells = np.array(path).reshape(-1, 2)
     assert np.array_equal(planning.smooth_path(path, blocked, grid, horizon),
                           planning._smooth_python(grid.centers(cells[:, 0], cells[:, 1]), blocked, grid, horizon))
+
+
+# -- edge cases found in review: each is answered as the Python statement answers it ------------------
+
+def _one_obstacle() -> tuple[GridSpec, np.ndarray]:
+    grid = GridSpec(8, 8, 0.5)
+    occupied = np.zeros(grid.shape, dtype=bool)
+    occupied[0, 1] = True
+    return grid, occupied
+
+
+@pytest.mark.parametrize("position, target, speed, repulsion, influence_m", [
+    ([0.0, 1.0], [-0.0, 3.0], 1.0, 0.0, 1.2),  # every push -0.0 and the pull's x -0.0: numpy's sum starts at 0.0
+    ([1.0, 1.0], [3.0, 1.7], float("nan"), 0.6, 1.2),  # min(speed, dist / dt) with a NaN speed
+    ([2.0, 2.0], [3.0, 2.0], 1.0, 0.6, 1e30),  # an influence window far past the grid
+])
+def test_odd_field_inputs_give_the_python_fields_velocity(position, target, speed, repulsion, influence_m):
+    grid, occupied = _one_obstacle()
+    position, target = np.array(position), np.array(target)
+    assert _same_velocity(
+        control.apf_velocity(position, target, occupied, grid, speed, 0.3, repulsion=repulsion,
+                             influence_m=influence_m),
+        control._field(float(position[0]), float(position[1]), target, occupied, grid, speed, 0.3, repulsion,
+                       influence_m, None))
+
+
+def test_odd_smoothing_inputs_are_answered_as_python_answers_them():
+    grid = GridSpec(10, 10, 1.0)
+    blocked = np.zeros(grid.shape, dtype=bool)
+    blocked[0:8, 4] = True
+    path = planning.astar(blocked, (0, 0), (0, 9))
+    assert path is not None
+    cells = np.array(path)
+    centres = grid.centers(cells[:, 0], cells[:, 1])
+    for horizon in (2**62, len(path), 1):
+        assert np.array_equal(planning.smooth_path(path, blocked, grid, horizon),
+                              planning._smooth_python(centres, blocked, grid, horizon))
+    for bad_path, horizon in (([], 60), (path, 0)):
+        with pytest.raises(IndexError):
+            planning.smooth_path(bad_path, blocked, grid, horizon)
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered in cast:RuntimeWarning")  # (numpy's, at 1e300 m)
+def test_a_margin_segment_too_long_for_c_is_left_to_numpy():
+    navigator = Navigator(GridSpec(50, 50, 0.5), MotionConfig())
+    occupied = np.zeros((50, 50), dtype=bool)
+    polyline = np.array([[0.5, 0.5], [1e300, 0.5], [1e300, 20.0]])
+    assert not navigator._follow_compiled(polyline, occupied)
+    navigator._follow(polyline, occupied)
+    margin, hits = np.sort(navigator._margin), navigator._hits
+    navigator._follow_python(polyline, occupied)
+    assert np.array_equal(margin, np.sort(navigator._margin)) and hits == navigator._hits
+
+
+def test_a_library_of_another_version_is_not_called(monkeypatch):
+    monkeypatch.setattr(native, "VERSION", native.VERSION + 1)
+    assert native._load() is None
+
+
+def test_scans_of_one_lidar_from_several_threads_are_the_scans_made_one_at_a_time():
+    from concurrent.futures import ThreadPoolExecutor
+
+    scenario = Scenario(seed=3)
+    world = generate_world(scenario, np.random.default_rng(3), np.random.default_rng(4))
+    lidar = Lidar(world.occupied, world.grid, scenario.sensing.lidar_range_m, scenario.sensing.rays)
+    rng = np.random.default_rng(5)
+    free = world.grid.centers(*np.nonzero(~world.occupied))
+    batches = [free[rng.choice(len(free), size=8)] for _ in range(60)]
+    with ThreadPoolExecutor(4) as pool:
+        together = list(pool.map(lidar.scan, batches))
+    assert all(_same(scan, lidar._cast(origins)) for scan, origins in zip(together, batches, strict=True))

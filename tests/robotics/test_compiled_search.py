@@ -54,4 +54,4 @@ def test_on_inflated_mission_maps_the_c_search_finds_the_python_searchs_path(see
 
 
 def test_astar_uses_the_c_search_where_it_was_built():
-    assert planning._COMPILED is not None
+    assert planning.native.LIBRARY is not None and planning.compiled_search_available()
