@@ -1,6 +1,6 @@
 """Build hook: compile the simulator's C kernels (``robotics_adapter/_astar.c``, ``_lidar.c``, ``_apf.c``,
 ``_margin.c``, ``_smooth.c``: A*, the LiDAR, the potential field, a path's margin and its smoothing) into one
-library, ``robotics_adapter/_native.clib``.
+library, ``robotics_adapter/_native.clib`` (their shared helpers are in ``_native.h``).
 
 The library is plain C loaded with ctypes (``robotics_adapter.native``; no Python headers needed), built next
 to its sources so that the source tree (tests, editable installs) and the wheel both have it. Its suffix is not

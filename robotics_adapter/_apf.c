@@ -10,7 +10,7 @@
 #include <math.h>
 #include <stdint.h>
 
-static inline int64_t clip(int64_t v, int64_t high) { return v < 0 ? 0 : v < high ? v : high - 1; }
+#include "_native.h"
 
 /* geometry.segment_clear with its default step of a quarter cell: samples k / n of the way, truncated to
  * cells (and clipped to the grid, which leaves a sample inside it where it is). 1: clear, 0: blocked, -1: the

@@ -10,13 +10,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "_native.h"
+
 /* floor of a double that fits an int64_t, as an integer (floor() without the libm call) */
 static inline int64_t floor_to_int(double v) {
     const int64_t t = (int64_t)v; /* (rounds towards zero) */
     return t - ((double)t > v);
 }
-
-static inline int64_t clip(int64_t v, int64_t high) { return v < 0 ? 0 : v < high ? v : high - 1; }
 
 typedef struct {
     double size, inverse; /* the cell size, and 1 / size where that is exact (a power of two), else 0 */

@@ -9,7 +9,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-static inline int64_t clip(int64_t v, int64_t high) { return v < 0 ? 0 : v < high ? v : high - 1; }
+#include "_native.h"
 
 static int ascending(const void *a, const void *b) {
     const int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;

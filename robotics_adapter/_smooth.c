@@ -8,7 +8,7 @@
 #include <math.h>
 #include <stdint.h>
 
-static inline int64_t clip(int64_t v, int64_t high) { return v < 0 ? 0 : v < high ? v : high - 1; }
+#include "_native.h"
 
 /* path: length (row, column) pairs; blocked: rows x cols bytes. Writes the indices of the path cells kept as
  * waypoints (the first and the last included) to kept and returns how many. */
