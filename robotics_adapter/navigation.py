@@ -61,11 +61,10 @@ class Navigator:
         self.retry_calls = retry_calls
         self.motion = motion
         self.radius_cells = motion.inflation_m / grid.cell_m + 0.5
-        self._offsets = inflation_offsets(self.radius_cells)
+        self._offsets = np.ascontiguousarray(inflation_offsets(self.radius_cells), dtype=np.int64)  # (C reads it)
         self._flat_offsets = self._offsets[:, 0] * grid.cols + self._offsets[:, 1]
-        self._offsets_c = np.ascontiguousarray(self._offsets, dtype=np.int64)  # (for the C margin, with room
-        self._room = np.empty(4096, dtype=np.int64)  # for its answer; addresses read once: that costs microseconds)
-        self._addresses = (self._offsets_c.ctypes.data, self._room.ctypes.data)
+        self._room = np.empty(4096, dtype=np.int64)  # the C margin's answer (addresses read once: microseconds each)
+        self._addresses = (self._offsets.ctypes.data, self._room.ctypes.data)
         # a path this far from the border (the margin's reach and a cell to spare against rounding) needs no
         # clipping of its margin cells
         self._clear_m = (int(np.abs(self._offsets).max(initial=0)) + 1) * grid.cell_m
