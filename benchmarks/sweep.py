@@ -10,7 +10,11 @@ uninterrupted sweep's. Then every record is compared with ``docs/sweep/heldout-2
 ``wall_time_s``), and the table with ``docs/sweep/table.md``.
 Target: the 540 missions in <= 4 min wall on 2 cores on the reference machine, the same table.
 
-    python benchmarks/sweep.py [--worlds 15] [--jobs 2] [--out DIR]
+    python benchmarks/sweep.py [--worlds 15] [--teams 2 3 5 8] [--methods ideal proposed flock] [--jobs 2] [--out DIR]
+
+``--teams`` and ``--methods`` run part of each world (a mission's scenario does not depend on the other
+axes), e.g. ``--worlds 1 --teams 2 --methods ideal``: three missions, a check that the code still writes
+the stored records.
 """
 
 from __future__ import annotations
@@ -54,6 +58,9 @@ def _cpu_s() -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--worlds", type=int, default=15, help="the first N worlds of the 15 (default all)")
+    parser.add_argument("--teams", type=int, nargs="+", default=[2, 3, 5, 8], choices=[2, 3, 5, 8])
+    parser.add_argument("--methods", nargs="+", default=["ideal", "proposed", "flock"],
+                        choices=["ideal", "proposed", "flock"])
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", type=Path, default=None, help="the sweep's folder (default a temporary one)")
     args = parser.parse_args(argv)
@@ -64,7 +71,8 @@ def main(argv: list[str] | None = None) -> int:
     cpu0 = _cpu_s()
     before = machine_factor()
     for world in range(args.worlds):
-        spec = SweepSpec(worlds=world + 1, seed=2027, base=base)
+        spec = SweepSpec(teams=tuple(args.teams), worlds=world + 1, methods=tuple(args.methods), seed=2027,
+                         base=base)
         cpu, start = _cpu_s(), time.perf_counter()
         store = run_sweep(spec, out, jobs=args.jobs, progress=False)
         wall = time.perf_counter() - start
@@ -85,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     same = sum(ran[k] == stored.get(k) for k in ran)
     print(f"records: {same} of {len(ran)} identical to {STORED.name}")
     table = report(out, picture=False)
-    if args.worlds == 15:
+    if args.worlds == 15 and len(ran) == 540:
         print("table:", "identical to" if table == (DOCS / "table.md").read_text(encoding="utf-8") else "DIFFERS from",
               "docs/sweep/table.md")
     print(f"(records in {out})")
