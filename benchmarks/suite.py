@@ -34,6 +34,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=1)
     args = parser.parse_args(argv)
+    if args.repeat < 1:
+        parser.error(f"--repeat: must be >= 1, got {args.repeat}")
     failed = False
     for _ in range(args.repeat):
         before = machine_factor()
@@ -47,7 +49,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{wall:.0f} s wall here ({wall / 60:.2f} min), {used:.0f} CPU-s, factor {before:.2f}-{after:.2f}: "
               f"{ref:.0f} s ({ref / 60:.2f} min) on the reference machine, target {TARGET_S / 60:g} min there: "
               f"{'met' if ref <= TARGET_S else 'missed'}; pytest: {last}", flush=True)
-        failed |= run.returncode != 0
+        if run.returncode != 0:
+            print(run.stdout[-5000:], run.stderr[-2000:], sep="\n")
+            failed = True
     return 1 if failed else 0
 
 

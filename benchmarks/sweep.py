@@ -31,6 +31,7 @@ from typing import Any
 
 from calibration import machine_factor
 
+from del_core.errors import ConfigError
 from robotics_adapter import Scenario
 from robotics_adapter.sweep.plan import SWEEP_TIME_LIMIT_S, SweepSpec
 from robotics_adapter.sweep.report import report
@@ -62,28 +63,37 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--methods", nargs="+", default=["ideal", "proposed", "flock"],
                         choices=["ideal", "proposed", "flock"])
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=None, help="the sweep's folder (default a temporary one)")
+    parser.add_argument("--out", type=Path, default=None, help="a new or empty folder for the sweep (default a "
+                        "temporary one): missions already in a folder would not run again")
     args = parser.parse_args(argv)
+    if not 1 <= args.worlds <= 15:
+        parser.error(f"--worlds: the held-out sweep has worlds 1 to 15, got {args.worlds}")
+    if args.jobs < 1:
+        parser.error(f"--jobs: must be >= 1, got {args.jobs}")
+    if args.out is not None and args.out.exists() and any(args.out.iterdir()):
+        parser.error(f"--out: {args.out} is not empty (its missions would not run again)")
     out = args.out or Path(tempfile.mkdtemp(prefix="sweep-bench-"))
+    teams, methods = tuple(dict.fromkeys(args.teams)), tuple(dict.fromkeys(args.methods))
     base = Scenario(time_limit_s=SWEEP_TIME_LIMIT_S)
     print(f"{'world':>5} {'missions':>8} {'wall s':>7} {'cpu s':>7} {'factor':>13} {'ref wall s':>10}", flush=True)
-    total_wall = total_ref = 0.0
-    cpu0 = _cpu_s()
+    total_wall = total_ref = total_cpu = 0.0
     before = machine_factor()
     for world in range(args.worlds):
-        spec = SweepSpec(teams=tuple(args.teams), worlds=world + 1, methods=tuple(args.methods), seed=2027,
-                         base=base)
+        spec = SweepSpec(teams=teams, worlds=world + 1, methods=methods, seed=2027, base=base)
+        ran_now: list[dict[str, Any]] = []
         cpu, start = _cpu_s(), time.perf_counter()
-        store = run_sweep(spec, out, jobs=args.jobs, progress=False)
-        wall = time.perf_counter() - start
+        try:
+            run_sweep(spec, out, jobs=args.jobs, progress=False, on_record=ran_now.append)
+        except ConfigError as error:
+            parser.error(str(error))
+        wall, used = time.perf_counter() - start, _cpu_s() - cpu
         after = machine_factor()
         ref = wall / ((before + after) / 2)
-        total_wall, total_ref = total_wall + wall, total_ref + ref
-        missions = sum(key.world == world for key in store.done)
-        print(f"{world:5d} {missions:8d} {wall:7.1f} {_cpu_s() - cpu:7.1f} {before:6.2f}-{after:<6.2f} {ref:10.1f}",
+        total_wall, total_ref, total_cpu = total_wall + wall, total_ref + ref, total_cpu + used
+        print(f"{world:5d} {len(ran_now):8d} {wall:7.1f} {used:7.1f} {before:6.2f}-{after:<6.2f} {ref:10.1f}",
               flush=True)
         before = after
-    print(f"total: {total_wall:.0f} s wall here ({total_wall / 60:.1f} min), {_cpu_s() - cpu0:.0f} CPU-s; "
+    print(f"total: {total_wall:.0f} s wall here ({total_wall / 60:.1f} min), {total_cpu:.0f} CPU-s; "
           f"{total_ref:.0f} s ({total_ref / 60:.2f} min) on the reference machine; target {TARGET_S / 60:g} min "
           f"there: {'met' if total_ref <= TARGET_S else 'missed'}")
     ran = {_key(r): _without_wall(r) for r in read_records(out)}
@@ -92,13 +102,14 @@ def main(argv: list[str] | None = None) -> int:
                   if _key(r) in ran}
     same = sum(ran[k] == stored.get(k) for k in ran)
     print(f"records: {same} of {len(ran)} identical to {STORED.name}")
-    table = report(out, picture=False)
-    if args.worlds == 15 and len(ran) == 540:
-        print("table:", "identical to" if table == (DOCS / "table.md").read_text(encoding="utf-8") else "DIFFERS from",
-              "docs/sweep/table.md")
+    table_same = True
+    if len(ran) == 540:
+        table_same = report(out, picture=False) == (DOCS / "table.md").read_text(encoding="utf-8")
+        print("table:", "identical to" if table_same else "DIFFERS from", "docs/sweep/table.md")
+    else:
+        print("table: not compared (part of the sweep)")
     print(f"(records in {out})")
-    return 0 if same == len(ran) else 1
-
+    return 0 if same == len(ran) and table_same else 1
 
 if __name__ == "__main__":
     sys.exit(main())
