@@ -6,8 +6,8 @@ folder (the sweep resumes, so each call runs only the new world's 36 missions), 
 calibration factor of :mod:`calibration` on the idle machine between worlds: this machine's speed drifts
 within minutes, so each world's wall time is scaled by the mean of the factors just before and just after
 it. Running world by world costs a pool start and a tail per world, so the total is an upper bound on one
-uninterrupted sweep's. Then every record is compared with ``docs/sweep/heldout-2027.jsonl.gz`` (all but
-``wall_time_s``), and the table with ``docs/sweep/table.md``.
+uninterrupted sweep's. Then every record is compared with ``docs/sweep/heldout-2027.jsonl.gz`` (sweep records
+are reproducible: their ``wall_time_s`` is null), and the table with ``docs/sweep/table.md``.
 Target: the 540 missions in <= 4 min wall on 2 cores on the reference machine, the same table.
 
     python benchmarks/sweep.py [--worlds 15] [--teams 2 3 5 8] [--methods ideal proposed flock] [--jobs 2] [--out DIR]
@@ -45,10 +45,6 @@ TARGET_S = 240.0
 
 def _key(record: dict[str, Any]) -> str:
     return json.dumps(record["key"], sort_keys=True)
-
-
-def _without_wall(record: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in record.items() if k != "wall_time_s"}
 
 
 def _cpu_s() -> float:
@@ -96,20 +92,20 @@ def main(argv: list[str] | None = None) -> int:
     print(f"total: {total_wall:.0f} s wall here ({total_wall / 60:.1f} min), {total_cpu:.0f} CPU-s; "
           f"{total_ref:.0f} s ({total_ref / 60:.2f} min) on the reference machine; target {TARGET_S / 60:g} min "
           f"there: {'met' if total_ref <= TARGET_S else 'missed'}")
-    ran = {_key(r): _without_wall(r) for r in read_records(out)}
+    ran = {_key(r): r for r in read_records(out)}
     with gzip.open(STORED, "rt", encoding="utf-8") as handle:
-        stored = {_key(r): _without_wall(r) for r in (json.loads(line) for line in handle if line.strip())
-                  if _key(r) in ran}
+        stored = {_key(r): r for r in (json.loads(line) for line in handle if line.strip()) if _key(r) in ran}
     same = sum(ran[k] == stored.get(k) for k in ran)
     print(f"records: {same} of {len(ran)} identical to {STORED.name}")
     table_same = True
-    if len(ran) == 540:
+    if len(ran) == len(SweepSpec(seed=2027, base=base).keys()):  # (the whole sweep)
         table_same = report(out, picture=False) == (DOCS / "table.md").read_text(encoding="utf-8")
         print("table:", "identical to" if table_same else "DIFFERS from", "docs/sweep/table.md")
     else:
         print("table: not compared (part of the sweep)")
     print(f"(records in {out})")
     return 0 if same == len(ran) and table_same else 1
+
 
 if __name__ == "__main__":
     sys.exit(main())
